@@ -1,0 +1,175 @@
+//! 2-node Euler–Bernoulli beam element in bending, x–z plane.
+//!
+//! DOF order [w_a, θ_a, w_b, θ_b] (m, rad), θ = dw/dx. Stiffness
+//! K = EI/L³ [[12, 6L, −12, 6L], [6L, 4L², −6L, 2L²], [−12, −6L, 12, −6L], [6L, 2L², −6L, 4L²]]
+//! (Przemieniecki 1968, Eq. 5.110). Mass: consistent M = m S with S the Hermite overlap
+//! matrix ([`crate::hermite::overlap`]), or lumped by the HRZ rule (Hinton, Rock and
+//! Zienkiewicz 1976): the diagonal of the consistent matrix scaled so the translational
+//! masses sum to mL, giving diag(mL/2, mL³/78, mL/2, mL³/78).
+
+use crate::hermite;
+use fe_core::{Dof, Element, NodeDof, NodeId};
+use faer::MatMut;
+
+/// How the beam's mass matrix is formed.
+#[derive(Copy, Clone, Debug, PartialEq, Eq)]
+pub enum MassKind {
+    /// Consistent (Hermite) mass: frequency error O(h⁴), converges from above.
+    Consistent,
+    /// HRZ lumped (diagonal) mass: frequency error O(h²).
+    Lumped,
+}
+
+/// An Euler–Bernoulli beam element.
+#[derive(Clone, Debug)]
+pub struct BeamEB2d {
+    dofs: [NodeDof; 4],
+    /// Length (m).
+    pub length: f64,
+    /// Flexural rigidity EI (N·m²).
+    pub ei: f64,
+    /// Mass per unit length ρA (kg/m).
+    pub mass_per_length: f64,
+    /// Mass formulation.
+    pub mass_kind: MassKind,
+}
+
+impl BeamEB2d {
+    /// A beam from node `a` to node `b` (a at the smaller x).
+    pub fn new(a: NodeId, b: NodeId, length: f64, ei: f64, mass_per_length: f64, mass_kind: MassKind) -> Self {
+        Self {
+            dofs: [
+                NodeDof::new(a, Dof::Uz),
+                NodeDof::new(a, Dof::Ry),
+                NodeDof::new(b, Dof::Uz),
+                NodeDof::new(b, Dof::Ry),
+            ],
+            length,
+            ei,
+            mass_per_length,
+            mass_kind,
+        }
+    }
+
+    /// Consistent nodal loads for a uniform load q (N/m, positive up), in DOF order.
+    pub fn uniform_load(&self, q: f64) -> [(NodeDof, f64); 4] {
+        let f = hermite::uniform_load(q, self.length);
+        std::array::from_fn(|i| (self.dofs[i], f[i]))
+    }
+
+    /// Consistent nodal loads of a point force P (N, up) at ξ = x/L ∈ [0, 1]: Nᵀ(ξ) P.
+    pub fn point_load(&self, xi: f64, p: f64) -> [(NodeDof, f64); 4] {
+        let n = hermite::shape(xi, self.length);
+        std::array::from_fn(|i| (self.dofs[i], n[i] * p))
+    }
+}
+
+impl Element for BeamEB2d {
+    fn kind(&self) -> &'static str {
+        "beam"
+    }
+
+    fn dofs(&self) -> &[NodeDof] {
+        &self.dofs
+    }
+
+    fn stiffness(&self, mut out: MatMut<'_, f64>) {
+        let l = self.length;
+        let f = self.ei / (l * l * l);
+        let k = [
+            [12.0, 6.0 * l, -12.0, 6.0 * l],
+            [6.0 * l, 4.0 * l * l, -6.0 * l, 2.0 * l * l],
+            [-12.0, -6.0 * l, 12.0, -6.0 * l],
+            [6.0 * l, 2.0 * l * l, -6.0 * l, 4.0 * l * l],
+        ];
+        for i in 0..4 {
+            for j in 0..4 {
+                out[(i, j)] = f * k[i][j];
+            }
+        }
+    }
+
+    fn mass(&self, mut out: MatMut<'_, f64>) {
+        let (l, m) = (self.length, self.mass_per_length);
+        match self.mass_kind {
+            MassKind::Consistent => {
+                let s = hermite::overlap(l);
+                for i in 0..4 {
+                    for j in 0..4 {
+                        out[(i, j)] = m * s[i][j];
+                    }
+                }
+            }
+            MassKind::Lumped => {
+                let diag = [m * l / 2.0, m * l * l * l / 78.0, m * l / 2.0, m * l * l * l / 78.0];
+                for (i, d) in diag.into_iter().enumerate() {
+                    out[(i, i)] = d;
+                }
+            }
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::test_util::{asymmetry, matrices};
+
+    fn beam(kind: MassKind) -> BeamEB2d {
+        BeamEB2d::new(NodeId(0), NodeId(1), 0.8, 4e6, 100.0, kind)
+    }
+
+    #[test]
+    fn stiffness_is_symmetric_and_annihilates_rigid_body_modes() {
+        let (k, _, _) = matrices(&beam(MassKind::Consistent));
+        assert!(asymmetry(&k) < 1e-15);
+        let l = 0.8;
+        // rigid translation [1, 0, 1, 0] and rigid rotation [0, 1, L, 1]
+        for r in [[1.0, 0.0, 1.0, 0.0], [0.0, 1.0, l, 1.0]] {
+            for i in 0..4 {
+                let f: f64 = (0..4).map(|j| k[(i, j)] * r[j]).sum();
+                assert!(f.abs() < 1e-9 * k[(0, 0)], "K·r = {f}");
+            }
+        }
+    }
+
+    #[test]
+    fn cantilever_element_gives_the_exact_tip_deflection() {
+        // one element clamped at a: the reduced 2×2 K inverse gives PL³/3EI and PL²/2EI exactly
+        let b = beam(MassKind::Consistent);
+        let (k, _, _) = matrices(&b);
+        let (a, bb, c, d) = (k[(2, 2)], k[(2, 3)], k[(3, 2)], k[(3, 3)]);
+        let det = a * d - bb * c;
+        let p = 1000.0;
+        let w = d / det * p;
+        let th = -c / det * p;
+        let (l, ei) = (b.length, b.ei);
+        assert!((w - p * l.powi(3) / (3.0 * ei)).abs() < 1e-12 * w.abs());
+        assert!((th - p * l * l / (2.0 * ei)).abs() < 1e-12 * th.abs());
+    }
+
+    #[test]
+    fn mass_matrices_carry_the_element_mass() {
+        for kind in [MassKind::Consistent, MassKind::Lumped] {
+            let b = beam(kind);
+            let (_, m, _) = matrices(&b);
+            assert!(asymmetry(&m) < 1e-15);
+            // translational mass: rᵀ M r with r the rigid translation = mL
+            let r = [1.0, 0.0, 1.0, 0.0];
+            let mt: f64 = (0..4).map(|i| (0..4).map(|j| r[i] * m[(i, j)] * r[j]).sum::<f64>()).sum();
+            assert!((mt - 100.0 * 0.8).abs() < 1e-12, "{kind:?}: {mt}");
+        }
+        let (_, m, _) = matrices(&beam(MassKind::Lumped));
+        assert!((m[(1, 1)] - 100.0 * 0.8f64.powi(3) / 78.0).abs() < 1e-15);
+        assert_eq!(m[(0, 1)], 0.0);
+    }
+
+    #[test]
+    fn point_load_at_a_node_goes_to_that_node() {
+        let b = beam(MassKind::Consistent);
+        let f = b.point_load(1.0, -5.0);
+        assert_eq!(f.map(|x| x.1), [0.0, 0.0, -5.0, 0.0]);
+        let g = b.uniform_load(2.0);
+        assert!((g[0].1 + g[2].1 - 1.6).abs() < 1e-15);
+    }
+}

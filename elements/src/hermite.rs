@@ -1,0 +1,110 @@
+//! Cubic Hermite shape functions of a 2-node beam element of length L.
+//!
+//! Local DOF order [w_a, θ_a, w_b, θ_b], ξ = x/L ∈ [0, 1]:
+//! N1 = 1 − 3ξ² + 2ξ³, N2 = L(ξ − 2ξ² + ξ³), N3 = 3ξ² − 2ξ³, N4 = L(ξ³ − ξ²)
+//! (Przemieniecki 1968, Eq. 11.25; Cook et al. 2002, §2.4).
+
+/// N(ξ) for an element of length `l` (m): w(ξ) = Σ N_i d_i.
+pub fn shape(xi: f64, l: f64) -> [f64; 4] {
+    let (x2, x3) = (xi * xi, xi * xi * xi);
+    [1.0 - 3.0 * x2 + 2.0 * x3, l * (xi - 2.0 * x2 + x3), 3.0 * x2 - 2.0 * x3, l * (x3 - x2)]
+}
+
+/// dN/dx (1/m): θ(ξ) = Σ N_i' d_i.
+pub fn slope(xi: f64, l: f64) -> [f64; 4] {
+    let x2 = xi * xi;
+    [
+        (-6.0 * xi + 6.0 * x2) / l,
+        1.0 - 4.0 * xi + 3.0 * x2,
+        (6.0 * xi - 6.0 * x2) / l,
+        3.0 * x2 - 2.0 * xi,
+    ]
+}
+
+/// The overlap matrix S = ∫₀ᴸ Nᵀ N dx (m) in closed form:
+/// S = L/420 · [[156, 22L, 54, −13L], [22L, 4L², 13L, −3L²], [54, 13L, 156, −22L],
+/// [−13L, −3L², −22L, 4L²]] (Przemieniecki 1968, Eq. 11.30: the consistent mass matrix
+/// divided by the mass per length).
+pub fn overlap(l: f64) -> [[f64; 4]; 4] {
+    let f = l / 420.0;
+    [
+        [156.0 * f, 22.0 * l * f, 54.0 * f, -13.0 * l * f],
+        [22.0 * l * f, 4.0 * l * l * f, 13.0 * l * f, -3.0 * l * l * f],
+        [54.0 * f, 13.0 * l * f, 156.0 * f, -22.0 * l * f],
+        [-13.0 * l * f, -3.0 * l * l * f, -22.0 * l * f, 4.0 * l * l * f],
+    ]
+}
+
+/// Consistent nodal loads of a uniform load q (N/m) over the element:
+/// f = ∫ Nᵀ q dx = qL [1/2, L/12, 1/2, −L/12].
+pub fn uniform_load(q: f64, l: f64) -> [f64; 4] {
+    [q * l / 2.0, q * l * l / 12.0, q * l / 2.0, -q * l * l / 12.0]
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// 4-point Gauss–Legendre rule on [0, 1] (exact for degree 7 polynomials).
+    fn gauss4() -> [(f64, f64); 4] {
+        let a = (3.0 / 7.0 - 2.0 / 7.0 * (6.0f64 / 5.0).sqrt()).sqrt();
+        let b = (3.0 / 7.0 + 2.0 / 7.0 * (6.0f64 / 5.0).sqrt()).sqrt();
+        let wa = (18.0 + 30f64.sqrt()) / 36.0;
+        let wb = (18.0 - 30f64.sqrt()) / 36.0;
+        [(-b, wb), (-a, wa), (a, wa), (b, wb)].map(|(x, w)| ((x + 1.0) / 2.0, w / 2.0))
+    }
+
+    #[test]
+    fn overlap_matches_gauss_quadrature() {
+        // N_i N_j is degree 6: 4-point Gauss is exact, so agreement to round-off (1e-14).
+        let l = 0.37;
+        let s = overlap(l);
+        let mut q = [[0.0; 4]; 4];
+        for (xi, w) in gauss4() {
+            let n = shape(xi, l);
+            for i in 0..4 {
+                for j in 0..4 {
+                    q[i][j] += w * l * n[i] * n[j];
+                }
+            }
+        }
+        for i in 0..4 {
+            for j in 0..4 {
+                assert!((s[i][j] - q[i][j]).abs() < 1e-14 * l, "S[{i}][{j}]");
+            }
+        }
+    }
+
+    #[test]
+    fn shape_functions_interpolate_nodal_values_and_slopes() {
+        let l = 2.5;
+        assert_eq!(shape(0.0, l), [1.0, 0.0, 0.0, 0.0]);
+        assert_eq!(shape(1.0, l), [0.0, 0.0, 1.0, 0.0]);
+        let s0 = slope(0.0, l);
+        let s1 = slope(1.0, l);
+        assert!((s0[1] - 1.0).abs() < 1e-15 && s0[0].abs() < 1e-15 && s0[3].abs() < 1e-15);
+        assert!((s1[3] - 1.0).abs() < 1e-15 && s1[2].abs() < 1e-15 && s1[1].abs() < 1e-15);
+        // rigid translation and rotation are reproduced exactly
+        for xi in [0.1, 0.5, 0.77] {
+            let n = shape(xi, l);
+            assert!((n[0] + n[2] - 1.0).abs() < 1e-15);
+            assert!((n[1] + n[3] + l * n[2] - xi * l).abs() < 1e-14);
+        }
+    }
+
+    #[test]
+    fn uniform_load_is_the_integral_of_n() {
+        let (q, l) = (-3.0, 1.7);
+        let f = uniform_load(q, l);
+        let mut g = [0.0; 4];
+        for (xi, w) in gauss4() {
+            let n = shape(xi, l);
+            for i in 0..4 {
+                g[i] += w * l * q * n[i];
+            }
+        }
+        for i in 0..4 {
+            assert!((f[i] - g[i]).abs() < 1e-14);
+        }
+    }
+}
