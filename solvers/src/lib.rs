@@ -1,1 +1,17 @@
-//! placeholder
+//! # solvers: linear, static and eigen solvers of vbi
+//!
+//! * [`SymmetricFactor`]: sparse LDLᵀ of a symmetric matrix on faer, with the symbolic
+//!   analysis (AMD ordering, elimination tree) done once and numeric refactorisation on
+//!   the same pattern; its inertia gives Sturm counts.
+//! * [`statics`]: K u = f.
+//! * [`eigen`]: the generalized symmetric eigenproblem K φ = ω² M φ, dense (Cholesky
+//!   reduction) for small models and shift-invert Lanczos in the M-inner product for
+//!   large ones, with a Sturm-sequence check that no mode was missed.
+
+pub mod eigen;
+mod error;
+mod linear;
+pub mod statics;
+
+pub use error::SolveError;
+pub use linear::{Inertia, SymmetricFactor};

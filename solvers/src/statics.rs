@@ -1,0 +1,23 @@
+//! Linear statics: K u = f.
+
+use crate::{SolveError, SymmetricFactor};
+use fe_core::SpMat;
+use faer::MatMut;
+
+/// Solves K u = f for a symmetric positive definite K. A mechanism (singular K) is
+/// reported with the equation of the zero pivot; an indefinite K is an error.
+pub fn solve(k: &SpMat, f: &[f64]) -> Result<Vec<f64>, SolveError> {
+    let mut fac = SymmetricFactor::analyze(k.symbolic())?;
+    fac.factor(k.as_ref())?;
+    let inertia = fac.inertia();
+    if inertia.negative > 0 {
+        return Err(SolveError::NotPositiveDefinite(format!(
+            "the stiffness matrix has {} negative pivots (negative stiffness in the model)",
+            inertia.negative
+        )));
+    }
+    let mut u = f.to_vec();
+    let n = u.len();
+    fac.solve_in_place(MatMut::from_column_major_slice_mut(&mut u, n, 1));
+    Ok(u)
+}
