@@ -8,8 +8,8 @@
 //! masses sum to mL, giving diag(mL/2, mL³/78, mL/2, mL³/78).
 
 use crate::hermite;
-use fe_core::{Dof, Element, NodeDof, NodeId};
 use faer::MatMut;
+use fe_core::{Dof, Element, NodeDof, NodeId};
 
 /// How the beam's mass matrix is formed.
 #[derive(Copy, Clone, Debug, PartialEq, Eq)]
@@ -36,7 +36,14 @@ pub struct BeamEB2d {
 
 impl BeamEB2d {
     /// A beam from node `a` to node `b` (a at the smaller x).
-    pub fn new(a: NodeId, b: NodeId, length: f64, ei: f64, mass_per_length: f64, mass_kind: MassKind) -> Self {
+    pub fn new(
+        a: NodeId,
+        b: NodeId,
+        length: f64,
+        ei: f64,
+        mass_per_length: f64,
+        mass_kind: MassKind,
+    ) -> Self {
         Self {
             dofs: [
                 NodeDof::new(a, Dof::Uz),
@@ -49,18 +56,6 @@ impl BeamEB2d {
             mass_per_length,
             mass_kind,
         }
-    }
-
-    /// Consistent nodal loads for a uniform load q (N/m, positive up), in DOF order.
-    pub fn uniform_load(&self, q: f64) -> [(NodeDof, f64); 4] {
-        let f = hermite::uniform_load(q, self.length);
-        std::array::from_fn(|i| (self.dofs[i], f[i]))
-    }
-
-    /// Consistent nodal loads of a point force P (N, up) at ξ = x/L ∈ [0, 1]: Nᵀ(ξ) P.
-    pub fn point_load(&self, xi: f64, p: f64) -> [(NodeDof, f64); 4] {
-        let n = hermite::shape(xi, self.length);
-        std::array::from_fn(|i| (self.dofs[i], n[i] * p))
     }
 }
 
@@ -101,7 +96,12 @@ impl Element for BeamEB2d {
                 }
             }
             MassKind::Lumped => {
-                let diag = [m * l / 2.0, m * l * l * l / 78.0, m * l / 2.0, m * l * l * l / 78.0];
+                let diag = [
+                    m * l / 2.0,
+                    m * l * l * l / 78.0,
+                    m * l / 2.0,
+                    m * l * l * l / 78.0,
+                ];
                 for (i, d) in diag.into_iter().enumerate() {
                     out[(i, i)] = d;
                 }
@@ -156,20 +156,13 @@ mod tests {
             assert!(asymmetry(&m) < 1e-15);
             // translational mass: rᵀ M r with r the rigid translation = mL
             let r = [1.0, 0.0, 1.0, 0.0];
-            let mt: f64 = (0..4).map(|i| (0..4).map(|j| r[i] * m[(i, j)] * r[j]).sum::<f64>()).sum();
+            let mt: f64 = (0..4)
+                .map(|i| (0..4).map(|j| r[i] * m[(i, j)] * r[j]).sum::<f64>())
+                .sum();
             assert!((mt - 100.0 * 0.8).abs() < 1e-12, "{kind:?}: {mt}");
         }
         let (_, m, _) = matrices(&beam(MassKind::Lumped));
         assert!((m[(1, 1)] - 100.0 * 0.8f64.powi(3) / 78.0).abs() < 1e-15);
         assert_eq!(m[(0, 1)], 0.0);
-    }
-
-    #[test]
-    fn point_load_at_a_node_goes_to_that_node() {
-        let b = beam(MassKind::Consistent);
-        let f = b.point_load(1.0, -5.0);
-        assert_eq!(f.map(|x| x.1), [0.0, 0.0, -5.0, 0.0]);
-        let g = b.uniform_load(2.0);
-        assert!((g[0].1 + g[2].1 - 1.6).abs() < 1e-15);
     }
 }

@@ -7,7 +7,12 @@
 /// N(ξ) for an element of length `l` (m): w(ξ) = Σ N_i d_i.
 pub fn shape(xi: f64, l: f64) -> [f64; 4] {
     let (x2, x3) = (xi * xi, xi * xi * xi);
-    [1.0 - 3.0 * x2 + 2.0 * x3, l * (xi - 2.0 * x2 + x3), 3.0 * x2 - 2.0 * x3, l * (x3 - x2)]
+    [
+        1.0 - 3.0 * x2 + 2.0 * x3,
+        l * (xi - 2.0 * x2 + x3),
+        3.0 * x2 - 2.0 * x3,
+        l * (x3 - x2),
+    ]
 }
 
 /// dN/dx (1/m): θ(ξ) = Σ N_i' d_i.
@@ -29,16 +34,43 @@ pub fn overlap(l: f64) -> [[f64; 4]; 4] {
     let f = l / 420.0;
     [
         [156.0 * f, 22.0 * l * f, 54.0 * f, -13.0 * l * f],
-        [22.0 * l * f, 4.0 * l * l * f, 13.0 * l * f, -3.0 * l * l * f],
+        [
+            22.0 * l * f,
+            4.0 * l * l * f,
+            13.0 * l * f,
+            -3.0 * l * l * f,
+        ],
         [54.0 * f, 13.0 * l * f, 156.0 * f, -22.0 * l * f],
-        [-13.0 * l * f, -3.0 * l * l * f, -22.0 * l * f, 4.0 * l * l * f],
+        [
+            -13.0 * l * f,
+            -3.0 * l * l * f,
+            -22.0 * l * f,
+            4.0 * l * l * f,
+        ],
     ]
 }
 
-/// Consistent nodal loads of a uniform load q (N/m) over the element:
-/// f = ∫ Nᵀ q dx = qL [1/2, L/12, 1/2, −L/12].
-pub fn uniform_load(q: f64, l: f64) -> [f64; 4] {
-    [q * l / 2.0, q * l * l / 12.0, q * l / 2.0, -q * l * l / 12.0]
+/// Consistent nodal loads of a uniform load q (N/m) acting on ξ ∈ [ξ₀, ξ₁] of the
+/// element: f = ∫ Nᵀ q dx, by 2-point Gauss–Legendre quadrature, which is exact for the
+/// cubic N. Over the whole element this is qL [1/2, L/12, 1/2, −L/12].
+pub fn segment_load(q: f64, l: f64, xi0: f64, xi1: f64) -> [f64; 4] {
+    let g = 0.5 / 3f64.sqrt();
+    let (mid, half) = (0.5 * (xi0 + xi1), xi1 - xi0);
+    let mut f = [0.0; 4];
+    for xi in [mid - g * half, mid + g * half] {
+        let n = shape(xi, l);
+        for i in 0..4 {
+            f[i] += 0.5 * half * l * q * n[i];
+        }
+    }
+    f
+}
+
+/// Consistent nodal loads of a point force P (N) and a point moment M (N·m) at ξ:
+/// f = Nᵀ(ξ) P + N'ᵀ(ξ) M (virtual work of P on w and of M on θ = w').
+pub fn point_load(xi: f64, l: f64, p: f64, moment: f64) -> [f64; 4] {
+    let (n, s) = (shape(xi, l), slope(xi, l));
+    std::array::from_fn(|i| n[i] * p + s[i] * moment)
 }
 
 #[cfg(test)]
@@ -93,18 +125,48 @@ mod tests {
     }
 
     #[test]
-    fn uniform_load_is_the_integral_of_n() {
+    fn point_load_at_a_node_goes_to_that_node() {
+        assert_eq!(point_load(1.0, 0.8, -5.0, 0.0), [0.0, 0.0, -5.0, 0.0]);
+        let m = point_load(0.0, 0.8, 0.0, 7.0);
+        assert!((m[1] - 7.0).abs() < 1e-15 && m[0].abs() < 1e-15 && m[3].abs() < 1e-15);
+        // a force at midspan splits equally with end moments ±PL/8
+        let f = point_load(0.5, 2.0, 8.0, 0.0);
+        assert!(
+            (f[0] - 4.0).abs() < 1e-14 && (f[1] - 2.0).abs() < 1e-14 && (f[3] + 2.0).abs() < 1e-14
+        );
+    }
+
+    #[test]
+    fn segment_load_matches_the_closed_form_and_adds_up() {
+        // whole element: qL [1/2, L/12, 1/2, −L/12] (Przemieniecki 1968, Eq. 11.52), 1e-14
         let (q, l) = (-3.0, 1.7);
-        let f = uniform_load(q, l);
+        let f = segment_load(q, l, 0.0, 1.0);
+        let exact = [
+            q * l / 2.0,
+            q * l * l / 12.0,
+            q * l / 2.0,
+            -q * l * l / 12.0,
+        ];
+        for i in 0..4 {
+            assert!((f[i] - exact[i]).abs() < 1e-14, "{i}");
+        }
+        // two halves sum to the whole
+        let (a, b) = (segment_load(q, l, 0.0, 0.3), segment_load(q, l, 0.3, 1.0));
+        for i in 0..4 {
+            assert!((a[i] + b[i] - f[i]).abs() < 1e-14);
+        }
+        // 4-point Gauss on a part
         let mut g = [0.0; 4];
-        for (xi, w) in gauss4() {
+        for (t, w) in gauss4() {
+            let xi = 0.2 + 0.5 * t;
             let n = shape(xi, l);
             for i in 0..4 {
-                g[i] += w * l * q * n[i];
+                g[i] += 0.5 * w * l * q * n[i];
             }
         }
+        let p = segment_load(q, l, 0.2, 0.7);
         for i in 0..4 {
-            assert!((f[i] - g[i]).abs() < 1e-14);
+            assert!((p[i] - g[i]).abs() < 1e-14);
         }
     }
 }

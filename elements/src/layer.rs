@@ -12,8 +12,8 @@
 //! DOF order: [w₁a, θ₁a, w₁b, θ₁b, w₂a, θ₂a, w₂b, θ₂b] (upper beam first).
 
 use crate::hermite;
-use fe_core::{Dof, Element, NodeDof, NodeId};
 use faer::MatMut;
+use fe_core::{Dof, Element, NodeDof, NodeId};
 
 /// One segment of a distributed layer between an upper and a lower beam.
 #[derive(Clone, Debug)]
@@ -88,7 +88,13 @@ mod tests {
     use crate::test_util::{asymmetry, matrices};
 
     fn layer() -> ElasticLayer {
-        ElasticLayer::new([NodeId(0), NodeId(2)], [NodeId(1), NodeId(3)], 0.5, 1e5, 300.0)
+        ElasticLayer::new(
+            [NodeId(0), NodeId(2)],
+            [NodeId(1), NodeId(3)],
+            0.5,
+            1e5,
+            300.0,
+        )
     }
 
     #[test]
@@ -97,7 +103,11 @@ mod tests {
         assert!(asymmetry(&k) < 1e-15 && asymmetry(&c) < 1e-15);
         // both beams translating or rotating together: zero layer force
         let l = 0.5;
-        for r in [[1.0, 0.0, 1.0, 0.0], [0.0, 1.0, l, 1.0], [0.3, -0.2, 0.7, 0.1]] {
+        for r in [
+            [1.0, 0.0, 1.0, 0.0],
+            [0.0, 1.0, l, 1.0],
+            [0.3, -0.2, 0.7, 0.1],
+        ] {
             let u: Vec<f64> = r.iter().chain(r.iter()).copied().collect();
             for i in 0..8 {
                 let f: f64 = (0..8).map(|j| k[(i, j)] * u[j]).sum();
@@ -112,9 +122,15 @@ mod tests {
         let (k, _, c) = matrices(&layer());
         let delta = 2e-3;
         let u = [delta, 0.0, delta, 0.0, 0.0, 0.0, 0.0, 0.0];
-        let fz_upper: f64 = [0, 2].iter().map(|&i| (0..8).map(|j| k[(i, j)] * u[j]).sum::<f64>()).sum();
+        let fz_upper: f64 = [0, 2]
+            .iter()
+            .map(|&i| (0..8).map(|j| k[(i, j)] * u[j]).sum::<f64>())
+            .sum();
         assert!((fz_upper - 1e5 * delta * 0.5).abs() < 1e-9);
-        let cz: f64 = [0, 2].iter().map(|&i| (0..8).map(|j| c[(i, j)] * u[j]).sum::<f64>()).sum();
+        let cz: f64 = [0, 2]
+            .iter()
+            .map(|&i| (0..8).map(|j| c[(i, j)] * u[j]).sum::<f64>())
+            .sum();
         assert!((cz - 300.0 * delta * 0.5).abs() < 1e-12);
     }
 }

@@ -1,7 +1,7 @@
 //! A concentrated mass at a node: M = diag(m, J) on [Uz, Ry] (kg, kg·m²).
 
-use fe_core::{Dof, Element, NodeDof, NodeId};
 use faer::MatMut;
+use fe_core::{Dof, Element, NodeDof, NodeId};
 
 /// A point mass with optional rotary inertia about y.
 #[derive(Clone, Debug)]
@@ -20,7 +20,11 @@ impl PointMass {
         if inertia > 0.0 {
             dofs.push(NodeDof::new(node, Dof::Ry));
         }
-        Self { dofs, mass, inertia }
+        Self {
+            dofs,
+            mass,
+            inertia,
+        }
     }
 }
 

@@ -5,8 +5,8 @@
 //! On `Uz`/`Ux` k is in N/m and c in N·s/m; on `Ry` k is in N·m/rad and c in N·m·s/rad.
 //! An elastic support (the seed's spring-supported end, Eq. 2-5d) is a node–ground spring.
 
-use fe_core::{Element, NodeDof};
 use faer::MatMut;
+use fe_core::{Element, NodeDof};
 
 /// A linear spring–dashpot.
 #[derive(Clone, Debug)]
@@ -21,12 +21,20 @@ pub struct SpringDamper {
 impl SpringDamper {
     /// Between two nodal DOFs (usually of the same kind).
     pub fn between(a: NodeDof, b: NodeDof, k: f64, c: f64) -> Self {
-        Self { dofs: vec![a, b], k, c }
+        Self {
+            dofs: vec![a, b],
+            k,
+            c,
+        }
     }
 
     /// From a nodal DOF to the fixed ground.
     pub fn to_ground(a: NodeDof, k: f64, c: f64) -> Self {
-        Self { dofs: vec![a], k, c }
+        Self {
+            dofs: vec![a],
+            k,
+            c,
+        }
     }
 
     fn write(&self, v: f64, mut out: MatMut<'_, f64>) {
@@ -65,9 +73,21 @@ mod tests {
 
     #[test]
     fn internal_force_is_k_stretch_plus_c_rate() {
-        let s = SpringDamper::between(NodeDof::new(NodeId(0), Dof::Uz), NodeDof::new(NodeId(1), Dof::Uz), 10.0, 2.0);
+        let s = SpringDamper::between(
+            NodeDof::new(NodeId(0), Dof::Uz),
+            NodeDof::new(NodeId(1), Dof::Uz),
+            10.0,
+            2.0,
+        );
         let mut f = [0.0; 2];
-        s.internal_force(&ElementState { u: &[0.3, 0.1], v: &[1.0, 0.0], t: 0.0 }, &mut f);
+        s.internal_force(
+            &ElementState {
+                u: &[0.3, 0.1],
+                v: &[1.0, 0.0],
+                t: 0.0,
+            },
+            &mut f,
+        );
         assert!((f[0] - (10.0 * 0.2 + 2.0)).abs() < 1e-15 && (f[0] + f[1]).abs() < 1e-15);
         let g = SpringDamper::to_ground(NodeDof::new(NodeId(0), Dof::Ry), 5.0, 0.0);
         let (k, _, c) = matrices(&g);

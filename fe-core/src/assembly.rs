@@ -22,11 +22,23 @@ pub struct Coeffs {
 
 impl Coeffs {
     /// K only.
-    pub const STIFFNESS: Coeffs = Coeffs { m: 0.0, c: 0.0, k: 1.0 };
+    pub const STIFFNESS: Coeffs = Coeffs {
+        m: 0.0,
+        c: 0.0,
+        k: 1.0,
+    };
     /// M only.
-    pub const MASS: Coeffs = Coeffs { m: 1.0, c: 0.0, k: 0.0 };
+    pub const MASS: Coeffs = Coeffs {
+        m: 1.0,
+        c: 0.0,
+        k: 0.0,
+    };
     /// C only.
-    pub const DAMPING: Coeffs = Coeffs { m: 0.0, c: 1.0, k: 0.0 };
+    pub const DAMPING: Coeffs = Coeffs {
+        m: 0.0,
+        c: 1.0,
+        k: 0.0,
+    };
 }
 
 /// Sparsity pattern of the assembled matrices plus, for every element, the position of
@@ -114,7 +126,10 @@ impl Assembler {
         let mut scratch = [0.0f64; MAX_LOCAL_DOFS * MAX_LOCAL_DOFS];
         for (ie, e) in model.elements.iter().enumerate() {
             let n = e.dofs().len();
-            assert!(n <= MAX_LOCAL_DOFS, "element with more than {MAX_LOCAL_DOFS} DOFs");
+            assert!(
+                n <= MAX_LOCAL_DOFS,
+                "element with more than {MAX_LOCAL_DOFS} DOFs"
+            );
             let local = &mut local[..n * n];
             local.fill(0.0);
             let parts: [(f64, fn(&dyn crate::Element, MatMut<'_, f64>)); 3] = [
@@ -220,7 +235,12 @@ mod tests {
         assert_eq!(asm.nnz(), 4 + 2 * 3);
         let k = asm.assemble(&model, Coeffs::STIFFNESS).to_dense();
         // springs k_i = i (i = 1..4); node 0 fixed: diag = k_i + k_{i+1}
-        let expect = [[3.0, -2.0, 0.0, 0.0], [-2.0, 5.0, -3.0, 0.0], [0.0, -3.0, 7.0, -4.0], [0.0, 0.0, -4.0, 4.0]];
+        let expect = [
+            [3.0, -2.0, 0.0, 0.0],
+            [-2.0, 5.0, -3.0, 0.0],
+            [0.0, -3.0, 7.0, -4.0],
+            [0.0, 0.0, -4.0, 4.0],
+        ];
         for (i, row) in expect.iter().enumerate() {
             for (j, v) in row.iter().enumerate() {
                 assert_eq!(k[(i, j)], *v);
@@ -228,7 +248,15 @@ mod tests {
         }
         let mut h = asm.new_matrix();
         let ptr_before = h.symbolic().col_ptr().as_ptr();
-        asm.assemble_into(&model, Coeffs { m: 2.0, c: 0.0, k: 1.0 }, &mut h);
+        asm.assemble_into(
+            &model,
+            Coeffs {
+                m: 2.0,
+                c: 0.0,
+                k: 1.0,
+            },
+            &mut h,
+        );
         assert_eq!(h.symbolic().col_ptr().as_ptr(), ptr_before);
         // node 1 carries unit mass from each of its two springs: 3 + 2·(1 + 1) = 7
         assert_eq!(h.to_dense()[(0, 0)], 7.0);
@@ -237,9 +265,15 @@ mod tests {
     #[test]
     fn loads_on_unused_dofs_are_rejected() {
         let mut model = chain(2);
-        model.loads.push(crate::NodalLoad { dof: NodeDof::new(NodeId(1), Dof::Uz), value: 1.0 });
+        model.loads.push(crate::NodalLoad {
+            dof: NodeDof::new(NodeId(1), Dof::Uz),
+            value: 1.0,
+        });
         let dofs = DofMap::build(&model).unwrap();
         let asm = Assembler::new(&model, &dofs).unwrap();
-        assert!(matches!(asm.load_vector(&model, &dofs), Err(FeError::UnusedDof(_))));
+        assert!(matches!(
+            asm.load_vector(&model, &dofs),
+            Err(FeError::UnusedDof(_))
+        ));
     }
 }

@@ -26,7 +26,11 @@ impl LineMesh {
         let mut start = x0;
         for &l in spans {
             for i in 1..=per_span {
-                x.push(if i == per_span { start + l } else { start + l * i as f64 / per_span as f64 });
+                x.push(if i == per_span {
+                    start + l
+                } else {
+                    start + l * i as f64 / per_span as f64
+                });
             }
             start += l;
             span_bounds.push(x.len() - 1);
@@ -55,7 +59,11 @@ impl LineMesh {
         if !(first..=last).contains(&x) {
             return None;
         }
-        let e = self.x.partition_point(|&s| s <= x).saturating_sub(1).min(self.n_elements() - 1);
+        let e = self
+            .x
+            .partition_point(|&s| s <= x)
+            .saturating_sub(1)
+            .min(self.n_elements() - 1);
         Some((e, (x - self.x[e]) / (self.x[e + 1] - self.x[e])))
     }
 }
@@ -87,12 +95,20 @@ impl LayeredMesh {
 
     /// (x, z) of every node, in node order.
     pub fn coordinates(&self) -> Vec<(f64, f64)> {
-        self.line.x.iter().flat_map(|&x| self.z.iter().map(move |&z| (x, z))).collect()
+        self.line
+            .x
+            .iter()
+            .flat_map(|&x| self.z.iter().map(move |&z| (x, z)))
+            .collect()
     }
 
     /// Element `e` of a level: its two nodes and its length (m).
     pub fn element(&self, level: usize, e: usize) -> (usize, usize, f64) {
-        (self.node(level, e), self.node(level, e + 1), self.line.x[e + 1] - self.line.x[e])
+        (
+            self.node(level, e),
+            self.node(level, e + 1),
+            self.line.x[e + 1] - self.line.x[e],
+        )
     }
 }
 
@@ -107,7 +123,9 @@ mod tests {
         assert_eq!(m.span_bounds, vec![0, 64, 128, 192]);
         assert_eq!(m.x[64], 32.0);
         assert_eq!(m.x[192], 88.0);
-        assert!((m.x[1] - 0.5).abs() < 1e-15 && (m.x[130] - (64.0 + 2.0 * 24.0 / 64.0)).abs() < 1e-12);
+        assert!(
+            (m.x[1] - 0.5).abs() < 1e-15 && (m.x[130] - (64.0 + 2.0 * 24.0 / 64.0)).abs() < 1e-12
+        );
     }
 
     #[test]

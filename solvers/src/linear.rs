@@ -4,7 +4,8 @@ use crate::SolveError;
 use faer::dyn_stack::{MemBuffer, MemStack};
 use faer::linalg::cholesky::ldlt::factor::{LdltError, LdltRegularization};
 use faer::sparse::linalg::cholesky::{
-    factorize_symbolic_cholesky, CholeskySymbolicParams, simplicial, supernodal, LdltRef, SymbolicCholesky, SymbolicCholeskyRaw,
+    factorize_symbolic_cholesky, simplicial, supernodal, CholeskySymbolicParams, LdltRef,
+    SymbolicCholesky, SymbolicCholeskyRaw,
 };
 use faer::sparse::linalg::SupernodalThreshold;
 use faer::sparse::{SparseColMatRef, SymbolicSparseColMatRef};
@@ -50,18 +51,23 @@ impl SymmetricFactor {
     }
 
     /// As [`Self::analyze`], choosing the simplicial or supernodal kernel by `threshold`.
-    fn analyze_with(pattern: SymbolicSparseColMatRef<'_, usize>, threshold: SupernodalThreshold) -> Result<Self, SolveError> {
+    fn analyze_with(
+        pattern: SymbolicSparseColMatRef<'_, usize>,
+        threshold: SupernodalThreshold,
+    ) -> Result<Self, SolveError> {
         let params = CholeskySymbolicParams {
             supernodal_flop_ratio_threshold: threshold,
             ..Default::default()
         };
-        let symbolic = factorize_symbolic_cholesky(pattern, Side::Lower, Default::default(), params)
-            .map_err(|e| SolveError::LinAlg(format!("{e:?}")))?;
+        let symbolic =
+            factorize_symbolic_cholesky(pattern, Side::Lower, Default::default(), params)
+                .map_err(|e| SolveError::LinAlg(format!("{e:?}")))?;
         let par = faer::get_global_parallelism();
         let req = symbolic
             .factorize_numeric_ldlt_scratch::<f64>(par, Default::default())
             .or(symbolic.solve_in_place_scratch::<f64>(1, par));
-        let mem = MemBuffer::try_new(req).map_err(|_| SolveError::LinAlg("out of memory".into()))?;
+        let mem =
+            MemBuffer::try_new(req).map_err(|_| SolveError::LinAlg("out of memory".into()))?;
         Ok(Self {
             values: vec![0.0; symbolic.len_val()],
             symbolic,
@@ -158,7 +164,9 @@ impl SymmetricFactor {
     fn negligible_pivot(&self, a: SparseColMatRef<'_, usize, f64>) -> Option<usize> {
         let diag = |j: usize| {
             let rows = a.row_idx_of_col_raw(j);
-            rows.iter().position(|&r| r == j).map_or(0.0, |p| a.val_of_col(j)[p].abs())
+            rows.iter()
+                .position(|&r| r == j)
+                .map_or(0.0, |p| a.val_of_col(j)[p].abs())
         };
         let scale = (0..a.ncols()).map(diag).fold(0.0f64, f64::max);
         self.pivots().iter().enumerate().find_map(|(k, &d)| {
@@ -221,7 +229,11 @@ mod tests {
             let mut x = b.clone();
             f.solve_in_place(x.as_mut());
             let r = &a * &x - &b;
-            assert!(r.norm_l2() < 1e-12 * b.norm_l2() * 1e2, "σ={sigma}: residual {}", r.norm_l2());
+            assert!(
+                r.norm_l2() < 1e-12 * b.norm_l2() * 1e2,
+                "σ={sigma}: residual {}",
+                r.norm_l2()
+            );
         }
     }
 
@@ -231,10 +243,15 @@ mod tests {
         let n = 40;
         for sigma in [0.05, 0.5, 1.3, 2.0 + 1e-3, 3.9] {
             let expect = (1..=n)
-                .filter(|&k| 2.0 - 2.0 * (k as f64 * std::f64::consts::PI / (n as f64 + 1.0)).cos() < sigma)
+                .filter(|&k| {
+                    2.0 - 2.0 * (k as f64 * std::f64::consts::PI / (n as f64 + 1.0)).cos() < sigma
+                })
                 .count();
             let a = laplacian(n, sigma);
-            for kernel in [SupernodalThreshold::FORCE_SIMPLICIAL, SupernodalThreshold::FORCE_SUPERNODAL] {
+            for kernel in [
+                SupernodalThreshold::FORCE_SIMPLICIAL,
+                SupernodalThreshold::FORCE_SUPERNODAL,
+            ] {
                 let mut f = SymmetricFactor::analyze_with(a.symbolic(), kernel).unwrap();
                 f.factor(a.as_ref()).unwrap();
                 let i = f.inertia();
@@ -250,12 +267,20 @@ mod tests {
         let n = 5;
         let mut t = Vec::new();
         for e in 0..n - 1 {
-            for (r, c, v) in [(e, e, 1.0), (e + 1, e + 1, 1.0), (e, e + 1, -1.0), (e + 1, e, -1.0)] {
+            for (r, c, v) in [
+                (e, e, 1.0),
+                (e + 1, e + 1, 1.0),
+                (e, e + 1, -1.0),
+                (e + 1, e, -1.0),
+            ] {
                 t.push(Triplet::new(r, c, v));
             }
         }
         let a = SparseColMat::<usize, f64>::try_new_from_triplets(n, n, &t).unwrap();
         let mut f = SymmetricFactor::analyze(a.symbolic()).unwrap();
-        assert!(matches!(f.factor(a.as_ref()), Err(SolveError::Singular { .. })));
+        assert!(matches!(
+            f.factor(a.as_ref()),
+            Err(SolveError::Singular { .. })
+        ));
     }
 }

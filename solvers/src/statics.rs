@@ -1,8 +1,8 @@
 //! Linear statics: K u = f.
 
 use crate::{SolveError, SymmetricFactor};
-use fe_core::SpMat;
 use faer::MatMut;
+use fe_core::SpMat;
 
 /// Solves K u = f for a symmetric positive definite K. A mechanism (singular K) is
 /// reported with the equation of the zero pivot; an indefinite K is an error.

@@ -30,7 +30,12 @@ struct Pair {
 }
 
 /// Lowest modes (or a band) by shift-invert Lanczos with locking and a Sturm check.
-pub fn solve(k: &SpMat, m: &SpMat, req: ModeRequest, opts: &EigenOptions) -> Result<Modes, SolveError> {
+pub fn solve(
+    k: &SpMat,
+    m: &SpMat,
+    req: ModeRequest,
+    opts: &EigenOptions,
+) -> Result<Modes, SolveError> {
     let n = k.nrows();
     let sigma = opts.shift;
     let mut a = shifted(k, m, sigma)?;
@@ -74,7 +79,8 @@ pub fn solve(k: &SpMat, m: &SpMat, req: ModeRequest, opts: &EigenOptions) -> Res
                 break;
             }
             let steps = ((2 * need + 20) * growth).min(room);
-            let (pairs, done) = lanczos_run(&mut fac, m, &found, steps, opts.tol, run as u64, sigma);
+            let (pairs, done) =
+                lanczos_run(&mut fac, m, &found, steps, opts.tol, run as u64, sigma);
             total_steps += done;
             if pairs.is_empty() {
                 if steps == room {
@@ -101,7 +107,11 @@ pub fn solve(k: &SpMat, m: &SpMat, req: ModeRequest, opts: &EigenOptions) -> Res
         fac.factor(a.as_ref())?;
         let count = fac.inertia().negative;
         let below = found.iter().filter(|p| p.lam < cut).count();
-        sturm = Some(SturmCheck { shift: cut, count, found: below });
+        sturm = Some(SturmCheck {
+            shift: cut,
+            count,
+            found: below,
+        });
         if count == below {
             break;
         }
@@ -115,10 +125,15 @@ pub fn solve(k: &SpMat, m: &SpMat, req: ModeRequest, opts: &EigenOptions) -> Res
         fac.factor(a.as_ref())?;
     }
     let sturm = sturm.filter(|s| s.count == s.found).ok_or_else(|| {
-        SolveError::NoConvergence(format!("Sturm check not satisfied after {MAX_RUNS} Lanczos runs"))
+        SolveError::NoConvergence(format!(
+            "Sturm check not satisfied after {MAX_RUNS} Lanczos runs"
+        ))
     })?;
     let keep: Vec<&Pair> = match band {
-        Some((lo, hi)) => found.iter().filter(|p| p.lam >= lo && p.lam <= hi).collect(),
+        Some((lo, hi)) => found
+            .iter()
+            .filter(|p| p.lam >= lo && p.lam <= hi)
+            .collect(),
         None => found.iter().take(wanted).collect(),
     };
     Ok(Modes {
@@ -157,8 +172,12 @@ fn cut_above(found: &[Pair], wanted: usize) -> f64 {
 
 /// K − σM, assuming K and M share one pattern (checked).
 fn shifted(k: &SpMat, m: &SpMat, sigma: f64) -> Result<SpMat, SolveError> {
-    if k.symbolic().col_ptr() != m.symbolic().col_ptr() || k.symbolic().row_idx() != m.symbolic().row_idx() {
-        return Err(SolveError::BadRequest("K and M must share one sparsity pattern".into()));
+    if k.symbolic().col_ptr() != m.symbolic().col_ptr()
+        || k.symbolic().row_idx() != m.symbolic().row_idx()
+    {
+        return Err(SolveError::BadRequest(
+            "K and M must share one sparsity pattern".into(),
+        ));
     }
     let mut a = k.clone();
     refill(&mut a, k, m, sigma);
@@ -194,7 +213,11 @@ fn deflate(w: &mut Col<f64>, locked: &[Pair]) {
 
 fn apply_op(fac: &mut SymmetricFactor, w: &mut Col<f64>) {
     let n = w.nrows();
-    let s = w.as_mut().try_as_col_major_mut().expect("contiguous column").as_slice_mut();
+    let s = w
+        .as_mut()
+        .try_as_col_major_mut()
+        .expect("contiguous column")
+        .as_slice_mut();
     fac.solve_in_place(MatMut::from_column_major_slice_mut(s, n, 1));
 }
 
@@ -334,7 +357,11 @@ mod tests {
         let modes = super::super::solve(&k, &m, ModeRequest::Lowest(8), &opts()).unwrap();
         for i in 0..8 {
             let e = exact[i / 2];
-            assert!((modes.omega2[i] - e).abs() < 1e-9 * e, "mode {i}: {} vs {e}", modes.omega2[i]);
+            assert!(
+                (modes.omega2[i] - e).abs() < 1e-9 * e,
+                "mode {i}: {} vs {e}",
+                modes.omega2[i]
+            );
         }
     }
 

@@ -1,8 +1,8 @@
 //! The generalized symmetric eigenproblem K φ = ω² M φ (undamped natural vibration).
 //!
 //! Two methods, one result type:
-//! * [`dense`]: Cholesky reduction M = LLᵀ, C = L⁻¹ K L⁻ᵀ, full symmetric eigen
-//!   decomposition (Golub and Van Loan 2013, §8.7.2); every mode of the model.
+//! * [`dense`]: Cholesky reduction of the shift-inverted pencil, C = Lᵀ(K − σM)⁻¹L with
+//!   M = LLᵀ, and a full symmetric eigen decomposition; every mode of the model.
 //! * [`lanczos`]: shift-invert Lanczos in the M-inner product on the sparse LDLᵀ of
 //!   K − σM (Ericsson and Ruhe 1980; Grimes, Lewis and Simon 1994), with full
 //!   re-orthogonalisation, locking of converged modes, and a Sturm-sequence check
@@ -50,7 +50,7 @@ pub struct EigenOptions {
     pub method: EigenMethod,
     /// Largest model (equations) solved densely by `Auto` (default 800).
     pub dense_limit: usize,
-    /// Lanczos shift σ (rad²/s²); default −1, which keeps K − σM positive definite even
+    /// Shift σ (rad²/s²) of both methods; default −1, which keeps K − σM positive definite even
     /// when the structure has rigid-body modes.
     pub shift: f64,
     /// Convergence tolerance on the relative Ritz residual (default 1e-10).
@@ -119,7 +119,10 @@ impl Modes {
 
     /// Frequencies f = ω/2π (Hz).
     pub fn freq_hz(&self) -> Vec<f64> {
-        self.omega().iter().map(|w| w / (2.0 * std::f64::consts::PI)).collect()
+        self.omega()
+            .iter()
+            .map(|w| w / (2.0 * std::f64::consts::PI))
+            .collect()
     }
 }
 
@@ -128,19 +131,28 @@ pub const ILL_CONDITIONED: f64 = 1e12;
 
 /// Solves K φ = ω² M φ for the requested modes. K and M must share one sparsity pattern
 /// (as matrices from one [`fe_core::Assembler`] do).
-pub fn solve(k: &SpMat, m: &SpMat, req: ModeRequest, opts: &EigenOptions) -> Result<Modes, SolveError> {
+pub fn solve(
+    k: &SpMat,
+    m: &SpMat,
+    req: ModeRequest,
+    opts: &EigenOptions,
+) -> Result<Modes, SolveError> {
     let n = k.nrows();
     if let ModeRequest::Lowest(c) = req {
         if c == 0 {
             return Err(SolveError::BadRequest("zero modes requested".into()));
         }
         if c > n {
-            return Err(SolveError::BadRequest(format!("{c} modes requested but the model has {n} free DOFs")));
+            return Err(SolveError::BadRequest(format!(
+                "{c} modes requested but the model has {n} free DOFs"
+            )));
         }
     }
     if let ModeRequest::Band { f_lo, f_hi } = req {
         if !(f_lo.is_finite() && f_hi.is_finite() && 0.0 <= f_lo && f_lo < f_hi) {
-            return Err(SolveError::BadRequest(format!("invalid band [{f_lo}, {f_hi}] Hz")));
+            return Err(SolveError::BadRequest(format!(
+                "invalid band [{f_lo}, {f_hi}] Hz"
+            )));
         }
     }
     let use_dense = match opts.method {
@@ -149,13 +161,22 @@ pub fn solve(k: &SpMat, m: &SpMat, req: ModeRequest, opts: &EigenOptions) -> Res
         EigenMethod::Auto => n <= opts.dense_limit,
     };
     let mut modes = if use_dense {
-        dense::solve(k, m, req)?
+        dense::solve(k, m, req, opts.shift)?
     } else {
         lanczos::solve(k, m, req, opts)?
     };
     finish(k, m, &mut modes);
+    if !(modes.max_residual <= RESIDUAL_LIMIT) {
+        return Err(SolveError::NoConvergence(format!(
+            "{} solver returned modes with relative residual {:.1e} > {RESIDUAL_LIMIT:.0e}",
+            modes.method, modes.max_residual
+        )));
+    }
     Ok(modes)
 }
+
+/// Largest accepted relative residual ‖Kφ − ω²Mφ‖ / (‖Kφ‖ + ω²‖Mφ‖) of a returned mode.
+pub const RESIDUAL_LIMIT: f64 = 1e-6;
 
 /// Residuals and the conditioning estimate, shared by both methods.
 fn finish(k: &SpMat, m: &SpMat, modes: &mut Modes) {
@@ -185,7 +206,9 @@ fn finish(k: &SpMat, m: &SpMat, modes: &mut Modes) {
 fn diag_ratio_max(k: &SpMat, m: &SpMat) -> f64 {
     let diag = |a: &SpMat, j: usize| {
         let r = a.row_idx_of_col_raw(j);
-        r.iter().position(|&i| i == j).map_or(0.0, |p| a.val_of_col(j)[p])
+        r.iter()
+            .position(|&i| i == j)
+            .map_or(0.0, |p| a.val_of_col(j)[p])
     };
     (0..k.ncols())
         .filter_map(|j| {

@@ -1,0 +1,242 @@
+//! Deck → FE model: meshes, elements, supports, layers, springs, masses and loads.
+
+use super::schema::*;
+use super::validate::beam_mesh;
+use elements::{hermite, BeamEB2d, ElasticLayer, MassKind, PointMass, SpringDamper};
+use fe_core::{Dof, Model, NodalLoad, NodeDof, NodeId};
+use meshes::{LayeredMesh, LineMesh};
+use std::collections::BTreeMap;
+
+/// Where a deck beam lives in the model.
+#[derive(Clone, Debug)]
+pub struct BeamInfo {
+    /// Deck name.
+    pub name: String,
+    /// Its stations.
+    pub mesh: LineMesh,
+    /// Node at each station.
+    pub nodes: Vec<NodeId>,
+    /// Model element index of each beam element.
+    pub elements: Vec<usize>,
+    /// Elevation (m).
+    pub z: f64,
+}
+
+/// A model built from a deck.
+#[derive(Debug)]
+pub struct Built {
+    /// The FE model.
+    pub model: Model,
+    /// The deck's beams, in deck order.
+    pub beams: Vec<BeamInfo>,
+}
+
+/// Layer k and c (N/m², N·s/m²) after the analysis' overrides.
+fn layer_values(
+    d: &Deck,
+    overrides: &BTreeMap<String, LayerOverride>,
+) -> BTreeMap<String, (f64, f64)> {
+    d.layer
+        .iter()
+        .map(|l| {
+            let o = overrides.get(&l.name).cloned().unwrap_or_default();
+            (l.name.clone(), (o.k.unwrap_or(l.k), o.c.unwrap_or(l.c)))
+        })
+        .collect()
+}
+
+/// Builds the model of a validated deck with the given layer overrides.
+///
+/// Beams with identical meshes (x0, spans, elements) share their stations: their nodes
+/// are numbered station by station (a layered mesh), so layered systems stay banded.
+pub fn build(d: &Deck, overrides: &BTreeMap<String, LayerOverride>) -> Built {
+    let layers = layer_values(d, overrides);
+    let mut model = Model::default();
+    // group beams by mesh identity, in order of first appearance
+    let mut groups: Vec<(LineMesh, Vec<usize>)> = Vec::new();
+    for (i, b) in d.beam.iter().enumerate() {
+        let m = beam_mesh(b).expect("validated beam geometry");
+        match groups.iter_mut().find(|g| g.0 == m) {
+            Some(g) => g.1.push(i),
+            None => groups.push((m, vec![i])),
+        }
+    }
+    let mut beams: Vec<Option<BeamInfo>> = vec![None; d.beam.len()];
+    for (line, members) in groups {
+        let lm = LayeredMesh::new(line, members.iter().map(|&i| d.beam[i].z).collect());
+        let first = model.nodes.len();
+        for (x, z) in lm.coordinates() {
+            model.add_node(x, z);
+        }
+        for (level, &bi) in members.iter().enumerate() {
+            let b = &d.beam[bi];
+            let sec = d
+                .section
+                .iter()
+                .find(|s| s.name == b.section)
+                .expect("validated section");
+            let ei = sec
+                .ei
+                .unwrap_or_else(|| sec.e.unwrap_or(0.0) * sec.i.unwrap_or(0.0));
+            let mpl = sec
+                .m
+                .unwrap_or_else(|| sec.rho.unwrap_or(0.0) * sec.a.unwrap_or(0.0));
+            let kind = match b.mass {
+                MassSpec::Consistent => MassKind::Consistent,
+                MassSpec::Lumped => MassKind::Lumped,
+            };
+            let nodes: Vec<NodeId> = (0..lm.line.x.len())
+                .map(|s| NodeId(first + lm.node(level, s)))
+                .collect();
+            let elements = (0..lm.line.n_elements())
+                .map(|e| {
+                    let (_, _, len) = lm.element(level, e);
+                    model.add_element(Box::new(BeamEB2d::new(
+                        nodes[e],
+                        nodes[e + 1],
+                        len,
+                        ei,
+                        mpl,
+                        kind,
+                    )))
+                })
+                .collect();
+            let last = lm.line.span_bounds.len() - 1;
+            for (j, &st) in lm.line.span_bounds.iter().enumerate() {
+                let spec = match j {
+                    0 => &b.start,
+                    j if j == last => &b.end,
+                    _ => &b.supports,
+                };
+                support(&mut model, nodes[st], spec, &layers);
+            }
+            beams[bi] = Some(BeamInfo {
+                name: b.name.clone(),
+                mesh: lm.line.clone(),
+                nodes,
+                elements,
+                z: b.z,
+            });
+        }
+    }
+    let beams: Vec<BeamInfo> = beams
+        .into_iter()
+        .map(|b| b.expect("every beam meshed"))
+        .collect();
+    let find = |name: &str| {
+        beams
+            .iter()
+            .find(|b| b.name == name)
+            .expect("validated beam reference")
+    };
+    let node_at = |b: &BeamInfo, x: f64| b.nodes[b.mesh.nearest_station(x).0];
+
+    for l in &d.layer {
+        let (k, c) = layers[&l.name];
+        let (up, lo) = (find(&l.upper), find(&l.lower));
+        for e in 0..up.mesh.n_elements() {
+            let len = up.mesh.x[e + 1] - up.mesh.x[e];
+            let el = ElasticLayer::new(
+                [up.nodes[e], up.nodes[e + 1]],
+                [lo.nodes[e], lo.nodes[e + 1]],
+                len,
+                k,
+                c,
+            );
+            model.add_element(Box::new(el));
+        }
+    }
+    for s in &d.spring {
+        let dof = match s.dof {
+            DofSpec::Uz => Dof::Uz,
+            DofSpec::Ry => Dof::Ry,
+        };
+        let a = NodeDof::new(node_at(find(&s.beam), s.x), dof);
+        let el = match &s.to {
+            Some(to) => {
+                SpringDamper::between(a, NodeDof::new(node_at(find(to), s.x), dof), s.k, s.c)
+            }
+            None => SpringDamper::to_ground(a, s.k, s.c),
+        };
+        model.add_element(Box::new(el));
+    }
+    for m in &d.mass {
+        model.add_element(Box::new(PointMass::new(
+            node_at(find(&m.beam), m.x),
+            m.m,
+            m.j,
+        )));
+    }
+    for l in &d.load {
+        add_load(&mut model, l, &beams);
+    }
+    Built { model, beams }
+}
+
+/// A support at a beam node: fixed DOFs or springs to ground.
+fn support(model: &mut Model, n: NodeId, spec: &EndSpec, layers: &BTreeMap<String, (f64, f64)>) {
+    let (uz, ry) = (NodeDof::new(n, Dof::Uz), NodeDof::new(n, Dof::Ry));
+    match spec {
+        EndSpec::Free => {}
+        EndSpec::SimplySupported => model.fixed.push(uz),
+        EndSpec::Clamped => model.fixed.extend([uz, ry]),
+        EndSpec::Elastic { kz, kr, cz, cr } => {
+            if *kz > 0.0 || *cz > 0.0 {
+                model.add_element(Box::new(SpringDamper::to_ground(uz, *kz, *cz)));
+            }
+            if *kr > 0.0 || *cr > 0.0 {
+                model.add_element(Box::new(SpringDamper::to_ground(ry, *kr, *cr)));
+            }
+        }
+        EndSpec::SeedSpring { layer } => {
+            // seed Eq. 2-5d / 3-13: point spring and dashpot numerically equal to the layer's K, C
+            let (k, c) = layers[layer];
+            model.add_element(Box::new(SpringDamper::to_ground(uz, k, c)));
+        }
+    }
+}
+
+/// Consistent nodal loads of a deck load (Hermite shape functions of the loaded elements).
+fn add_load(model: &mut Model, l: &Load, beams: &[BeamInfo]) {
+    let beam_of = |name: &str| {
+        beams
+            .iter()
+            .find(|b| b.name == name)
+            .expect("validated beam reference")
+    };
+    let dofs = |b: &BeamInfo, e: usize| {
+        let (a, z) = (b.nodes[e], b.nodes[e + 1]);
+        [(a, Dof::Uz), (a, Dof::Ry), (z, Dof::Uz), (z, Dof::Ry)].map(|(n, d)| NodeDof::new(n, d))
+    };
+    let mut push = |d: [NodeDof; 4], f: [f64; 4]| {
+        model.loads.extend(
+            d.into_iter()
+                .zip(f)
+                .map(|(dof, value)| NodalLoad { dof, value }),
+        );
+    };
+    match l {
+        Load::Point { beam, x, fz, my } => {
+            let b = beam_of(beam);
+            let (e, xi) = b.mesh.locate(*x).expect("validated load position");
+            let len = b.mesh.x[e + 1] - b.mesh.x[e];
+            push(dofs(b, e), hermite::point_load(xi, len, *fz, *my));
+        }
+        Load::Distributed { beam, q, from, to } => {
+            let b = beam_of(beam);
+            let m = &b.mesh;
+            let (a, z) = (from.unwrap_or(m.x[0]), to.unwrap_or(m.x[m.x.len() - 1]));
+            for e in 0..m.n_elements() {
+                let (x0, x1) = (m.x[e], m.x[e + 1]);
+                let (s0, s1) = (a.max(x0), z.min(x1));
+                if s1 > s0 {
+                    let len = x1 - x0;
+                    push(
+                        dofs(b, e),
+                        hermite::segment_load(*q, len, (s0 - x0) / len, (s1 - x0) / len),
+                    );
+                }
+            }
+        }
+    }
+}

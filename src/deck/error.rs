@@ -1,0 +1,174 @@
+//! Deck errors that name the file, the line, the key and what was expected.
+
+use std::fmt;
+use std::ops::Range;
+
+/// One step of a key path: a table key or an array index.
+#[derive(Clone, Debug, PartialEq, Eq)]
+pub enum Seg {
+    /// `table.key`
+    Key(String),
+    /// `array[i]`
+    Index(usize),
+}
+
+/// A key path such as `beam[0].length`.
+#[derive(Clone, Debug, Default, PartialEq, Eq)]
+pub struct KeyPath(pub Vec<Seg>);
+
+impl KeyPath {
+    /// `self` extended by a key.
+    pub fn key(&self, k: &str) -> KeyPath {
+        let mut p = self.clone();
+        p.0.push(Seg::Key(k.to_string()));
+        p
+    }
+
+    /// `self` extended by an index.
+    pub fn index(&self, i: usize) -> KeyPath {
+        let mut p = self.clone();
+        p.0.push(Seg::Index(i));
+        p
+    }
+}
+
+impl fmt::Display for KeyPath {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        if self.0.is_empty() {
+            return f.write_str("(top level)");
+        }
+        for (n, s) in self.0.iter().enumerate() {
+            match s {
+                Seg::Key(k) if n == 0 => write!(f, "{k}")?,
+                Seg::Key(k) => write!(f, ".{k}")?,
+                Seg::Index(i) => write!(f, "[{i}]")?,
+            }
+        }
+        Ok(())
+    }
+}
+
+/// One problem in a deck.
+#[derive(Clone, Debug, PartialEq, Eq)]
+pub struct Issue {
+    /// The key concerned.
+    pub key: KeyPath,
+    /// What is wrong and what was expected.
+    pub message: String,
+    /// 1-based line and column, when known.
+    pub line_col: Option<(usize, usize)>,
+    /// The source line, for display.
+    pub source_line: Option<String>,
+}
+
+/// All problems found in a deck (at least one).
+#[derive(Clone, Debug, PartialEq, Eq)]
+pub struct DeckError {
+    /// The deck file.
+    pub file: String,
+    /// The problems, in the order found.
+    pub issues: Vec<Issue>,
+}
+
+impl DeckError {
+    /// An error that is not tied to a position (unreadable file).
+    pub fn plain(file: &str, message: String) -> Self {
+        DeckError {
+            file: file.to_string(),
+            issues: vec![Issue {
+                key: KeyPath::default(),
+                message,
+                line_col: None,
+                source_line: None,
+            }],
+        }
+    }
+}
+
+impl fmt::Display for DeckError {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        for (n, i) in self.issues.iter().enumerate() {
+            if n > 0 {
+                writeln!(f)?;
+            }
+            match i.line_col {
+                Some((l, c)) => write!(f, "{}:{}:{}: ", self.file, l, c)?,
+                None => write!(f, "{}: ", self.file)?,
+            }
+            write!(f, "key `{}`: {}", i.key, i.message)?;
+            if let (Some(src), Some((l, c))) = (&i.source_line, i.line_col) {
+                write!(
+                    f,
+                    "\n  {l:>4} | {src}\n       | {}^",
+                    " ".repeat(c.saturating_sub(1))
+                )?;
+            }
+        }
+        Ok(())
+    }
+}
+
+impl std::error::Error for DeckError {}
+
+/// Maps byte offsets of the deck text to lines and key paths to spans.
+pub struct Locator<'a> {
+    text: &'a str,
+    table: Option<toml::Spanned<toml::de::DeTable<'a>>>,
+}
+
+impl<'a> Locator<'a> {
+    /// Parses `text` for spans (a syntax error leaves only offset lookup).
+    pub fn new(text: &'a str) -> Self {
+        Self {
+            text,
+            table: toml::de::DeTable::parse(text).ok(),
+        }
+    }
+
+    /// The span of the value at `path`, or of its deepest existing ancestor.
+    pub fn span(&self, path: &KeyPath) -> Option<Range<usize>> {
+        let root = self.table.as_ref()?;
+        let mut span = root.span();
+        let mut cur: Option<&toml::de::DeValue> = None;
+        let mut table = Some(root.get_ref());
+        for seg in &path.0 {
+            let next = match (seg, table, cur) {
+                (Seg::Key(k), Some(t), _) => t.get(k.as_str()),
+                (Seg::Index(i), _, Some(v)) => v.as_array().and_then(|a| a.get(*i)),
+                _ => None,
+            };
+            let Some(next) = next else { break };
+            span = next.span();
+            cur = Some(next.get_ref());
+            table = next.get_ref().as_table();
+        }
+        Some(span)
+    }
+
+    /// An issue at `path` (its span looked up) or at `span` when given.
+    pub fn issue(&self, key: KeyPath, message: String, span: Option<Range<usize>>) -> Issue {
+        let span = span.or_else(|| self.span(&key));
+        let (line_col, source_line) = match span {
+            Some(s) => {
+                let start = s.start.min(self.text.len());
+                let line_start = self.text[..start].rfind('\n').map_or(0, |p| p + 1);
+                let line_end = self.text[start..]
+                    .find('\n')
+                    .map_or(self.text.len(), |p| start + p);
+                let line = self.text[..start].matches('\n').count() + 1;
+                let col = self.text[line_start..start].chars().count() + 1;
+                (
+                    Some((line, col)),
+                    Some(self.text[line_start..line_end].trim_end().to_string()),
+                )
+            }
+            None => (None, None),
+        };
+        Issue {
+            key,
+            message,
+            line_col,
+            source_line,
+        }
+    }
+}

@@ -1,0 +1,60 @@
+//! Model decks: TOML in, a validated [`Deck`] out, or a [`DeckError`] that names the file,
+//! the line, the key and what was expected (several problems at once where possible).
+
+mod build;
+mod error;
+mod schema;
+mod validate;
+
+pub use build::{build, BeamInfo, Built};
+pub use error::{DeckError, Issue, KeyPath, Locator, Seg};
+pub use schema::*;
+
+use std::path::Path;
+
+/// Reads and validates a deck file.
+pub fn load(path: &Path) -> Result<Deck, DeckError> {
+    let file = path.display().to_string();
+    let text = std::fs::read_to_string(path)
+        .map_err(|e| DeckError::plain(&file, format!("cannot read the deck: {e}")))?;
+    parse(&text, &file)
+}
+
+/// Parses and validates deck text; `file` names it in messages.
+pub fn parse(text: &str, file: &str) -> Result<Deck, DeckError> {
+    let loc = Locator::new(text);
+    let de = toml::Deserializer::parse(text).map_err(|e| DeckError {
+        file: file.to_string(),
+        issues: vec![loc.issue(
+            KeyPath::default(),
+            format!("TOML syntax: {}", e.message()),
+            e.span(),
+        )],
+    })?;
+    let deck: Deck = serde_path_to_error::deserialize(de).map_err(|e| {
+        let key = KeyPath(
+            e.path()
+                .iter()
+                .filter_map(|s| match s {
+                    serde_path_to_error::Segment::Seq { index } => Some(Seg::Index(*index)),
+                    serde_path_to_error::Segment::Map { key } => Some(Seg::Key(key.clone())),
+                    _ => None,
+                })
+                .collect(),
+        );
+        let inner = e.into_inner();
+        DeckError {
+            file: file.to_string(),
+            issues: vec![loc.issue(key, inner.message().to_string(), inner.span())],
+        }
+    })?;
+    let issues = validate::validate(&deck, &loc);
+    if issues.is_empty() {
+        Ok(deck)
+    } else {
+        Err(DeckError {
+            file: file.to_string(),
+            issues,
+        })
+    }
+}

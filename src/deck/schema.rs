@@ -1,0 +1,357 @@
+//! The deck's data model: what a TOML model deck may contain, with units.
+//!
+//! Every struct rejects unknown keys. Quantities are SI: N, m, kg, s, Pa; frequencies in
+//! Hz where the key says `_hz`. The reference with examples is `docs/deck.md`.
+
+use serde::de::{self, MapAccess, Visitor};
+use serde::{Deserialize, Deserializer};
+use std::collections::BTreeMap;
+
+/// A whole deck.
+#[derive(Debug, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct Deck {
+    /// Free text shown in the summary.
+    #[serde(default)]
+    pub title: String,
+    /// Cross-section properties, referenced by beams.
+    #[serde(default)]
+    pub section: Vec<Section>,
+    /// Beams (Euler–Bernoulli), each on its own line of nodes.
+    #[serde(default)]
+    pub beam: Vec<Beam>,
+    /// Distributed layers joining two beams.
+    #[serde(default)]
+    pub layer: Vec<Layer>,
+    /// Discrete spring–dampers.
+    #[serde(default)]
+    pub spring: Vec<Spring>,
+    /// Point masses.
+    #[serde(default)]
+    pub mass: Vec<Mass>,
+    /// Loads (used by static analyses).
+    #[serde(default)]
+    pub load: Vec<Load>,
+    /// Analyses, run in order.
+    #[serde(default)]
+    pub analysis: Vec<Analysis>,
+}
+
+/// A beam cross-section: either (E, I, rho, A) or (EI, m).
+#[derive(Debug, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct Section {
+    /// Name referenced by `beam.section`.
+    pub name: String,
+    /// Young's modulus (Pa).
+    #[serde(rename = "E")]
+    pub e: Option<f64>,
+    /// Second moment of area about the bending axis (m⁴).
+    #[serde(rename = "I")]
+    pub i: Option<f64>,
+    /// Density (kg/m³).
+    pub rho: Option<f64>,
+    /// Cross-section area (m²).
+    #[serde(rename = "A")]
+    pub a: Option<f64>,
+    /// Flexural rigidity EI (N·m²), instead of E and I.
+    #[serde(rename = "EI")]
+    pub ei: Option<f64>,
+    /// Mass per unit length (kg/m), instead of rho and A.
+    pub m: Option<f64>,
+}
+
+/// Mass matrix formulation of a beam.
+#[derive(Copy, Clone, Debug, Default, Deserialize, PartialEq, Eq)]
+#[serde(rename_all = "snake_case")]
+pub enum MassSpec {
+    /// Consistent (Hermite) mass.
+    #[default]
+    Consistent,
+    /// HRZ lumped mass.
+    Lumped,
+}
+
+/// A beam on one or several spans.
+#[derive(Debug, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct Beam {
+    /// Unique name.
+    pub name: String,
+    /// Section name.
+    pub section: String,
+    /// Length of a single-span beam (m); use `spans` for several spans.
+    pub length: Option<f64>,
+    /// Span lengths (m), for a continuous beam over intermediate supports.
+    pub spans: Option<Vec<f64>>,
+    /// x of the start (m), default 0.
+    #[serde(default)]
+    pub x0: f64,
+    /// Elevation (m), for output geometry only; default 0.
+    #[serde(default)]
+    pub z: f64,
+    /// Elements per span.
+    pub elements: i64,
+    /// Mass formulation, default consistent.
+    #[serde(default)]
+    pub mass: MassSpec,
+    /// Condition at x0.
+    pub start: EndSpec,
+    /// Condition at the far end.
+    pub end: EndSpec,
+    /// Condition at the supports between spans, default simply supported.
+    #[serde(default = "EndSpec::simply_supported")]
+    pub supports: EndSpec,
+}
+
+/// A support condition at a beam node.
+#[derive(Clone, Debug, PartialEq)]
+pub enum EndSpec {
+    /// w = 0 (moment free).
+    SimplySupported,
+    /// w = 0 and θ = 0.
+    Clamped,
+    /// No support.
+    Free,
+    /// Springs to ground: kz (N/m) on w, kr (N·m/rad) on θ, with optional dashpots
+    /// cz (N·s/m) and cr (N·m·s/rad).
+    Elastic {
+        /// Translational stiffness (N/m).
+        kz: f64,
+        /// Rotational stiffness (N·m/rad).
+        kr: f64,
+        /// Translational damping (N·s/m).
+        cz: f64,
+        /// Rotational damping (N·m·s/rad).
+        cr: f64,
+    },
+    /// The seed's "spring supported" end (seed Eq. 2-5d, 3-13): W'' = 0 and a point
+    /// spring (N/m) and dashpot (N·s/m) numerically equal to the named layer's k and c.
+    SeedSpring {
+        /// The layer whose k and c the end spring takes.
+        layer: String,
+    },
+}
+
+impl EndSpec {
+    fn simply_supported() -> Self {
+        EndSpec::SimplySupported
+    }
+}
+
+#[derive(Deserialize)]
+#[serde(deny_unknown_fields, tag = "type", rename_all = "snake_case")]
+enum EndTable {
+    SimplySupported,
+    Clamped,
+    Free,
+    Elastic {
+        #[serde(default)]
+        kz: f64,
+        #[serde(default)]
+        kr: f64,
+        #[serde(default)]
+        cz: f64,
+        #[serde(default)]
+        cr: f64,
+    },
+    SeedSpring {
+        layer: String,
+    },
+}
+
+impl<'de> Deserialize<'de> for EndSpec {
+    fn deserialize<D: Deserializer<'de>>(d: D) -> Result<Self, D::Error> {
+        struct V;
+        impl<'de> Visitor<'de> for V {
+            type Value = EndSpec;
+            fn expecting(&self, f: &mut std::fmt::Formatter) -> std::fmt::Result {
+                f.write_str(
+                    "\"simply_supported\", \"clamped\", \"free\", { type = \"elastic\", kz, kr } or { type = \"seed_spring\", layer }",
+                )
+            }
+            fn visit_str<E: de::Error>(self, s: &str) -> Result<EndSpec, E> {
+                match s {
+                    "simply_supported" => Ok(EndSpec::SimplySupported),
+                    "clamped" => Ok(EndSpec::Clamped),
+                    "free" => Ok(EndSpec::Free),
+                    other => Err(E::invalid_value(de::Unexpected::Str(other), &self)),
+                }
+            }
+            fn visit_map<A: MapAccess<'de>>(self, map: A) -> Result<EndSpec, A::Error> {
+                let t = EndTable::deserialize(de::value::MapAccessDeserializer::new(map))?;
+                Ok(match t {
+                    EndTable::SimplySupported => EndSpec::SimplySupported,
+                    EndTable::Clamped => EndSpec::Clamped,
+                    EndTable::Free => EndSpec::Free,
+                    EndTable::Elastic { kz, kr, cz, cr } => EndSpec::Elastic { kz, kr, cz, cr },
+                    EndTable::SeedSpring { layer } => EndSpec::SeedSpring { layer },
+                })
+            }
+        }
+        d.deserialize_any(V)
+    }
+}
+
+/// A distributed layer between two beams of equal length and mesh.
+#[derive(Debug, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct Layer {
+    /// Unique name.
+    pub name: String,
+    /// Upper beam name.
+    pub upper: String,
+    /// Lower beam name.
+    pub lower: String,
+    /// Stiffness per unit length (N/m²).
+    pub k: f64,
+    /// Viscous damping per unit length (N·s/m²), default 0.
+    #[serde(default)]
+    pub c: f64,
+}
+
+/// Which nodal DOF a spring acts on.
+#[derive(Copy, Clone, Debug, Default, Deserialize, PartialEq, Eq)]
+#[serde(rename_all = "snake_case")]
+pub enum DofSpec {
+    /// Vertical displacement (k in N/m).
+    #[default]
+    Uz,
+    /// Rotation (k in N·m/rad).
+    Ry,
+}
+
+/// A discrete spring–damper at a beam node, to ground or to the node of another beam.
+#[derive(Debug, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct Spring {
+    /// Beam name.
+    pub beam: String,
+    /// Position along x (m): must be a node of the beam.
+    pub x: f64,
+    /// Other beam (node at the same x); omitted = ground.
+    pub to: Option<String>,
+    /// DOF, default uz.
+    #[serde(default)]
+    pub dof: DofSpec,
+    /// Stiffness (N/m, or N·m/rad on ry).
+    pub k: f64,
+    /// Damping (N·s/m, or N·m·s/rad on ry), default 0.
+    #[serde(default)]
+    pub c: f64,
+}
+
+/// A point mass at a beam node.
+#[derive(Debug, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct Mass {
+    /// Beam name.
+    pub beam: String,
+    /// Position (m): must be a node of the beam.
+    pub x: f64,
+    /// Mass (kg).
+    pub m: f64,
+    /// Rotary inertia (kg·m²), default 0.
+    #[serde(default, rename = "J")]
+    pub j: f64,
+}
+
+/// A static load on a beam.
+#[derive(Debug, Deserialize)]
+#[serde(deny_unknown_fields, tag = "type", rename_all = "snake_case")]
+pub enum Load {
+    /// A concentrated force and moment at x.
+    Point {
+        /// Beam name.
+        beam: String,
+        /// Position (m), anywhere on the beam.
+        x: f64,
+        /// Vertical force (N), positive up.
+        #[serde(default)]
+        fz: f64,
+        /// Moment about y (N·m).
+        #[serde(default)]
+        my: f64,
+    },
+    /// A uniform load q over [from, to] (default the whole beam).
+    Distributed {
+        /// Beam name.
+        beam: String,
+        /// Intensity (N/m), positive up.
+        q: f64,
+        /// Start (m), default the beam start.
+        from: Option<f64>,
+        /// End (m), default the beam end.
+        to: Option<f64>,
+    },
+}
+
+/// Per-analysis change of a layer's properties.
+#[derive(Clone, Debug, Default, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct LayerOverride {
+    /// Stiffness per unit length (N/m²).
+    pub k: Option<f64>,
+    /// Damping per unit length (N·s/m²).
+    pub c: Option<f64>,
+}
+
+/// Eigen solver choice.
+#[derive(Copy, Clone, Debug, Default, Deserialize, PartialEq, Eq)]
+#[serde(rename_all = "snake_case")]
+pub enum MethodSpec {
+    /// Dense for small models, Lanczos for large.
+    #[default]
+    Auto,
+    /// Dense Cholesky reduction.
+    Dense,
+    /// Sparse shift-invert Lanczos.
+    Lanczos,
+}
+
+/// An analysis.
+#[derive(Debug, Deserialize)]
+#[serde(deny_unknown_fields, tag = "type", rename_all = "snake_case")]
+pub enum Analysis {
+    /// Natural frequencies and mode shapes.
+    Modal {
+        /// Unique name (key in summary.json).
+        name: String,
+        /// Number of lowest modes.
+        modes: Option<i64>,
+        /// Frequency band [f_lo, f_hi] (Hz), instead of `modes`.
+        band_hz: Option<Vec<f64>>,
+        /// Solver, default auto.
+        #[serde(default)]
+        method: MethodSpec,
+        /// Lanczos shift σ (rad²/s²), default −1.
+        shift: Option<f64>,
+        /// Layer property overrides for this analysis, by layer name.
+        #[serde(default)]
+        layers: BTreeMap<String, LayerOverride>,
+    },
+    /// Linear statics K u = f under the deck's loads.
+    Static {
+        /// Unique name.
+        name: String,
+        /// Layer property overrides for this analysis, by layer name.
+        #[serde(default)]
+        layers: BTreeMap<String, LayerOverride>,
+    },
+}
+
+impl Analysis {
+    /// The analysis name.
+    pub fn name(&self) -> &str {
+        match self {
+            Analysis::Modal { name, .. } | Analysis::Static { name, .. } => name,
+        }
+    }
+
+    /// Its layer overrides.
+    pub fn layers(&self) -> &BTreeMap<String, LayerOverride> {
+        match self {
+            Analysis::Modal { layers, .. } | Analysis::Static { layers, .. } => layers,
+        }
+    }
+}

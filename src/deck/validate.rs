@@ -1,0 +1,345 @@
+//! Semantic checks of a parsed deck: ranges, references, consistency.
+
+use super::error::{Issue, KeyPath, Locator};
+use super::schema::*;
+use meshes::LineMesh;
+use std::collections::{BTreeMap, HashSet};
+
+/// Relative tolerance for "x is at a node" and "beams have equal length".
+pub(super) const GEOM_TOL: f64 = 1e-9;
+
+struct Checker<'a> {
+    loc: &'a Locator<'a>,
+    issues: Vec<Issue>,
+}
+
+impl Checker<'_> {
+    fn fail(&mut self, key: KeyPath, msg: String) {
+        self.issues.push(self.loc.issue(key, msg, None));
+    }
+
+    fn positive(&mut self, key: KeyPath, v: f64, unit: &str) {
+        if !(v.is_finite() && v > 0.0) {
+            self.fail(
+                key,
+                format!("expected a positive finite number ({unit}), found {v}"),
+            );
+        }
+    }
+
+    fn non_negative(&mut self, key: KeyPath, v: f64, unit: &str) {
+        if !(v.is_finite() && v >= 0.0) {
+            self.fail(
+                key,
+                format!("expected a finite number ≥ 0 ({unit}), found {v}"),
+            );
+        }
+    }
+
+    fn finite(&mut self, key: KeyPath, v: f64, unit: &str) {
+        if !v.is_finite() {
+            self.fail(key, format!("expected a finite number ({unit}), found {v}"));
+        }
+    }
+
+    fn unique<'s>(&mut self, what: &str, names: impl Iterator<Item = &'s str>) {
+        let mut seen = HashSet::new();
+        for (i, n) in names.enumerate() {
+            let key = KeyPath::default().key(what).index(i).key("name");
+            if n.is_empty() {
+                self.fail(key, "expected a non-empty name".into());
+            } else if !seen.insert(n) {
+                self.fail(key, format!("duplicate {what} name \"{n}\""));
+            }
+        }
+    }
+
+    fn end(&mut self, key: KeyPath, e: &EndSpec, layers: &HashSet<&str>) {
+        match e {
+            EndSpec::Elastic { kz, kr, cz, cr } => {
+                self.non_negative(key.key("kz"), *kz, "N/m");
+                self.non_negative(key.key("kr"), *kr, "N·m/rad");
+                self.non_negative(key.key("cz"), *cz, "N·s/m");
+                self.non_negative(key.key("cr"), *cr, "N·m·s/rad");
+            }
+            EndSpec::SeedSpring { layer } if !layers.contains(layer.as_str()) => {
+                self.fail(
+                    key.key("layer"),
+                    format!("expected the name of a [[layer]], found \"{layer}\""),
+                );
+            }
+            _ => {}
+        }
+    }
+}
+
+/// The line mesh of a beam whose geometry is valid.
+pub(super) fn beam_mesh(b: &Beam) -> Option<LineMesh> {
+    let spans: Vec<f64> = match (&b.length, &b.spans) {
+        (Some(l), None) => vec![*l],
+        (None, Some(s)) => s.clone(),
+        _ => return None,
+    };
+    let ok =
+        !spans.is_empty() && spans.iter().all(|l| l.is_finite() && *l > 0.0) && b.x0.is_finite();
+    (ok && b.elements >= 1 && b.elements <= MAX_ELEMENTS)
+        .then(|| LineMesh::spans(b.x0, &spans, b.elements as usize))
+}
+
+/// Largest number of elements per span accepted.
+const MAX_ELEMENTS: i64 = 10_000_000;
+
+/// All problems of the deck (empty when valid).
+pub(super) fn validate(d: &Deck, loc: &Locator) -> Vec<Issue> {
+    let mut c = Checker {
+        loc,
+        issues: Vec::new(),
+    };
+    let root = KeyPath::default();
+    c.unique("section", d.section.iter().map(|s| s.name.as_str()));
+    c.unique("beam", d.beam.iter().map(|s| s.name.as_str()));
+    c.unique("layer", d.layer.iter().map(|s| s.name.as_str()));
+    c.unique("analysis", d.analysis.iter().map(|s| s.name()));
+    let sections: HashSet<&str> = d.section.iter().map(|s| s.name.as_str()).collect();
+    let layers: HashSet<&str> = d.layer.iter().map(|s| s.name.as_str()).collect();
+
+    for (i, s) in d.section.iter().enumerate() {
+        let k = root.key("section").index(i);
+        let material = [
+            (s.e, "E", "Pa"),
+            (s.i, "I", "m^4"),
+            (s.rho, "rho", "kg/m^3"),
+            (s.a, "A", "m^2"),
+        ];
+        let direct = [(s.ei, "EI", "N·m^2"), (s.m, "m", "kg/m")];
+        let n_mat = material.iter().filter(|v| v.0.is_some()).count();
+        let n_dir = direct.iter().filter(|v| v.0.is_some()).count();
+        if n_dir == 0 && n_mat == 4 || n_mat == 0 && n_dir == 2 {
+            for (v, name, unit) in material.iter().chain(direct.iter()) {
+                if let Some(v) = v {
+                    c.positive(k.key(name), *v, unit);
+                }
+            }
+        } else {
+            c.fail(
+                k,
+                "expected either E (Pa), I (m^4), rho (kg/m^3) and A (m^2), or EI (N·m^2) and m (kg/m)".into(),
+            );
+        }
+    }
+
+    let mut meshes: BTreeMap<&str, LineMesh> = BTreeMap::new();
+    if d.beam.is_empty() {
+        c.fail(root.key("beam"), "expected at least one [[beam]]".into());
+    }
+    for (i, b) in d.beam.iter().enumerate() {
+        let k = root.key("beam").index(i);
+        if !sections.contains(b.section.as_str()) {
+            c.fail(
+                k.key("section"),
+                format!(
+                    "expected the name of a [[section]], found \"{}\"",
+                    b.section
+                ),
+            );
+        }
+        match (&b.length, &b.spans) {
+            (Some(l), None) => c.positive(k.key("length"), *l, "m"),
+            (None, Some(s)) if s.is_empty() => c.fail(
+                k.key("spans"),
+                "expected at least one span length (m)".into(),
+            ),
+            (None, Some(s)) => {
+                for (j, l) in s.iter().enumerate() {
+                    c.positive(k.key("spans").index(j), *l, "m");
+                }
+            }
+            _ => c.fail(
+                k.clone(),
+                "expected exactly one of `length` (m) or `spans` (list of m)".into(),
+            ),
+        }
+        if !(1..=MAX_ELEMENTS).contains(&b.elements) {
+            c.fail(
+                k.key("elements"),
+                format!(
+                    "expected an integer from 1 to {MAX_ELEMENTS} (elements per span), found {}",
+                    b.elements
+                ),
+            );
+        }
+        c.finite(k.key("x0"), b.x0, "m");
+        c.finite(k.key("z"), b.z, "m");
+        c.end(k.key("start"), &b.start, &layers);
+        c.end(k.key("end"), &b.end, &layers);
+        c.end(k.key("supports"), &b.supports, &layers);
+        if let Some(m) = beam_mesh(b) {
+            meshes.insert(b.name.as_str(), m);
+        }
+    }
+    let beam_ref = |c: &mut Checker, key: KeyPath, name: &str| -> Option<LineMesh> {
+        if d.beam.iter().any(|b| b.name == name) {
+            meshes.get(name).cloned()
+        } else {
+            c.fail(
+                key,
+                format!("expected the name of a [[beam]], found \"{name}\""),
+            );
+            None
+        }
+    };
+    let at_node = |c: &mut Checker, key: KeyPath, m: &LineMesh, x: f64, beam: &str| {
+        let (st, dist) = m.nearest_station(x);
+        let span = m.x[m.x.len() - 1] - m.x[0];
+        if !x.is_finite() || dist > GEOM_TOL * span.max(1.0) {
+            c.fail(key, format!("expected the x (m) of a node of beam \"{beam}\"; found {x}, nearest node at {}", m.x[st]));
+        }
+    };
+
+    for (i, l) in d.layer.iter().enumerate() {
+        let k = root.key("layer").index(i);
+        let up = beam_ref(&mut c, k.key("upper"), &l.upper);
+        let lo = beam_ref(&mut c, k.key("lower"), &l.lower);
+        if l.upper == l.lower {
+            c.fail(
+                k.key("lower"),
+                "expected a beam other than the upper one".into(),
+            );
+        } else if let (Some(u), Some(w)) = (up, lo) {
+            let len = |m: &LineMesh| m.x[m.x.len() - 1] - m.x[0];
+            let tol = GEOM_TOL * len(&u).max(1.0);
+            if (len(&u) - len(&w)).abs() > tol || (u.x[0] - w.x[0]).abs() > tol {
+                c.fail(
+                    k.key("lower"),
+                    format!(
+                        "a layer joins beams of equal length and position: \"{}\" spans {}..{} m but \"{}\" spans {}..{} m",
+                        l.upper, u.x[0], u.x[u.x.len() - 1], l.lower, w.x[0], w.x[w.x.len() - 1]
+                    ),
+                );
+            } else if u.x.len() != w.x.len()
+                || u.x.iter().zip(&w.x).any(|(a, b)| (a - b).abs() > tol)
+            {
+                c.fail(
+                    k.key("lower"),
+                    format!("a layer joins beams with matching meshes: give \"{}\" and \"{}\" the same spans and elements", l.upper, l.lower),
+                );
+            }
+        }
+        c.non_negative(k.key("k"), l.k, "N/m^2");
+        c.non_negative(k.key("c"), l.c, "N·s/m^2");
+    }
+
+    for (i, s) in d.spring.iter().enumerate() {
+        let k = root.key("spring").index(i);
+        if let Some(m) = beam_ref(&mut c, k.key("beam"), &s.beam) {
+            at_node(&mut c, k.key("x"), &m, s.x, &s.beam);
+        }
+        if let Some(to) = &s.to {
+            if let Some(m) = beam_ref(&mut c, k.key("to"), to) {
+                at_node(&mut c, k.key("x"), &m, s.x, to);
+            }
+        }
+        c.non_negative(k.key("k"), s.k, "N/m or N·m/rad");
+        c.non_negative(k.key("c"), s.c, "N·s/m or N·m·s/rad");
+    }
+
+    for (i, s) in d.mass.iter().enumerate() {
+        let k = root.key("mass").index(i);
+        if let Some(m) = beam_ref(&mut c, k.key("beam"), &s.beam) {
+            at_node(&mut c, k.key("x"), &m, s.x, &s.beam);
+        }
+        c.positive(k.key("m"), s.m, "kg");
+        c.non_negative(k.key("J"), s.j, "kg·m^2");
+    }
+
+    for (i, l) in d.load.iter().enumerate() {
+        let k = root.key("load").index(i);
+        match l {
+            Load::Point { beam, x, fz, my } => {
+                c.finite(k.key("fz"), *fz, "N");
+                c.finite(k.key("my"), *my, "N·m");
+                if let Some(m) = beam_ref(&mut c, k.key("beam"), beam) {
+                    if m.locate(*x).is_none() {
+                        c.fail(
+                            k.key("x"),
+                            format!(
+                                "expected x (m) on beam \"{beam}\" ({}..{}), found {x}",
+                                m.x[0],
+                                m.x[m.x.len() - 1]
+                            ),
+                        );
+                    }
+                }
+            }
+            Load::Distributed { beam, q, from, to } => {
+                c.finite(k.key("q"), *q, "N/m");
+                if let Some(m) = beam_ref(&mut c, k.key("beam"), beam) {
+                    let (x0, x1) = (m.x[0], m.x[m.x.len() - 1]);
+                    let (a, b) = (from.unwrap_or(x0), to.unwrap_or(x1));
+                    if !(a.is_finite() && b.is_finite() && x0 <= a && a < b && b <= x1) {
+                        c.fail(k.clone(), format!("expected {x0} ≤ from < to ≤ {x1} (m) on beam \"{beam}\", found from = {a}, to = {b}"));
+                    }
+                }
+            }
+        }
+    }
+
+    if d.analysis.is_empty() {
+        c.fail(
+            root.key("analysis"),
+            "expected at least one [[analysis]]".into(),
+        );
+    }
+    for (i, a) in d.analysis.iter().enumerate() {
+        let k = root.key("analysis").index(i);
+        for (name, o) in a.layers() {
+            let kl = k.key("layers").key(name);
+            if !layers.contains(name.as_str()) {
+                c.fail(
+                    kl.clone(),
+                    format!("expected the name of a [[layer]], found \"{name}\""),
+                );
+            }
+            if let Some(v) = o.k {
+                c.non_negative(kl.key("k"), v, "N/m^2");
+            }
+            if let Some(v) = o.c {
+                c.non_negative(kl.key("c"), v, "N·s/m^2");
+            }
+        }
+        if let Analysis::Modal {
+            modes,
+            band_hz,
+            shift,
+            ..
+        } = a
+        {
+            match (modes, band_hz) {
+                (Some(n), None) if *n < 1 => c.fail(
+                    k.key("modes"),
+                    format!("expected a number of modes ≥ 1, found {n}"),
+                ),
+                (None, Some(b)) => {
+                    if b.len() != 2
+                        || !(b[0].is_finite() && b[1].is_finite() && 0.0 <= b[0] && b[0] < b[1])
+                    {
+                        c.fail(
+                            k.key("band_hz"),
+                            format!("expected [f_lo, f_hi] with 0 ≤ f_lo < f_hi (Hz), found {b:?}"),
+                        );
+                    }
+                }
+                (Some(_), None) => {}
+                _ => c.fail(
+                    k.clone(),
+                    "expected exactly one of `modes` (count) or `band_hz` ([f_lo, f_hi] in Hz)"
+                        .into(),
+                ),
+            }
+            if let Some(s) = shift {
+                c.finite(k.key("shift"), *s, "rad^2/s^2");
+            }
+        }
+    }
+    c.issues
+}

@@ -1,0 +1,10 @@
+//! # vbi: vehicle–track–bridge dynamics by finite elements
+//!
+//! The root package wires the workspace together: [`deck`] reads TOML model decks,
+//! [`analysis`] builds the FE model and runs each analysis with the `solvers` crate, and
+//! [`output`] writes `summary.json`, CSV files and the stdout table. The `vbi` binary
+//! (`src/main.rs`) is the command-line front end.
+
+pub mod analysis;
+pub mod deck;
+pub mod output;

@@ -1,0 +1,191 @@
+//! Results on disk and on screen: `summary.json` (every headline number with its name and
+//! unit), CSV files of mode shapes and displacements, and a short stdout table.
+//!
+//! Files are written to a temporary name and renamed, so a file present in the output
+//! folder is always complete.
+
+use crate::analysis::{AnalysisResult, Outcome};
+use serde_json::{json, Map, Value};
+use std::fmt::Write as _;
+use std::path::Path;
+
+/// Writes `text` to `path` atomically (temporary file + rename).
+pub fn write_atomic(path: &Path, text: &str) -> std::io::Result<()> {
+    let tmp = path.with_extension("tmp");
+    std::fs::write(&tmp, text)?;
+    std::fs::rename(&tmp, path)
+}
+
+/// A finite number as JSON, or null (never a silent NaN).
+fn num(v: f64) -> Value {
+    if v.is_finite() {
+        json!(v)
+    } else {
+        Value::Null
+    }
+}
+
+/// Rows "beam,node,x_m,z_m" + one value per column for every beam station.
+fn nodal_csv(
+    r: &AnalysisResult,
+    header: &[String],
+    values: impl Fn(usize, fe_core::NodeId) -> f64,
+) -> String {
+    let mut s = String::from("beam,node,x_m,z_m");
+    for h in header {
+        s.push(',');
+        s.push_str(h);
+    }
+    s.push('\n');
+    for b in &r.built.beams {
+        for (st, &n) in b.nodes.iter().enumerate() {
+            let _ = write!(s, "{},{},{},{}", b.name, n.0, b.mesh.x[st], b.z);
+            for c in 0..header.len() {
+                let _ = write!(s, ",{:e}", values(c, n));
+            }
+            s.push('\n');
+        }
+    }
+    s
+}
+
+/// Writes the analysis' CSV files into `dir` and returns its summary.json entry.
+pub fn write_analysis(dir: &Path, r: &AnalysisResult) -> std::io::Result<Value> {
+    use fe_core::{Dof, NodeDof};
+    let mut e = Map::new();
+    e.insert(
+        "model".into(),
+        json!({"nodes": r.size.nodes, "elements": r.size.elements, "dofs": r.size.dofs, "nnz": r.size.nnz}),
+    );
+    match &r.outcome {
+        Outcome::Modal(m) => {
+            let n = m.len();
+            let file = format!("{}_modes.csv", r.name);
+            let mut header: Vec<String> = (1..=n).map(|i| format!("uz_mode{i}")).collect();
+            header.extend((1..=n).map(|i| format!("ry_mode{i}")));
+            let csv = nodal_csv(r, &header, |c, node| {
+                let (mode, dof) = if c < n {
+                    (c, Dof::Uz)
+                } else {
+                    (c - n, Dof::Ry)
+                };
+                r.dofs.value(
+                    m.shapes
+                        .col(mode)
+                        .try_as_col_major()
+                        .expect("contiguous")
+                        .as_slice(),
+                    NodeDof::new(node, dof),
+                )
+            });
+            write_atomic(&dir.join(&file), &csv)?;
+            e.insert("type".into(), json!("modal"));
+            e.insert("method".into(), json!(m.method));
+            e.insert("n_modes".into(), json!(n));
+            e.insert(
+                "omega_rad_s".into(),
+                Value::Array(m.omega().into_iter().map(num).collect()),
+            );
+            e.insert(
+                "freq_hz".into(),
+                Value::Array(m.freq_hz().into_iter().map(num).collect()),
+            );
+            e.insert(
+                "omega2_rad2_s2".into(),
+                Value::Array(m.omega2.iter().map(|&v| num(v)).collect()),
+            );
+            e.insert("max_relative_residual".into(), num(m.max_residual));
+            e.insert("condition_estimate".into(), num(m.condition_estimate));
+            e.insert(
+                "sturm_check".into(),
+                m.sturm.map_or(Value::Null, |s| json!({"shift_rad2_s2": num(s.shift), "count_below": s.count, "found_below": s.found, "passed": s.count == s.found})),
+            );
+            e.insert("lanczos_steps".into(), json!(m.lanczos_steps));
+            e.insert("mode_shapes_csv".into(), json!(file));
+            e.insert(
+                "mode_shape_normalisation".into(),
+                json!("mass (phi^T M phi = 1, units m/sqrt(kg))"),
+            );
+        }
+        Outcome::Static(u) => {
+            let file = format!("{}_displacements.csv", r.name);
+            let header = ["uz_m".to_string(), "ry_rad".to_string()];
+            let csv = nodal_csv(r, &header, |c, node| {
+                r.dofs.value(
+                    u,
+                    NodeDof::new(node, if c == 0 { Dof::Uz } else { Dof::Ry }),
+                )
+            });
+            write_atomic(&dir.join(&file), &csv)?;
+            e.insert("type".into(), json!("static"));
+            let mut beams = Map::new();
+            for b in &r.built.beams {
+                let w: Vec<f64> = b
+                    .nodes
+                    .iter()
+                    .map(|&n| r.dofs.value(u, NodeDof::new(n, Dof::Uz)))
+                    .collect();
+                let (imin, imax) = (argext(&w, |a, b| a < b), argext(&w, |a, b| a > b));
+                beams.insert(
+                    b.name.clone(),
+                    json!({"uz_min_m": num(w[imin]), "x_at_uz_min_m": b.mesh.x[imin], "uz_max_m": num(w[imax]), "x_at_uz_max_m": b.mesh.x[imax]}),
+                );
+            }
+            e.insert("beams".into(), Value::Object(beams));
+            e.insert("displacements_csv".into(), json!(file));
+        }
+    }
+    e.insert("warnings".into(), json!(r.warnings));
+    Ok(Value::Object(e))
+}
+
+fn argext(v: &[f64], better: impl Fn(f64, f64) -> bool) -> usize {
+    (0..v.len()).fold(0, |best, i| if better(v[i], v[best]) { i } else { best })
+}
+
+/// The stdout table of one analysis.
+pub fn table(r: &AnalysisResult) -> String {
+    let mut s = String::new();
+    match &r.outcome {
+        Outcome::Modal(m) => {
+            let _ = writeln!(
+                s,
+                "analysis \"{}\": modal, {} ({} DOFs)",
+                r.name, m.method, r.size.dofs
+            );
+            let _ = writeln!(s, "  mode   omega [rad/s]        f [Hz]");
+            for (i, (w, f)) in m.omega().iter().zip(m.freq_hz()).enumerate() {
+                let _ = writeln!(s, "  {:>4}  {:>14.6}  {:>12.6}", i + 1, w, f);
+            }
+            if let Some(st) = m.sturm {
+                let _ = writeln!(
+                    s,
+                    "  Sturm check: {} eigenvalues below {:.4e} rad²/s², {} found",
+                    st.count, st.shift, st.found
+                );
+            }
+        }
+        Outcome::Static(u) => {
+            let _ = writeln!(s, "analysis \"{}\": static ({} DOFs)", r.name, r.size.dofs);
+            for b in &r.built.beams {
+                let w: Vec<f64> = b
+                    .nodes
+                    .iter()
+                    .map(|&n| r.dofs.value(u, fe_core::NodeDof::new(n, fe_core::Dof::Uz)))
+                    .collect();
+                let i = argext(&w, |a, b| a.abs() > b.abs());
+                let _ = writeln!(
+                    s,
+                    "  beam {:<12} max |uz| = {:.6e} m at x = {} m",
+                    b.name,
+                    w[i].abs(),
+                    b.mesh.x[i]
+                );
+            }
+        }
+    }
+    for w in &r.warnings {
+        let _ = writeln!(s, "  warning: {w}");
+    }
+    s
+}
