@@ -137,6 +137,13 @@ pub fn run_one(d: &Deck, a: &Analysis) -> Result<AnalysisResult, RunError> {
                     "no natural frequency lies in the requested band".into(),
                 ));
             }
+            if modes.max_residual > eigen::RESIDUAL_WARNING {
+                warnings.push(format!(
+                    "largest relative residual of the modes is {:.1e} (> {:.0e}): check the conditioning and the mesh",
+                    modes.max_residual,
+                    eigen::RESIDUAL_WARNING
+                ));
+            }
             if modes.condition_estimate > eigen::ILL_CONDITIONED {
                 warnings.push(format!(
                     "ill-conditioned model: ω²_max/ω²_min ≈ {:.2e}; the lowest frequencies carry a relative round-off error of about {:.0e}. Use longer elements (the condition number grows like N⁴).",

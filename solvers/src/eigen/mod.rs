@@ -166,7 +166,7 @@ pub fn solve(
         lanczos::solve(k, m, req, opts)?
     };
     finish(k, m, &mut modes);
-    if !(modes.max_residual <= RESIDUAL_LIMIT) {
+    if modes.max_residual.is_nan() || modes.max_residual > RESIDUAL_LIMIT {
         return Err(SolveError::NoConvergence(format!(
             "{} solver returned modes with relative residual {:.1e} > {RESIDUAL_LIMIT:.0e}",
             modes.method, modes.max_residual
@@ -175,8 +175,14 @@ pub fn solve(
     Ok(modes)
 }
 
-/// Largest accepted relative residual ‖Kφ − ω²Mφ‖ / (‖Kφ‖ + ω²‖Mφ‖) of a returned mode.
-pub const RESIDUAL_LIMIT: f64 = 1e-6;
+/// Largest accepted relative residual ‖Kφ − ω²Mφ‖ / (‖Kφ‖ + ω²‖Mφ‖) of a returned mode:
+/// above it the modes are wrong and the solve fails.
+pub const RESIDUAL_LIMIT: f64 = 1e-4;
+
+/// Relative residual above which results are flagged. Round-off alone gives residuals of
+/// about ε·κ (κ = [`Modes::condition_estimate`]), e.g. 5e-6 for a cantilever double beam
+/// of 400 elements per 10 m (κ ≈ 5e10), whose ω still agree with a 200-element mesh to 1e-7.
+pub const RESIDUAL_WARNING: f64 = 1e-7;
 
 /// Residuals and the conditioning estimate, shared by both methods.
 fn finish(k: &SpMat, m: &SpMat, modes: &mut Modes) {
