@@ -46,3 +46,47 @@ pub fn with_elements(text: &str, n: usize) -> String {
 pub const E: f64 = 4e6;
 pub const M: f64 = 100.0;
 pub const L: f64 = 10.0;
+
+/// Runs the `vbi` binary with `args`; returns (exit code, stdout, stderr).
+pub fn vbi(args: &[&str]) -> (i32, String, String) {
+    let out = std::process::Command::new(env!("CARGO_BIN_EXE_vbi"))
+        .args(args)
+        .output()
+        .expect("run vbi");
+    (
+        out.status.code().unwrap_or(-1),
+        String::from_utf8_lossy(&out.stdout).into_owned(),
+        String::from_utf8_lossy(&out.stderr).into_owned(),
+    )
+}
+
+/// A fresh scratch folder for one test.
+pub fn scratch(test: &str) -> std::path::PathBuf {
+    let d = std::env::temp_dir().join(format!("vbi-test-{}-{test}", std::process::id()));
+    let _ = std::fs::remove_dir_all(&d);
+    std::fs::create_dir_all(&d).unwrap();
+    d
+}
+
+/// Static displacements uz (m) of beam `beam` at its stations, from the first (static)
+/// analysis of a deck text: (x, uz, ry).
+pub fn static_uz(text: &str, beam: &str) -> Vec<(f64, f64, f64)> {
+    use fe_core::{Dof, NodeDof};
+    let d = deck::parse(text, "test.toml").unwrap_or_else(|e| panic!("{e}"));
+    let r = run_one(&d, &d.analysis[0]).unwrap_or_else(|e| panic!("{e}"));
+    let Outcome::Static(u) = &r.outcome else {
+        panic!("not static")
+    };
+    let b = r.built.beams.iter().find(|b| b.name == beam).unwrap();
+    b.nodes
+        .iter()
+        .enumerate()
+        .map(|(s, &n)| {
+            (
+                b.mesh.x[s],
+                r.dofs.value(u, NodeDof::new(n, Dof::Uz)),
+                r.dofs.value(u, NodeDof::new(n, Dof::Ry)),
+            )
+        })
+        .collect()
+}

@@ -1,0 +1,67 @@
+//! `vbi run` end to end: summary.json with the headline numbers and units, mode shapes as
+//! CSV, a readable table on stdout; `vbi check` on every example deck.
+
+mod common;
+use common::*;
+
+#[test]
+fn run_writes_summary_and_mode_shapes() {
+    let dir = scratch("run");
+    let deck = format!(
+        "{}/examples/decks/ch2_case2.toml",
+        env!("CARGO_MANIFEST_DIR")
+    );
+    let out = dir.join("out");
+    let (code, stdout, err) = vbi(&["run", &deck, "--out", out.to_str().unwrap()]);
+    assert_eq!(code, 0, "{err}");
+    assert!(
+        stdout.contains("omega [rad/s]") && stdout.contains("f [Hz]"),
+        "{stdout}"
+    );
+    let s: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(out.join("summary.json")).unwrap()).unwrap();
+    let a = &s["analyses"]["K1e5"];
+    let w: Vec<f64> = a["omega_rad_s"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .map(|v| v.as_f64().unwrap())
+        .collect();
+    let f: Vec<f64> = a["freq_hz"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .map(|v| v.as_f64().unwrap())
+        .collect();
+    assert_eq!(w.len(), 6);
+    for (w, f) in w.iter().zip(&f) {
+        assert!((w / (2.0 * std::f64::consts::PI) - f).abs() < 1e-12 * f);
+    }
+    // Table 2-2, K = 1e5, n = 4: 62.22 rad/s (100 elements: within the printed digits)
+    assert!((w[3] - 62.22).abs() < 0.005, "{}", w[3]);
+    let csv = std::fs::read_to_string(out.join(a["mode_shapes_csv"].as_str().unwrap())).unwrap();
+    let mut lines = csv.lines();
+    let header = lines.next().unwrap();
+    assert!(
+        header.starts_with("beam,node,x_m,z_m,uz_mode1,"),
+        "{header}"
+    );
+    assert_eq!(header.split(',').count(), 4 + 12);
+    assert_eq!(lines.count(), 2 * 101, "two beams of 101 nodes");
+    assert_eq!(s["analyses"].as_object().unwrap().len(), 5);
+}
+
+#[test]
+fn every_example_deck_is_valid() {
+    let dir = format!("{}/examples/decks", env!("CARGO_MANIFEST_DIR"));
+    let mut n = 0;
+    for e in std::fs::read_dir(&dir).unwrap() {
+        let p = e.unwrap().path();
+        if p.extension().is_some_and(|x| x == "toml") {
+            let (code, _, err) = vbi(&["check", p.to_str().unwrap()]);
+            assert_eq!(code, 0, "{}: {err}", p.display());
+            n += 1;
+        }
+    }
+    assert!(n >= 5);
+}
