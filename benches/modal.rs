@@ -1,1 +1,117 @@
-fn main() {}
+//! Benchmark (issue 2): assembly and the first 20 modes of double-beam viaducts of about
+//! 1e4, 1e5 and 1e6 DOFs, at a realistic element size.
+//!
+//! Model: a floating slab (E = 34.5 GPa, I = 0.0093 m⁴, ρA = 2275 kg/m) on a layer
+//! k = 1e7 N/m² over a continuous box girder (I = 8 m⁴, ρA = 20 000 kg/m) on 32 m spans,
+//! 64 elements (0.5 m) per span; 39, 390 and 3906 spans. Run with `cargo bench --bench
+//! modal`; sizes (nodes, DOFs, non-zeros) are printed before the timings.
+
+use fe_core::{Assembler, Coeffs, DofMap};
+use solvers::eigen::{self, EigenMethod, EigenOptions, ModeRequest};
+use vbi::deck;
+
+const SPANS: [usize; 3] = [39, 390, 3906];
+
+fn viaduct(spans: usize) -> deck::Deck {
+    let list = vec!["32.0"; spans].join(", ");
+    let text = format!(
+        r#"
+[[section]]
+name = "slab"
+E = 3.45e10
+I = 0.0093
+rho = 2500
+A = 0.91
+[[section]]
+name = "girder"
+E = 3.45e10
+I = 8.0
+rho = 2500
+A = 8.0
+[[beam]]
+name = "slab"
+section = "slab"
+spans = [{list}]
+elements = 64
+z = 1.0
+start = "free"
+end = "free"
+supports = "free"
+[[beam]]
+name = "girder"
+section = "girder"
+spans = [{list}]
+elements = 64
+start = "simply_supported"
+end = "simply_supported"
+[[layer]]
+name = "pad"
+upper = "slab"
+lower = "girder"
+k = 1e7
+[[analysis]]
+name = "modes"
+type = "modal"
+modes = 20
+"#
+    );
+    deck::parse(&text, "viaduct.toml").expect("valid benchmark deck")
+}
+
+fn main() {
+    for s in SPANS {
+        let b = deck::build(&viaduct(s), &Default::default());
+        let dofs = DofMap::build(&b.model).unwrap();
+        let asm = Assembler::new(&b.model, &dofs).unwrap();
+        eprintln!(
+            "viaduct {s} spans: {} nodes, {} DOFs, {} non-zeros of K",
+            b.model.nodes.len(),
+            dofs.n_eq(),
+            asm.nnz()
+        );
+    }
+    divan::main();
+}
+
+/// Pattern build (DOF map, symbolic pattern, scatter slots) plus K and M values.
+#[divan::bench(args = SPANS, sample_count = 3, sample_size = 1)]
+fn assemble_pattern_and_values(bencher: divan::Bencher, spans: usize) {
+    let built = deck::build(&viaduct(spans), &Default::default());
+    bencher.bench_local(|| {
+        let dofs = DofMap::build(&built.model).unwrap();
+        let asm = Assembler::new(&built.model, &dofs).unwrap();
+        (
+            asm.assemble(&built.model, Coeffs::STIFFNESS),
+            asm.assemble(&built.model, Coeffs::MASS),
+        )
+    });
+}
+
+/// Re-assembly of K on the existing pattern (values only).
+#[divan::bench(args = SPANS, sample_count = 5, sample_size = 1)]
+fn reassemble_values(bencher: divan::Bencher, spans: usize) {
+    let built = deck::build(&viaduct(spans), &Default::default());
+    let dofs = DofMap::build(&built.model).unwrap();
+    let asm = Assembler::new(&built.model, &dofs).unwrap();
+    let mut k = asm.new_matrix();
+    bencher.bench_local(|| asm.assemble_into(&built.model, Coeffs::STIFFNESS, &mut k));
+}
+
+/// Assembly plus the first 20 modes (shift-invert Lanczos, Sturm-checked).
+#[divan::bench(args = SPANS, sample_count = 2, sample_size = 1)]
+fn assemble_and_first_20_modes(bencher: divan::Bencher, spans: usize) {
+    let built = deck::build(&viaduct(spans), &Default::default());
+    let opts = EigenOptions {
+        method: EigenMethod::Lanczos,
+        ..Default::default()
+    };
+    bencher.bench_local(|| {
+        let dofs = DofMap::build(&built.model).unwrap();
+        let asm = Assembler::new(&built.model, &dofs).unwrap();
+        let k = asm.assemble(&built.model, Coeffs::STIFFNESS);
+        let m = asm.assemble(&built.model, Coeffs::MASS);
+        let modes = eigen::solve(&k, &m, ModeRequest::Lowest(20), &opts).unwrap();
+        assert_eq!(modes.sturm.map(|s| s.count == s.found), Some(true));
+        modes
+    });
+}

@@ -129,19 +129,13 @@ pub fn run_one(d: &Deck, a: &Analysis) -> Result<AnalysisResult, RunError> {
             };
             if let Some(s) = shift {
                 opts.shift = *s;
+                opts.auto_shift = false;
             }
             let modes = eigen::solve(&k, &m, req, &opts)
                 .map_err(|e| fail(solve_error(&built, &dofs, e)))?;
             if modes.is_empty() {
                 return Err(fail(
                     "no natural frequency lies in the requested band".into(),
-                ));
-            }
-            if modes.max_residual > eigen::RESIDUAL_WARNING {
-                warnings.push(format!(
-                    "largest relative residual of the modes is {:.1e} (> {:.0e}): check the conditioning and the mesh",
-                    modes.max_residual,
-                    eigen::RESIDUAL_WARNING
                 ));
             }
             if modes.condition_estimate > eigen::ILL_CONDITIONED {

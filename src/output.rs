@@ -94,7 +94,7 @@ pub fn write_analysis(dir: &Path, r: &AnalysisResult) -> std::io::Result<Value> 
                 "omega2_rad2_s2".into(),
                 Value::Array(m.omega2.iter().map(|&v| num(v)).collect()),
             );
-            e.insert("max_relative_residual".into(), num(m.max_residual));
+            e.insert("max_backward_error".into(), num(m.max_backward_error));
             e.insert("condition_estimate".into(), num(m.condition_estimate));
             e.insert(
                 "sturm_check".into(),

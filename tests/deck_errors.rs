@@ -235,30 +235,15 @@ fn unreadable_deck_is_an_error_not_a_panic() {
 #[test]
 fn mechanism_is_named_by_beam_position_and_dof() {
     // both beams free-free with a layer: a singular K; the static analysis names the DOF
-    let dir = scratch("mechanism");
-    let t = example("ch2_case1.toml")
-        .replace("\"simply_supported\"", "\"free\"")
-        .split("[[analysis]]")
-        .next()
-        .unwrap()
-        .to_string()
+    let t = model_part(&example("ch2_case1.toml").replace("\"simply_supported\"", "\"free\""))
         + "[[load]]\ntype = \"point\"\nbeam = \"upper\"\nx = 5.0\nfz = -1e4\n\n[[analysis]]\nname = \"s\"\ntype = \"static\"\n";
-    let deck = dir.join("mech.toml");
-    std::fs::write(&deck, t).unwrap();
-    let out = dir.join("out");
-    let (code, _, err) = vbi(&[
-        "run",
-        deck.to_str().unwrap(),
-        "--out",
-        out.to_str().unwrap(),
-    ]);
+    let (code, err, summary) = run_text("mechanism", &t);
     assert_eq!(code, 3, "{err}");
     assert!(
         err.contains("singular") && err.contains("beam \"") && err.contains("DOF"),
         "{err}"
     );
-    let s: serde_json::Value =
-        serde_json::from_str(&std::fs::read_to_string(out.join("summary.json")).unwrap()).unwrap();
+    let s = summary.expect("summary.json of a failed run");
     assert!(s["analyses"]["s"]["error"]
         .as_str()
         .unwrap()

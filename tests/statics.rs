@@ -88,7 +88,7 @@ fn double_beam_on_a_layer_under_uniform_load_converges_to_the_series() {
     let (q, l, k): (f64, f64, f64) = (-1e4, 10.0, 1e5);
     let text = format!(
         "{}\n[[load]]\ntype = \"distributed\"\nbeam = \"upper\"\nq = {q}\n\n[[analysis]]\nname = \"st\"\ntype = \"static\"\n",
-        with_elements(&example("ch2_case1.toml"), 200).split("[[analysis]]").next().unwrap()
+        model_part(&with_elements(&example("ch2_case1.toml"), 200))
     );
     let x = l / 2.0;
     let pi = std::f64::consts::PI;

@@ -41,6 +41,9 @@ impl Coeffs {
     };
 }
 
+/// Writes one of an element's local matrices (K, M or C).
+type LocalMatrix = fn(&dyn crate::Element, MatMut<'_, f64>);
+
 /// Sparsity pattern of the assembled matrices plus, for every element, the position of
 /// each local entry in the CSC value array (`usize::MAX` for an eliminated DOF).
 ///
@@ -132,7 +135,7 @@ impl Assembler {
             );
             let local = &mut local[..n * n];
             local.fill(0.0);
-            let parts: [(f64, fn(&dyn crate::Element, MatMut<'_, f64>)); 3] = [
+            let parts: [(f64, LocalMatrix); 3] = [
                 (coeffs.k, |e, m| e.stiffness(m)),
                 (coeffs.m, |e, m| e.mass(m)),
                 (coeffs.c, |e, m| e.damping(m)),

@@ -90,3 +90,27 @@ pub fn static_uz(text: &str, beam: &str) -> Vec<(f64, f64, f64)> {
         })
         .collect()
 }
+
+/// The model part of a deck text (everything before the first `[[analysis]]`).
+pub fn model_part(text: &str) -> String {
+    text.split("[[analysis]]").next().unwrap().to_string()
+}
+
+/// Writes `text` as a deck in a scratch folder and runs `vbi run` on it; returns the exit
+/// code, stderr and summary.json (when written).
+pub fn run_text(test: &str, text: &str) -> (i32, String, Option<serde_json::Value>) {
+    let dir = scratch(test);
+    let deck = dir.join("deck.toml");
+    std::fs::write(&deck, text).unwrap();
+    let out = dir.join("out");
+    let (code, _, err) = vbi(&[
+        "run",
+        deck.to_str().unwrap(),
+        "--out",
+        out.to_str().unwrap(),
+    ]);
+    let summary = std::fs::read_to_string(out.join("summary.json"))
+        .ok()
+        .map(|s| serde_json::from_str(&s).unwrap());
+    (code, err, summary)
+}

@@ -61,7 +61,7 @@ pub fn solve(k: &SpMat, m: &SpMat, req: ModeRequest, sigma: f64) -> Result<Modes
         shapes: Mat::from_fn(n, keep.len(), |r, j| phi[(r, order[keep[j]])]),
         method: "dense",
         sturm: None,
-        max_residual: 0.0,
+        max_backward_error: 0.0,
         condition_estimate: 0.0,
         lanczos_steps: 0,
     })

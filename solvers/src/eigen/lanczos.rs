@@ -37,8 +37,7 @@ pub fn solve(
     opts: &EigenOptions,
 ) -> Result<Modes, SolveError> {
     let n = k.nrows();
-    let sigma = opts.shift;
-    let mut a = shifted(k, m, sigma)?;
+    let mut a = shifted(k, m, opts.shift)?;
     let mut fac = SymmetricFactor::analyze(a.symbolic())?;
     let two_pi = 2.0 * std::f64::consts::PI;
     let (wanted, band) = match req {
@@ -53,23 +52,17 @@ pub fn solve(
     if wanted == 0 {
         return Ok(empty(n));
     }
-    refill(&mut a, k, m, sigma);
-    fac.factor(a.as_ref()).map_err(|e| match e {
-        SolveError::Singular { equation } => SolveError::NotPositiveDefinite(format!(
-            "K − σM is singular at σ = {sigma} rad²/s² (equation {equation}): move the shift"
-        )),
-        e => e,
-    })?;
-    if fac.inertia().negative > 0 {
-        return Err(SolveError::BadRequest(format!(
-            "the shift σ = {sigma} rad²/s² lies above {} eigenvalue(s); it must lie below the lowest one",
-            fac.inertia().negative
-        )));
-    }
+    let mut total_steps = 0;
+    let sigma = match opts.auto_shift {
+        true => auto_shift(&mut a, &mut fac, k, m, opts, &mut total_steps)?,
+        false => {
+            factor_below_spectrum(&mut a, &mut fac, k, m, opts.shift)?;
+            opts.shift
+        }
+    };
     let mut found: Vec<Pair> = Vec::new();
     let mut target = (wanted + wanted.clamp(1, 5)).min(n);
     let mut growth = 1;
-    let mut total_steps = 0;
     let mut sturm = None;
     for run in 0..MAX_RUNS {
         let need = target.saturating_sub(found.len());
@@ -141,10 +134,83 @@ pub fn solve(
         shapes: Mat::from_fn(n, keep.len(), |i, j| keep[j].x[i]),
         method: "lanczos",
         sturm: Some(sturm),
-        max_residual: 0.0,
+        max_backward_error: 0.0,
         condition_estimate: 0.0,
         lanczos_steps: total_steps,
     })
+}
+
+/// Factors K − σM and checks that σ lies below every eigenvalue.
+fn factor_below_spectrum(
+    a: &mut SpMat,
+    fac: &mut SymmetricFactor,
+    k: &SpMat,
+    m: &SpMat,
+    sigma: f64,
+) -> Result<(), SolveError> {
+    refill(a, k, m, sigma);
+    fac.factor(a.as_ref()).map_err(|e| match e {
+        SolveError::Singular { equation } => SolveError::NotPositiveDefinite(format!(
+            "K − σM is singular at σ = {sigma} rad²/s² (equation {equation}): move the shift"
+        )),
+        e => e,
+    })?;
+    match fac.inertia().negative {
+        0 => Ok(()),
+        c => Err(SolveError::BadRequest(format!(
+            "the shift σ = {sigma} rad²/s² lies above {c} eigenvalue(s); it must lie below the lowest one"
+        ))),
+    }
+}
+
+/// Steps of the short run that estimates ω₁² for the automatic shift.
+const PROBE_STEPS: usize = 30;
+
+/// Automatic shift: a short run at the base shift σ₀ (`opts.shift`) gives an upper bound
+/// λ̂ ≥ λ₁ (the Ritz value of the dominant θ); σ is then the largest of
+/// λ̂(1 − 10⁻ᵏ), k = 4, 3, 2, 1, and λ̂/2 at which K − σM is still positive definite
+/// (Sturm count 0), else σ₀. A shift just below λ₁ separates a cluster of close modes, such as
+/// the span modes of a long viaduct, that a shift far below it would leave bunched
+/// (θ = 1/(λ − σ)). Leaves `fac` factored at the returned shift.
+fn auto_shift(
+    a: &mut SpMat,
+    fac: &mut SymmetricFactor,
+    k: &SpMat,
+    m: &SpMat,
+    opts: &EigenOptions,
+    steps: &mut usize,
+) -> Result<f64, SolveError> {
+    let base = opts.shift;
+    factor_below_spectrum(a, fac, k, m, base)?;
+    let (theta, done) = dominant_ritz_value(fac, m, PROBE_STEPS.min(k.nrows()));
+    *steps += done;
+    let Some(theta) = theta.filter(|t| *t > 0.0) else {
+        return Ok(base);
+    };
+    let est = base + 1.0 / theta;
+    for frac in [1e-4, 1e-3, 1e-2, 1e-1, 0.5] {
+        let sigma = est * (1.0 - frac);
+        if sigma <= base {
+            break;
+        }
+        refill(a, k, m, sigma);
+        if fac.factor(a.as_ref()).is_ok() && fac.inertia().negative == 0 {
+            return Ok(sigma);
+        }
+    }
+    factor_below_spectrum(a, fac, k, m, base)?;
+    Ok(base)
+}
+
+/// The largest Ritz value θ of a short Lanczos run (no locking, no convergence test).
+fn dominant_ritz_value(fac: &mut SymmetricFactor, m: &SpMat, steps: usize) -> (Option<f64>, usize) {
+    let (basis, done) = krylov(fac, m, &[], steps, u64::MAX);
+    let t = basis.tridiagonal();
+    let top = t
+        .self_adjoint_eigenvalues(Side::Lower)
+        .ok()
+        .and_then(|v| v.last().copied());
+    (top, done)
 }
 
 fn empty(n: usize) -> Modes {
@@ -153,7 +219,7 @@ fn empty(n: usize) -> Modes {
         shapes: Mat::zeros(n, 0),
         method: "lanczos",
         sturm: None,
-        max_residual: 0.0,
+        max_backward_error: 0.0,
         condition_estimate: 0.0,
         lanczos_steps: 0,
     }
@@ -221,6 +287,86 @@ fn apply_op(fac: &mut SymmetricFactor, w: &mut Col<f64>) {
     fac.solve_in_place(MatMut::from_column_major_slice_mut(s, n, 1));
 }
 
+/// An M-orthonormal Krylov basis of OP and its tridiagonal projection.
+struct Basis {
+    q: Mat<f64>,
+    mq: Mat<f64>,
+    alpha: Vec<f64>,
+    beta: Vec<f64>,
+    /// Whether the last β vanished (an invariant subspace: every Ritz pair is exact).
+    invariant: bool,
+}
+
+impl Basis {
+    fn steps(&self) -> usize {
+        self.alpha.len()
+    }
+
+    /// T = QᵀM OP Q (symmetric tridiagonal).
+    fn tridiagonal(&self) -> Mat<f64> {
+        let (a, b) = (&self.alpha, &self.beta);
+        Mat::from_fn(a.len(), a.len(), |i, j| match i.abs_diff(j) {
+            0 => a[i],
+            1 => b[i.min(j)],
+            _ => 0.0,
+        })
+    }
+}
+
+/// At most `steps` Lanczos steps from a deterministic start vector, M-orthogonal to the
+/// locked pairs; returns the basis and the number of steps taken.
+fn krylov(
+    fac: &mut SymmetricFactor,
+    m: &SpMat,
+    locked: &[Pair],
+    steps: usize,
+    seed: u64,
+) -> (Basis, usize) {
+    let n = m.nrows();
+    // start in the range of OP (purges components of massless DOFs), deflated
+    let mut r = m * start_vector(n, seed);
+    apply_op(fac, &mut r);
+    deflate(&mut r, locked);
+    let mut basis = Basis {
+        q: Mat::zeros(n, steps + 1),
+        mq: Mat::zeros(n, steps + 1),
+        alpha: Vec::with_capacity(steps),
+        beta: Vec::with_capacity(steps),
+        invariant: false,
+    };
+    let mr = m * &r;
+    let nrm = (r.transpose() * &mr).max(0.0).sqrt();
+    if nrm == 0.0 {
+        return (basis, 0);
+    }
+    basis.q.col_mut(0).copy_from(&r * faer::Scale(1.0 / nrm));
+    basis.mq.col_mut(0).copy_from(&mr * faer::Scale(1.0 / nrm));
+    for j in 0..steps {
+        let (q, mq) = (&mut basis.q, &mut basis.mq);
+        let mut w = mq.col(j).to_owned();
+        apply_op(fac, &mut w);
+        deflate(&mut w, locked);
+        let mut a_j = 0.0;
+        for _ in 0..2 {
+            let c = mq.subcols(0, j + 1).transpose() * &w;
+            w -= q.subcols(0, j + 1) * &c;
+            a_j += c[j];
+        }
+        let mw = m * &w;
+        let b = (w.transpose() * &mw).max(0.0).sqrt();
+        basis.alpha.push(a_j);
+        basis.beta.push(b);
+        if b <= 1e-13 * a_j.abs() {
+            basis.invariant = true;
+            break;
+        }
+        q.col_mut(j + 1).copy_from(&w * faer::Scale(1.0 / b));
+        mq.col_mut(j + 1).copy_from(&mw * faer::Scale(1.0 / b));
+    }
+    let done = basis.steps();
+    (basis, done)
+}
+
 /// One Lanczos run of at most `steps` steps; returns the converged Ritz pairs (as
 /// eigenpairs λ = σ + 1/θ, M-normalised) and the number of steps taken.
 fn lanczos_run(
@@ -232,58 +378,18 @@ fn lanczos_run(
     seed: u64,
     sigma: f64,
 ) -> (Vec<Pair>, usize) {
-    let n = m.nrows();
-    // start in the range of OP (purges components of massless DOFs), deflated
-    let mut r = &*m * start_vector(n, seed);
-    apply_op(fac, &mut r);
-    deflate(&mut r, locked);
-    let mut q = Mat::<f64>::zeros(n, steps + 1);
-    let mut mq = Mat::<f64>::zeros(n, steps + 1);
-    let mr = &*m * &r;
-    let nrm = (r.transpose() * &mr).max(0.0).sqrt();
-    if nrm == 0.0 {
+    let (basis, done) = krylov(fac, m, locked, steps, seed);
+    if done == 0 {
         return (Vec::new(), 0);
     }
-    q.col_mut(0).copy_from(&r * faer::Scale(1.0 / nrm));
-    mq.col_mut(0).copy_from(&mr * faer::Scale(1.0 / nrm));
-    let (mut alpha, mut beta) = (Vec::with_capacity(steps), Vec::with_capacity(steps));
-    let mut done = 0;
-    let mut invariant = false;
-    for j in 0..steps {
-        let mut w = mq.col(j).to_owned();
-        apply_op(fac, &mut w);
-        deflate(&mut w, locked);
-        let mut a_j = 0.0;
-        for _ in 0..2 {
-            let c = mq.subcols(0, j + 1).transpose() * &w;
-            w -= q.subcols(0, j + 1) * &c;
-            a_j += c[j];
-        }
-        let mw = &*m * &w;
-        let b = (w.transpose() * &mw).max(0.0).sqrt();
-        alpha.push(a_j);
-        beta.push(b);
-        done = j + 1;
-        if b <= 1e-13 * a_j.abs() {
-            invariant = true;
-            break;
-        }
-        q.col_mut(j + 1).copy_from(&w * faer::Scale(1.0 / b));
-        mq.col_mut(j + 1).copy_from(&mw * faer::Scale(1.0 / b));
-    }
-    let t = Mat::<f64>::from_fn(done, done, |i, j| {
-        if i == j {
-            alpha[i]
-        } else if i + 1 == j || j + 1 == i {
-            beta[i.min(j)]
-        } else {
-            0.0
-        }
-    });
-    let Ok(e) = t.self_adjoint_eigen(Side::Lower) else {
+    let Ok(e) = basis.tridiagonal().self_adjoint_eigen(Side::Lower) else {
         return (Vec::new(), done);
     };
-    let b_last = if invariant { 0.0 } else { beta[done - 1] };
+    let b_last = if basis.invariant {
+        0.0
+    } else {
+        basis.beta[done - 1]
+    };
     let mut out = Vec::new();
     for i in (0..done).rev() {
         let theta = e.S()[i];
@@ -294,8 +400,8 @@ fn lanczos_run(
         if est > tol * theta {
             continue;
         }
-        let mut x = q.subcols(0, done) * e.U().col(i);
-        let mut mx = mq.subcols(0, done) * e.U().col(i);
+        let mut x = basis.q.subcols(0, done) * e.U().col(i);
+        let mut mx = basis.mq.subcols(0, done) * e.U().col(i);
         let nrm = (x.transpose() * &mx).max(0.0).sqrt();
         if nrm == 0.0 {
             continue;
@@ -326,15 +432,21 @@ mod tests {
 
     #[test]
     fn lanczos_finds_the_lowest_bar_modes_and_passes_the_sturm_check() {
-        // exact discrete eigenvalues (closed form), 1e-10 relative
+        // exact discrete eigenvalues (closed form), to the round-off bound κε with
+        // κ = λ_max/λ_1 ≈ 1.2e7 for n = 3000, i.e. 2.7e-9 relative (observed 1.2e-10)
         let (k, m, exact) = bar(3000);
+        let tol = f64::EPSILON * exact[exact.len() - 1] / exact[0];
         let modes = super::super::solve(&k, &m, ModeRequest::Lowest(12), &opts()).unwrap();
         for (l, e) in modes.omega2.iter().zip(&exact) {
-            assert!((l - e).abs() < 1e-10 * e, "{l} vs {e}");
+            assert!((l - e).abs() < tol * e, "{l} vs {e} (tol {tol:.1e})");
         }
         let s = modes.sturm.unwrap();
         assert_eq!(s.count, s.found);
-        assert!(modes.max_residual < 1e-8, "{}", modes.max_residual);
+        assert!(
+            modes.max_backward_error < 1e-14,
+            "{}",
+            modes.max_backward_error
+        );
     }
 
     #[test]

@@ -50,9 +50,12 @@ pub struct EigenOptions {
     pub method: EigenMethod,
     /// Largest model (equations) solved densely by `Auto` (default 800).
     pub dense_limit: usize,
-    /// Shift σ (rad²/s²) of both methods; default −1, which keeps K − σM positive definite even
-    /// when the structure has rigid-body modes.
+    /// Base shift σ₀ (rad²/s²) of both methods; default −1, which keeps K − σM positive
+    /// definite even when the structure has rigid-body modes.
     pub shift: f64,
+    /// Lanczos only: move the shift to just below the estimated ω₁² (default true); when
+    /// false, `shift` is used as given.
+    pub auto_shift: bool,
     /// Convergence tolerance on the relative Ritz residual (default 1e-10).
     pub tol: f64,
 }
@@ -63,6 +66,7 @@ impl Default for EigenOptions {
             method: EigenMethod::Auto,
             dense_limit: 800,
             shift: -1.0,
+            auto_shift: true,
             tol: 1e-10,
         }
     }
@@ -90,8 +94,10 @@ pub struct Modes {
     pub method: &'static str,
     /// The Sturm check (Lanczos only; the dense solver returns the whole spectrum).
     pub sturm: Option<SturmCheck>,
-    /// Largest relative residual ‖Kφ − ω²Mφ‖ / (‖Kφ‖ + ω²‖Mφ‖) over the returned modes.
-    pub max_residual: f64,
+    /// Largest normwise backward error η = ‖Kφ − ω²Mφ‖ / ((‖K‖ + ω²‖M‖)‖φ‖) over the
+    /// returned modes (1-norms of the matrices; Higham and Higham 1998). A correctly
+    /// computed pair has η near 1e-16; the solve fails above [`BACKWARD_ERROR_LIMIT`].
+    pub max_backward_error: f64,
     /// Estimate of the spectral condition number ω²_max / ω²_min of the pencil, with
     /// ω²_max ≥ max_i K_ii / M_ii (a Rayleigh quotient) and ω²_min the lowest non-zero
     /// eigenvalue found. Round-off limits the relative accuracy of ω²_min to about
@@ -166,38 +172,42 @@ pub fn solve(
         lanczos::solve(k, m, req, opts)?
     };
     finish(k, m, &mut modes);
-    if modes.max_residual.is_nan() || modes.max_residual > RESIDUAL_LIMIT {
+    if modes.max_backward_error.is_nan() || modes.max_backward_error > BACKWARD_ERROR_LIMIT {
         return Err(SolveError::NoConvergence(format!(
-            "{} solver returned modes with relative residual {:.1e} > {RESIDUAL_LIMIT:.0e}",
-            modes.method, modes.max_residual
+            "{} solver returned modes with backward error {:.1e} > {BACKWARD_ERROR_LIMIT:.0e}",
+            modes.method, modes.max_backward_error
         )));
     }
     Ok(modes)
 }
 
-/// Largest accepted relative residual ‖Kφ − ω²Mφ‖ / (‖Kφ‖ + ω²‖Mφ‖) of a returned mode:
-/// above it the modes are wrong and the solve fails.
-pub const RESIDUAL_LIMIT: f64 = 1e-4;
+/// Largest accepted backward error of a returned mode. Stable solvers give about 1e-16
+/// whatever the conditioning; the faer eigenvector defect described in [`dense`] gave
+/// 3.5e-4. Above this limit the modes are wrong and the solve fails.
+pub const BACKWARD_ERROR_LIMIT: f64 = 1e-8;
 
-/// Relative residual above which results are flagged. Round-off alone gives residuals of
-/// about ε·κ (κ = [`Modes::condition_estimate`]), e.g. 5e-6 for a cantilever double beam
-/// of 400 elements per 10 m (κ ≈ 5e10), whose ω still agree with a 200-element mesh to 1e-7.
-pub const RESIDUAL_WARNING: f64 = 1e-7;
+/// 1-norm (largest absolute column sum) of a sparse matrix.
+fn norm1(a: &SpMat) -> f64 {
+    (0..a.ncols())
+        .map(|j| a.val_of_col(j).iter().map(|v| v.abs()).sum::<f64>())
+        .fold(0.0, f64::max)
+}
 
-/// Residuals and the conditioning estimate, shared by both methods.
+/// Backward errors and the conditioning estimate, shared by both methods.
 fn finish(k: &SpMat, m: &SpMat, modes: &mut Modes) {
+    let (nk, nm) = (norm1(k), norm1(m));
     let mut worst: f64 = 0.0;
     for (j, &lam) in modes.omega2.iter().enumerate() {
         let x = modes.shapes.col(j);
-        let kx = k * x;
-        let mx = m * x;
-        let r = &kx - &mx * faer::Scale(lam);
-        let denom = kx.norm_l2() + lam.abs() * mx.norm_l2();
-        if denom > 0.0 {
-            worst = worst.max(r.norm_l2() / denom);
-        }
+        let r = k * x - (m * x) * faer::Scale(lam);
+        let denom = (nk + lam.abs() * nm) * x.norm_l1();
+        worst = worst.max(if denom > 0.0 {
+            r.norm_l1() / denom
+        } else {
+            f64::NAN
+        });
     }
-    modes.max_residual = worst;
+    modes.max_backward_error = worst;
     let lam_max = diag_ratio_max(k, m);
     let lam_min = modes
         .omega2
