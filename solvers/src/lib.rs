@@ -8,6 +8,7 @@
 //!   reduction) for small models and shift-invert Lanczos in the M-inner product for
 //!   large ones, with a Sturm-sequence check that no mode was missed.
 
+pub mod analytical;
 pub mod eigen;
 mod error;
 mod linear;

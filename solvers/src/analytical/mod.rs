@@ -1,0 +1,6 @@
+//! Exact (semi-analytical) solutions that the FE results are verified against.
+//!
+//! * [`double_beam`]: free vibration of two Euler–Bernoulli beams joined by a uniform
+//!   elastic layer, with any end conditions (seed Ch. 2, Eqs. 2-6 to 2-17).
+
+pub mod double_beam;
