@@ -8,3 +8,4 @@
 pub mod analysis;
 pub mod deck;
 pub mod output;
+pub mod verify;

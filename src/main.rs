@@ -1,10 +1,11 @@
 //! The `vbi` command line.
 //!
 //! * `vbi run DECK --out DIR`: run every analysis of the deck; write DIR/summary.json and CSVs.
+//! * `vbi verify DECK --out DIR`: FE against the exact double-beam solution; DIR/verify.json.
 //! * `vbi check DECK`: validate the deck only.
 //!
 //! Exit status: 0 success, 2 invalid deck or usage, 3 an analysis failed (numerical cause
-//! named), 4 output could not be written.
+//! named), 4 output could not be written, 5 `verify` found an error above the tolerance.
 
 use clap::{Parser, Subcommand};
 use std::io::Write;
@@ -33,6 +34,14 @@ enum Cmd {
         #[arg(long, short)]
         out: PathBuf,
     },
+    /// Solve a double-beam deck by FE and exactly and compare the frequencies.
+    Verify {
+        /// The model deck (TOML).
+        deck: PathBuf,
+        /// Output folder for verify.json (created if missing).
+        #[arg(long, short)]
+        out: PathBuf,
+    },
     /// Validate a deck without running it.
     Check {
         /// The model deck (TOML).
@@ -43,6 +52,7 @@ enum Cmd {
 const EXIT_DECK: u8 = 2;
 const EXIT_SOLVE: u8 = 3;
 const EXIT_IO: u8 = 4;
+const EXIT_VERIFY: u8 = 5;
 
 fn main() -> ExitCode {
     let cli = Cli::parse();
@@ -65,6 +75,117 @@ fn main() -> ExitCode {
             }
         },
         Cmd::Run { deck, out } => run(&deck, &out),
+        Cmd::Verify { deck, out } => verify(&deck, &out),
+    }
+}
+
+/// Default relative tolerance of `vbi verify`.
+const VERIFY_TOLERANCE: f64 = 1e-4;
+
+fn verify(deck_path: &std::path::Path, out: &std::path::Path) -> ExitCode {
+    let d = match deck::load(deck_path) {
+        Ok(d) => d,
+        Err(e) => {
+            eprintln!("error: {e}");
+            return ExitCode::from(EXIT_DECK);
+        }
+    };
+    let tol = d.verify.as_ref().map_or(VERIFY_TOLERANCE, |v| v.tolerance);
+    let mut results = serde_json::Map::new();
+    let mut passed = true;
+    let mut stdout = std::io::stdout();
+    for a in d
+        .analysis
+        .iter()
+        .filter(|a| matches!(a, deck::Analysis::Modal { .. }))
+    {
+        let v = match vbi::verify::verify_one(&d, a) {
+            Ok(v) => v,
+            Err(e) => {
+                eprintln!(
+                    "error: {}: analysis \"{}\": {e}",
+                    deck_path.display(),
+                    a.name()
+                );
+                return ExitCode::from(EXIT_DECK);
+            }
+        };
+        let count_ok = v.exact_count_below_cut == v.modes.len();
+        let worst = v.modes.iter().map(|m| m.rel_error).fold(0.0, f64::max);
+        let ok = count_ok && worst <= tol;
+        passed &= ok;
+        let _ = writeln!(
+            stdout,
+            "analysis \"{}\": FE against the exact solution (tolerance {tol:e})",
+            v.analysis
+        );
+        let _ = writeln!(
+            stdout,
+            "  mode   FE omega [rad/s]   exact omega [rad/s]   rel. error"
+        );
+        for m in &v.modes {
+            let _ = writeln!(
+                stdout,
+                "  {:>4}  {:>17.9}  {:>20.9}   {:>10.3e}",
+                m.mode, m.fe, m.exact, m.rel_error
+            );
+        }
+        let _ = writeln!(
+            stdout,
+            "  root count below {:.6} rad/s: exact {}, FE {} -> {}",
+            v.cut,
+            v.exact_count_below_cut,
+            v.modes.len(),
+            if ok { "pass" } else { "FAIL" }
+        );
+        results.insert(
+            v.analysis.clone(),
+            serde_json::json!({
+                "modes": v.modes.iter().map(|m| serde_json::json!({
+                    "mode": m.mode, "fe_omega_rad_s": m.fe, "exact_omega_rad_s": m.exact,
+                    "fe_freq_hz": m.fe / std::f64::consts::TAU, "exact_freq_hz": m.exact / std::f64::consts::TAU,
+                    "rel_error": m.rel_error})).collect::<Vec<_>>(),
+                "max_rel_error": worst,
+                "cut_rad_s": v.cut,
+                "exact_count_below_cut": v.exact_count_below_cut,
+                "fe_count_below_cut": v.modes.len(),
+                "passed": ok,
+            }),
+        );
+    }
+    if results.is_empty() {
+        eprintln!(
+            "error: {}: no modal analysis to verify",
+            deck_path.display()
+        );
+        return ExitCode::from(EXIT_DECK);
+    }
+    let summary = serde_json::json!({
+        "deck": deck_path.display().to_string(),
+        "tolerance": tol,
+        "passed": passed,
+        "analyses": results,
+    });
+    if let Err(e) = std::fs::create_dir_all(out).and_then(|_| {
+        output::write_atomic(
+            &out.join("verify.json"),
+            &serde_json::to_string_pretty(&summary).expect("JSON"),
+        )
+    }) {
+        eprintln!(
+            "error: cannot write {}: {e}",
+            out.join("verify.json").display()
+        );
+        return ExitCode::from(EXIT_IO);
+    }
+    if passed {
+        ExitCode::SUCCESS
+    } else {
+        eprintln!(
+            "error: {}: FE and exact frequencies differ beyond the tolerance {tol:e}",
+            deck_path.display()
+        );
+        ExitCode::from(EXIT_VERIFY)
     }
 }
 

@@ -35,6 +35,16 @@ pub struct Deck {
     /// Analyses, run in order.
     #[serde(default)]
     pub analysis: Vec<Analysis>,
+    /// Settings of `vbi verify`.
+    pub verify: Option<VerifySpec>,
+}
+
+/// Settings of `vbi verify` (FE against the exact solution).
+#[derive(Debug, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct VerifySpec {
+    /// Largest accepted relative error |ω_FE − ω_exact|/ω_exact, default 1e-4.
+    pub tolerance: f64,
 }
 
 /// A beam cross-section: either (E, I, rho, A) or (EI, m).

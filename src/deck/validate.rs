@@ -284,6 +284,13 @@ pub(super) fn validate(d: &Deck, loc: &Locator) -> Vec<Issue> {
         }
     }
 
+    if let Some(v) = &d.verify {
+        c.positive(
+            root.key("verify").key("tolerance"),
+            v.tolerance,
+            "relative error",
+        );
+    }
     if d.analysis.is_empty() {
         c.fail(
             root.key("analysis"),

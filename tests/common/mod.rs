@@ -1,6 +1,8 @@
 //! Helpers shared by the integration tests.
 #![allow(dead_code)]
 
+pub mod seed_tables;
+
 use vbi::analysis::{run_one, Outcome};
 use vbi::deck;
 
