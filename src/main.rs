@@ -57,7 +57,7 @@ const EXIT_VERIFY: u8 = 5;
 fn main() -> ExitCode {
     let cli = Cli::parse();
     match cli.cmd {
-        Cmd::Check { deck } => match deck::load(&deck) {
+        Cmd::Check { deck } => match load(&deck) {
             Ok(d) => {
                 let _ = writeln!(
                     std::io::stdout(),
@@ -69,26 +69,28 @@ fn main() -> ExitCode {
                 );
                 ExitCode::SUCCESS
             }
-            Err(e) => {
-                eprintln!("error: {e}");
-                ExitCode::from(EXIT_DECK)
-            }
+            Err(code) => code,
         },
         Cmd::Run { deck, out } => run(&deck, &out),
         Cmd::Verify { deck, out } => verify(&deck, &out),
     }
 }
 
+/// Loads a deck, printing its errors; the exit code on failure.
+fn load(path: &std::path::Path) -> Result<deck::Deck, ExitCode> {
+    deck::load(path).map_err(|e| {
+        eprintln!("error: {e}");
+        ExitCode::from(EXIT_DECK)
+    })
+}
+
 /// Default relative tolerance of `vbi verify`.
 const VERIFY_TOLERANCE: f64 = 1e-4;
 
 fn verify(deck_path: &std::path::Path, out: &std::path::Path) -> ExitCode {
-    let d = match deck::load(deck_path) {
+    let d = match load(deck_path) {
         Ok(d) => d,
-        Err(e) => {
-            eprintln!("error: {e}");
-            return ExitCode::from(EXIT_DECK);
-        }
+        Err(code) => return code,
     };
     let tol = d.verify.as_ref().map_or(VERIFY_TOLERANCE, |v| v.tolerance);
     let mut results = serde_json::Map::new();
@@ -190,12 +192,9 @@ fn verify(deck_path: &std::path::Path, out: &std::path::Path) -> ExitCode {
 }
 
 fn run(deck_path: &std::path::Path, out: &std::path::Path) -> ExitCode {
-    let d = match deck::load(deck_path) {
+    let d = match load(deck_path) {
         Ok(d) => d,
-        Err(e) => {
-            eprintln!("error: {e}");
-            return ExitCode::from(EXIT_DECK);
-        }
+        Err(code) => return code,
     };
     if let Err(e) = std::fs::create_dir_all(out) {
         eprintln!(
