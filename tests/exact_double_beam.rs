@@ -189,3 +189,82 @@ fn decks_outside_the_exact_solution_are_rejected_clearly() {
         );
     }
 }
+
+#[test]
+fn fe_mode_shapes_match_the_exact_modes() {
+    // Case 3, K = 1e5, 200 elements per beam: FE mass-normalised nodal uz of both beams
+    // against the exact W₁, W₂ (sign aligned): max difference below 1e-5 of the peak
+    use fe_core::{Dof, NodeDof};
+    let text = with_elements(&example("ch2_case3.toml"), 200);
+    let d = deck::parse(&text, "c3.toml").unwrap();
+    let a = &d.analysis[0];
+    let r = vbi::analysis::run_one(&d, a).unwrap();
+    let vbi::analysis::Outcome::Modal(fe) = &r.outcome else {
+        panic!()
+    };
+    let db = exact_model(&d, a).unwrap();
+    let exact = db.modes(&db.natural_frequencies(200.0, &fe.omega()).unwrap());
+    for (n, em) in exact.iter().take(6).enumerate() {
+        let col = fe.shapes.col(n);
+        let slice = col.try_as_col_major().unwrap().as_slice();
+        let mut vals: Vec<(f64, f64)> = Vec::new();
+        for (bi, b) in r.built.beams.iter().enumerate() {
+            for (st, &node) in b.nodes.iter().enumerate() {
+                vals.push((
+                    r.dofs.value(slice, NodeDof::new(node, Dof::Uz)),
+                    em.eval(b.mesh.x[st], 0)[bi],
+                ));
+            }
+        }
+        let dot: f64 = vals.iter().map(|(a, b)| a * b).sum();
+        let sign = dot.signum();
+        let peak = vals.iter().map(|v| v.1.abs()).fold(0.0, f64::max);
+        let err = vals
+            .iter()
+            .map(|(a, b)| (sign * a - b).abs())
+            .fold(0.0, f64::max);
+        assert!(
+            err < 1e-5 * peak,
+            "mode {}: max diff {err:e} of peak {peak:e}",
+            n + 1
+        );
+    }
+}
+
+/// max|W₁| / max|W₂| of an exact mode, sampled at 2001 points.
+fn upper_to_lower(m: &solvers::analytical::double_beam::ExactMode, l: f64) -> f64 {
+    let (mut a, mut b) = (0.0f64, 0.0f64);
+    for i in 0..=2000 {
+        let w = m.eval(l * i as f64 / 2000.0, 0);
+        a = a.max(w[0].abs());
+        b = b.max(w[1].abs());
+    }
+    a / b
+}
+
+#[test]
+fn seed_fig_2_7_resonances_where_only_the_upper_beam_peaks() {
+    // Seed §2.5.2.1: at ω = 62.22 (Case 2, mode 4) and 80.75, 130.86 (Case 3, modes 3, 5)
+    // only the upper beam peaks. The exact modes give max|W₁|/max|W₂| = 12.1, 4.2 and 27.0
+    // (the digest's FE values, to their 3 digits); and the steady midspan amplitude near those resonances
+    // (Ω = ω_n(1 − 1e-3), f = −1e4 N at midspan of the upper beam) is larger on the upper
+    // beam by the same order.
+    for (case, mode, ratio) in [(2, 4, 12.1), (3, 3, 4.2), (3, 5, 27.0)] {
+        let d = deck::parse(&example(&format!("ch2_case{case}.toml")), "c.toml").unwrap();
+        let db = exact_model(&d, &d.analysis[0]).unwrap();
+        let modes = db.modes(&db.natural_frequencies(3000.0, &[]).unwrap());
+        let r = upper_to_lower(&modes[mode - 1], 10.0);
+        assert!(
+            (r - ratio).abs() < 0.05 + 0.005 * ratio,
+            "case {case} mode {mode}: ratio {r:.3} vs {ratio}"
+        );
+        let big = modes[mode - 1].omega * (1.0 - 1e-3);
+        use solvers::analytical::double_beam::harmonic_point_response as frf;
+        let up = frf(&modes, -1e4, (0, 5.0), (0, 5.0), big, None);
+        let lo = frf(&modes, -1e4, (0, 5.0), (1, 5.0), big, None);
+        assert!(
+            up / lo > 3.0,
+            "case {case} mode {mode}: upper {up:e} lower {lo:e}"
+        );
+    }
+}

@@ -219,13 +219,8 @@ impl DoubleBeam {
     /// vanishes at a root (sin pL = 0 for simply supported beams).
     fn boundary_matrix(&self, w: f64, bases: [Basis; 2]) -> Mat<f64> {
         let q = self.q_roots(w);
-        let (e1, k, m1) = (self.upper.ei, self.k, self.upper.m);
         // v_j = (K, e₁Q_j + K − m₁ω²)/|·|: W₁ and W₂ amplitudes of root j
-        let v: [[f64; 2]; 2] = std::array::from_fn(|j| {
-            let g = e1 * q[j] + k - m1 * w * w;
-            let n = k.hypot(g);
-            [k / n, g / n]
-        });
+        let v = self.amplitudes(q, w);
         let p_ref = q
             .iter()
             .map(|x| x.abs().powf(0.25))
@@ -415,9 +410,171 @@ impl DoubleBeam {
         }
     }
 
+    /// W₁, W₂ amplitude vectors v_j/|v_j| of the two roots at ω (see [`Self::boundary_matrix`]).
+    fn amplitudes(&self, q: [f64; 2], w: f64) -> [[f64; 2]; 2] {
+        let (e1, k, m1) = (self.upper.ei, self.k, self.upper.m);
+        std::array::from_fn(|j| {
+            let g = e1 * q[j] + k - m1 * w * w;
+            let n = k.hypot(g);
+            [k / n, g / n]
+        })
+    }
+
+    /// Mass-normalised modes at the given natural frequencies (as returned by
+    /// [`Self::natural_frequencies`]); a frequency repeated d times gives d modes,
+    /// mass-orthogonalised (Gram–Schmidt in the inner product of Eq. 2-26).
+    pub fn modes(&self, omegas: &[f64]) -> Vec<ExactMode> {
+        let mut out: Vec<ExactMode> = Vec::new();
+        let mut i = 0;
+        while i < omegas.len() {
+            let w = omegas[i];
+            let d = omegas[i..].iter().take_while(|&&x| x == w).count();
+            let bases = self.bases(w);
+            let q = self.q_roots(w);
+            let svd = self.boundary_matrix(w, bases).svd().expect("8×8 SVD");
+            let start = out.len();
+            for c in 0..d {
+                let col = svd.V().col(7 - c);
+                let mut m = ExactMode {
+                    omega: w,
+                    beam: *self,
+                    q,
+                    bases,
+                    v: self.amplitudes(q, w),
+                    coef: std::array::from_fn(|r| col[r]),
+                };
+                for prev in &out[start..] {
+                    let p = mass_product(&m, prev);
+                    m.coef
+                        .iter_mut()
+                        .zip(prev.coef)
+                        .for_each(|(a, b)| *a -= p * b);
+                }
+                let n = mass_product(&m, &m).sqrt();
+                m.coef.iter_mut().for_each(|a| *a /= n);
+                out.push(m);
+            }
+            i += d;
+        }
+        out
+    }
+
     /// Dimension of the null space of E(0): the number of rigid-body modes.
     pub fn rigid_body_modes(&self) -> usize {
         self.null_dimension(0.0, NULL_TOL)
+    }
+}
+
+/// A natural mode: W₁(x), W₂(x) with ∫(m₁W₁² + m₂W₂²)dx = 1 (seed Eqs. 2-20, 2-26).
+#[derive(Clone, Debug)]
+pub struct ExactMode {
+    /// Natural frequency ω (rad/s).
+    pub omega: f64,
+    beam: DoubleBeam,
+    q: [f64; 2],
+    bases: [Basis; 2],
+    v: [[f64; 2]; 2],
+    coef: [f64; 8],
+}
+
+impl ExactMode {
+    /// The k-th x-derivative (k ≤ 3) of [W₁, W₂] at x (m).
+    pub fn eval(&self, x: f64, k: usize) -> [f64; 2] {
+        let mut w = [0.0; 2];
+        for j in 0..2 {
+            let f = self.beam.basis_values(self.q[j], self.bases[j], x, k);
+            let s: f64 = (0..4).map(|b| self.coef[4 * j + b] * f[b]).sum();
+            w[0] += self.v[j][0] * s;
+            w[1] += self.v[j][1] * s;
+        }
+        w
+    }
+
+    /// Strain energy form a(φ, ψ) = ∫ e₁φ₁''ψ₁'' + e₂φ₂''ψ₂'' + K(φ₁ − φ₂)(ψ₁ − ψ₂) dx plus
+    /// the end springs; a(φ_n, φ_m) = ω_n² δ_nm for mass-normalised modes.
+    pub fn stiffness_product(&self, other: &ExactMode) -> f64 {
+        let db = &self.beam;
+        let mut s = integrate(db.length, |x| {
+            let (a, b) = (self.eval(x, 2), other.eval(x, 2));
+            let (u, v) = (self.eval(x, 0), other.eval(x, 0));
+            db.upper.ei * a[0] * b[0]
+                + db.lower.ei * a[1] * b[1]
+                + db.k * (u[0] - u[1]) * (v[0] - v[1])
+        });
+        for (i, beam) in [db.upper, db.lower].iter().enumerate() {
+            for (end, x) in [(beam.start, 0.0), (beam.end, db.length)] {
+                if let End::Elastic { kz, kr } = end {
+                    s += kz * self.eval(x, 0)[i] * other.eval(x, 0)[i]
+                        + kr * self.eval(x, 1)[i] * other.eval(x, 1)[i];
+                }
+            }
+        }
+        s
+    }
+}
+
+/// ∫(m₁φ₁ψ₁ + m₂φ₂ψ₂)dx (seed Eq. 2-26).
+pub fn mass_product(a: &ExactMode, b: &ExactMode) -> f64 {
+    let db = &a.beam;
+    integrate(db.length, |x| {
+        let (u, v) = (a.eval(x, 0), b.eval(x, 0));
+        db.upper.m * u[0] * v[0] + db.lower.m * u[1] * v[1]
+    })
+}
+
+/// Composite 4-point Gauss–Legendre rule over [0, L] on 128 panels (exact to round-off for
+/// the modes of the seed's cases, which oscillate at most a few dozen times per length).
+fn integrate(l: f64, f: impl Fn(f64) -> f64) -> f64 {
+    const PANELS: usize = 128;
+    let a = (3.0 / 7.0 - 2.0 / 7.0 * (6.0f64 / 5.0).sqrt()).sqrt();
+    let b = (3.0 / 7.0 + 2.0 / 7.0 * (6.0f64 / 5.0).sqrt()).sqrt();
+    let (wa, wb) = ((18.0 + 30f64.sqrt()) / 36.0, (18.0 - 30f64.sqrt()) / 36.0);
+    let h = l / PANELS as f64;
+    (0..PANELS)
+        .map(|p| {
+            let mid = (p as f64 + 0.5) * h;
+            [(-b, wb), (-a, wa), (a, wa), (b, wb)]
+                .iter()
+                .map(|&(t, w)| w * f(mid + 0.5 * h * t))
+                .sum::<f64>()
+                * 0.5
+                * h
+        })
+        .sum()
+}
+
+/// Response W_out(x, t) (m) to a point force f sin Ωt (N) on beam `load.0` (0 upper, 1
+/// lower) at x = `load.1`, from rest, by modal expansion over `modes` (seed Eqs. 2-35 to
+/// 2-37 with mass-normalised modes): Σ f φ_n,in(x_f) /ω_n · [Ω sin ω_n t − ω_n sin Ωt] /
+/// (Ω² − ω_n²) · φ_n,out(x). With `t = None`, the steady-state amplitude
+/// |Σ f φ_n,in(x_f) φ_n,out(x) / (ω_n² − Ω²)|.
+pub fn harmonic_point_response(
+    modes: &[ExactMode],
+    f: f64,
+    load: (usize, f64),
+    out: (usize, f64),
+    big_omega: f64,
+    t: Option<f64>,
+) -> f64 {
+    let sum: f64 = modes
+        .iter()
+        .filter(|m| m.omega > 0.0)
+        .map(|m| {
+            let g = f * m.eval(load.1, 0)[load.0] * m.eval(out.1, 0)[out.0];
+            let wn = m.omega;
+            match t {
+                Some(t) => {
+                    g / wn * (big_omega * (wn * t).sin() - wn * (big_omega * t).sin())
+                        / (big_omega * big_omega - wn * wn)
+                }
+                None => g / (wn * wn - big_omega * big_omega),
+            }
+        })
+        .sum();
+    if t.is_some() {
+        sum
+    } else {
+        sum.abs()
     }
 }
 
@@ -522,6 +679,82 @@ mod tests {
         let ff = (4.730040745f64 / 10.0).powi(2) * 200f64;
         assert!((w[4] - ff).abs() < 1e-9 * ff, "{w:?}");
         assert_eq!(w.len(), 5);
+    }
+
+    #[test]
+    fn modes_are_mass_and_stiffness_orthogonal() {
+        // seed Eq. 2-26: ∫(m₁φ_n1φ_m1 + m₂φ_n2φ_m2) = δ_nm, and the strain energy form gives
+        // ω_n² δ_nm (Rayleigh quotient): both to 1e-9, for every end condition kind
+        use End::*;
+        let sp = Elastic { kz: 1e5, kr: 0.0 };
+        let systems = [
+            standard(
+                1e5,
+                (0.8, 0.2, sp, sp),
+                (1.0, 1.0, SimplySupported, SimplySupported),
+            ),
+            standard(2e5, (1.0, 1.0, Clamped, Free), (1.0, 1.0, Clamped, Free)),
+            standard(3e5, (1.0, 1.0, Clamped, Clamped), (0.8, 0.2, Free, Free)),
+            standard(1e5, (1.0, 1.0, Free, Free), (1.0, 1.0, Free, Free)),
+        ];
+        for db in systems {
+            let w = db.natural_frequencies(250.0, &[]).unwrap();
+            let modes = db.modes(&w);
+            for (i, a) in modes.iter().enumerate() {
+                for (j, b) in modes.iter().enumerate() {
+                    let m = mass_product(a, b);
+                    let k = a.stiffness_product(b);
+                    let (em, ek) = if i == j {
+                        (1.0, a.omega * a.omega)
+                    } else {
+                        (0.0, 0.0)
+                    };
+                    let scale = (a.omega * b.omega).max(1.0);
+                    assert!((m - em).abs() < 1e-9, "{db:?} modes {i},{j}: mass {m}");
+                    assert!(
+                        (k - ek).abs() < 1e-9 * scale.max(ek),
+                        "{db:?} modes {i},{j}: stiffness {k} vs {ek}"
+                    );
+                }
+            }
+        }
+    }
+
+    #[test]
+    fn harmonic_response_tends_to_the_static_deflection() {
+        // SS–SS identical beams, P at midspan of the upper beam. Static: s = w₁ + w₂ has
+        // s(L/2) = PL³/(48e); d = w₁ − w₂ solves e d'''' + 2K d = Pδ(x − L/2), so
+        // d(L/2) = Σ_n (2P/L) sin²(nπ/2) / (e(nπ/L)⁴ + 2K). The modal expansion at Ω → 0
+        // over the modes below 6000 rad/s (n ≤ 17) truncates at ≈ 1/(3·17³) of d: 1e-4.
+        use End::SimplySupported as S;
+        let (k, p, l, e, m) = (1e5, -1e4, 10.0, 4e6, 100.0);
+        let db = standard(k, (1.0, 1.0, S, S), (1.0, 1.0, S, S));
+        // closed-form frequencies as hints: they only add grid points, so that the pairs
+        // ω_I, ω_II (0.2 rad/s apart at 5000 rad/s) are separated; the roots come from E
+        let hints: Vec<f64> = (1..40)
+            .flat_map(|n| {
+                let l4 = (n as f64 * std::f64::consts::PI / l).powi(4);
+                [(l4 * e / m).sqrt(), (l4 * e / m + 2.0 * k / m).sqrt()]
+            })
+            .collect();
+        let w = db.natural_frequencies(6000.0, &hints).unwrap();
+        assert_eq!(
+            w.len(),
+            hints.iter().filter(|&&h| h <= 6000.0).count(),
+            "root count"
+        );
+        let modes = db.modes(&w);
+        let s = p * l.powi(3) / (48.0 * e);
+        let d: f64 = (0..2000)
+            .map(|i| 2 * i + 1)
+            .map(|n| 2.0 * p / l / (e * (n as f64 * std::f64::consts::PI / l).powi(4) + 2.0 * k))
+            .sum();
+        let w1 = 0.5 * (s + d);
+        let modal = -harmonic_point_response(&modes, p, (0, 5.0), (0, 5.0), 1e-9, None);
+        assert!((modal - w1).abs() < 1e-4 * w1.abs(), "{modal} vs {w1}");
+        assert!(
+            harmonic_point_response(&modes, p, (0, 5.0), (0, 5.0), 1e-9, Some(0.0)).abs() < 1e-300
+        );
     }
 
     #[test]
