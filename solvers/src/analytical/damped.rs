@@ -1,0 +1,309 @@
+//! Complex natural frequencies of the double beam on a viscoelastic (Kelvin–Voigt) layer
+//! (seed Ch. 3, Eqs. 3-1, 3-5 to 3-16).
+//!
+//! With W = φ(x) e^{iωt}, the layer acts with K̃ = K + iωC (seed Eq. 3-5) and an end
+//! spring–dashpot with k̃ = kz + iωc_z (the seed's spring-supported end carries K and C,
+//! Eq. 3-13). ω is complex: ω = ω_D + iξ|ω|, with the damped frequency ω_D = Re ω, the
+//! decay rate Im ω and the damping ratio ξ = Im ω/|ω| (Eq. 3-16, |ω| being the undamped
+//! frequency of the damped mode). A mode is over-damped when Re ω = 0.
+//!
+//! **Method.** The state y = (W₁, W₁', W₁'', W₁''', W₂, …, W₂''') obeys y' = A(ω) y with
+//! constant A (W₁'''' = [m₁ω²W₁ − K̃(W₁ − W₂)]/e₁ and symmetrically), so y(L) = e^{AL} y(0)
+//! and the eight end conditions give det[B₀; B_L e^{AL}] = 0. The transfer matrix is entire
+//! in ω: no fourth roots, no branch cuts and no degeneracy at ω_Q0 (unlike the seed's
+//! e^{Px} basis), which suits Newton-type iteration in the complex plane. Its entries grow
+//! like e^{|p|L}, which costs about log₁₀e^{|p|L} digits (5 for the seed's modes up to
+//! 250 rad/s); the real undamped solver uses decaying bases instead. Each root is followed
+//! from the undamped frequency (C = 0) by continuation in C, with a secant iteration at
+//! each step.
+
+use super::double_beam::{DoubleBeam, End};
+use faer::{c64, Mat};
+
+/// A double beam with a viscoelastic layer and end dashpots.
+#[derive(Copy, Clone, Debug, PartialEq)]
+pub struct DampedDoubleBeam {
+    /// Geometry, beams, layer stiffness K and end springs.
+    pub elastic: DoubleBeam,
+    /// Layer damping per unit length C (N·s/m²).
+    pub c: f64,
+    /// Translational end dashpots c_z (N·s/m): [upper, lower] × [x = 0, x = L]; they act
+    /// only at elastic ends.
+    pub end_dashpots: [[f64; 2]; 2],
+}
+
+/// One complex natural frequency.
+#[derive(Copy, Clone, Debug, PartialEq)]
+pub struct ComplexMode {
+    /// ω = ω_D + i·(decay rate) (rad/s), e^{iωt} time dependence.
+    pub omega: c64,
+    /// The undamped frequency (C = 0) it was followed from (rad/s).
+    pub undamped: f64,
+}
+
+impl ComplexMode {
+    /// Damped natural frequency ω_D = Re ω (rad/s); 0 when over-damped.
+    pub fn damped_frequency(&self) -> f64 {
+        if self.over_damped() {
+            0.0
+        } else {
+            self.omega.re
+        }
+    }
+
+    /// Damping ratio ξ = Im ω / |ω|.
+    pub fn damping_ratio(&self) -> f64 {
+        self.omega.im / self.omega.norm()
+    }
+
+    /// Whether the mode no longer oscillates (Re ω = 0 to 1e-9 relative).
+    pub fn over_damped(&self) -> bool {
+        self.omega.re.abs() <= 1e-9 * self.omega.norm()
+    }
+}
+
+/// Why a complex root could not be followed.
+#[derive(Debug, thiserror::Error, PartialEq)]
+pub enum DampedError {
+    /// Invalid parameters.
+    #[error("{0}")]
+    Invalid(String),
+    /// The secant iteration failed at some step of the continuation.
+    #[error("the root followed from ω = {undamped} rad/s was lost at C = {c} N·s/m²")]
+    Lost {
+        /// Starting undamped frequency (rad/s).
+        undamped: f64,
+        /// Layer damping at which it failed.
+        c: f64,
+    },
+}
+
+/// Continuation steps from C = 0 to the target C.
+const STEPS: usize = 40;
+/// Secant iterations per step.
+const MAX_ITER: usize = 60;
+
+impl DampedDoubleBeam {
+    /// The system matrix A(ω) at layer damping `c`.
+    fn system_matrix(&self, w: c64, c: f64) -> Mat<c64> {
+        let e = &self.elastic;
+        let kt = c64::new(e.k, 0.0) + c64::new(0.0, c) * w;
+        let w2 = w * w;
+        let mut a = Mat::<c64>::zeros(8, 8);
+        for i in 0..2 {
+            for k in 0..3 {
+                a[(4 * i + k, 4 * i + k + 1)] = c64::new(1.0, 0.0);
+            }
+        }
+        let (e1, e2, m1, m2) = (e.upper.ei, e.lower.ei, e.upper.m, e.lower.m);
+        // W₁'''' = [(m₁ω² − K̃)W₁ + K̃W₂]/e₁, W₂'''' = [K̃W₁ + (m₂ω² − K̃)W₂]/e₂
+        a[(3, 0)] = (w2 * m1 - kt) / e1;
+        a[(3, 4)] = kt / e1;
+        a[(7, 0)] = kt / e2;
+        a[(7, 4)] = (w2 * m2 - kt) / e2;
+        a
+    }
+
+    /// det[B₀; B_L e^{AL}] at ω for layer damping `c` (dashpots scaled with it).
+    fn characteristic(&self, w: c64, c: f64) -> c64 {
+        let e = &self.elastic;
+        let phi = expm(&(self.system_matrix(w, c) * faer::Scale(c64::new(e.length, 0.0))));
+        let frac = if self.c > 0.0 { c / self.c } else { 0.0 };
+        let mut m = Mat::<c64>::zeros(8, 8);
+        let mut row = 0;
+        for (i, beam) in [e.upper, e.lower].iter().enumerate() {
+            for (side, end) in [beam.start, beam.end].into_iter().enumerate() {
+                let at_start = side == 0;
+                let sign = if at_start { 1.0 } else { -1.0 };
+                // rows Σ coef_k W^{(k)} = 0, with k̃ = kz + iω c_z
+                let rows: [[(usize, c64); 2]; 2] = match end {
+                    End::SimplySupported => [[(0, one()), (0, zero())], [(2, one()), (2, zero())]],
+                    End::Clamped => [[(0, one()), (0, zero())], [(1, one()), (1, zero())]],
+                    End::Free => [[(2, one()), (2, zero())], [(3, one()), (3, zero())]],
+                    End::Elastic { kz, kr } => {
+                        let kzt = c64::new(kz, 0.0)
+                            + c64::new(0.0, frac * self.end_dashpots[i][side]) * w;
+                        [
+                            [(3, c64::new(beam.ei, 0.0)), (0, kzt * sign)],
+                            [(2, c64::new(beam.ei, 0.0)), (1, c64::new(-sign * kr, 0.0))],
+                        ]
+                    }
+                };
+                for r in rows {
+                    for (deriv, coef) in r {
+                        let col = 4 * i + deriv;
+                        if at_start {
+                            m[(row, col)] += coef;
+                        } else {
+                            for j in 0..8 {
+                                m[(row, j)] += coef * phi[(col, j)];
+                            }
+                        }
+                    }
+                    row += 1;
+                }
+            }
+        }
+        // positive scaling of each row to unit max modulus keeps roots and conditioning
+        for r in 0..8 {
+            let s = (0..8).map(|j| m[(r, j)].norm()).fold(0.0, f64::max);
+            if s > 0.0 {
+                for j in 0..8 {
+                    m[(r, j)] /= s;
+                }
+            }
+        }
+        m.determinant()
+    }
+
+    /// Follows each undamped frequency in `undamped` (rad/s, from
+    /// [`DoubleBeam::natural_frequencies`] of `self.elastic`) to the layer damping `self.c`.
+    pub fn complex_frequencies(&self, undamped: &[f64]) -> Result<Vec<ComplexMode>, DampedError> {
+        self.elastic
+            .validate()
+            .map_err(|e| DampedError::Invalid(e.to_string()))?;
+        if !(self.c.is_finite() && self.c >= 0.0) {
+            return Err(DampedError::Invalid(format!(
+                "layer damping C must be ≥ 0 (N·s/m²), found {}",
+                self.c
+            )));
+        }
+        let mut out = Vec::new();
+        for &w0 in undamped.iter().filter(|w| **w > 0.0) {
+            let mut w = c64::new(w0, 0.0);
+            let mut prev = w;
+            for step in 1..=STEPS {
+                let c = self.c * step as f64 / STEPS as f64;
+                // linear extrapolation along the path as the first guess
+                let guess = w + (w - prev);
+                prev = w;
+                w = self
+                    .secant(guess, c)
+                    .ok_or(DampedError::Lost { undamped: w0, c })?;
+            }
+            out.push(ComplexMode {
+                omega: w,
+                undamped: w0,
+            });
+        }
+        Ok(out)
+    }
+
+    /// Secant iteration on the characteristic function from `w0`.
+    fn secant(&self, w0: c64, c: f64) -> Option<c64> {
+        let h = 1e-7 * w0.norm().max(1e-3);
+        let (mut a, mut b) = (w0, w0 + c64::new(h, h));
+        let (mut fa, mut fb) = (self.characteristic(a, c), self.characteristic(b, c));
+        for _ in 0..MAX_ITER {
+            if fb == c64::new(0.0, 0.0) {
+                return Some(b);
+            }
+            let d = fb - fa;
+            if d.norm() == 0.0 {
+                return None;
+            }
+            let next = b - fb * (b - a) / d;
+            if !(next.re.is_finite() && next.im.is_finite()) {
+                return None;
+            }
+            if (next - b).norm() <= 1e-13 * next.norm() {
+                return Some(next);
+            }
+            (a, fa) = (b, fb);
+            b = next;
+            fb = self.characteristic(b, c);
+        }
+        None
+    }
+}
+
+fn one() -> c64 {
+    c64::new(1.0, 0.0)
+}
+
+fn zero() -> c64 {
+    c64::new(0.0, 0.0)
+}
+
+/// Matrix exponential by scaling and squaring with a degree-20 Taylor polynomial
+/// (‖A/2^s‖₁ ≤ 0.5 makes the truncation error below 1e-25; Moler and Van Loan 2003, §3).
+fn expm(a: &Mat<c64>) -> Mat<c64> {
+    let n = a.nrows();
+    let norm = (0..n)
+        .map(|j| (0..n).map(|i| a[(i, j)].norm()).sum::<f64>())
+        .fold(0.0, f64::max);
+    let s = if norm > 0.5 {
+        (norm / 0.5).log2().ceil() as i32
+    } else {
+        0
+    };
+    let x = a * faer::Scale(c64::new(0.5f64.powi(s), 0.0));
+    let mut term = Mat::<c64>::identity(n, n);
+    let mut sum = term.clone();
+    for k in 1..=20 {
+        term = &term * &x * faer::Scale(c64::new(1.0 / k as f64, 0.0));
+        sum += &term;
+    }
+    for _ in 0..s {
+        sum = &sum * &sum;
+    }
+    sum
+}
+
+#[cfg(test)]
+mod tests {
+    use super::super::double_beam::Beam;
+    use super::*;
+
+    fn case(k: f64, c: f64, e1: f64, m1: f64) -> DampedDoubleBeam {
+        let sp = End::Elastic { kz: k, kr: 0.0 };
+        let ss = End::SimplySupported;
+        DampedDoubleBeam {
+            elastic: DoubleBeam {
+                length: 10.0,
+                upper: Beam {
+                    ei: e1 * 4e6,
+                    m: m1 * 100.0,
+                    start: sp,
+                    end: sp,
+                },
+                lower: Beam {
+                    ei: 4e6,
+                    m: 100.0,
+                    start: ss,
+                    end: ss,
+                },
+                k,
+            },
+            c,
+            end_dashpots: [[c, c], [0.0, 0.0]],
+        }
+    }
+
+    #[test]
+    fn transfer_matrix_roots_equal_the_stable_basis_roots_when_undamped() {
+        // C = 0: the secant on det[B₀; B_L e^{AL}] stays on the real roots (1e-10)
+        let db = case(1e4, 0.0, 1.0, 1.0);
+        let w = db.elastic.natural_frequencies(130.0, &[]).unwrap();
+        let z = db.complex_frequencies(&w).unwrap();
+        for (m, w) in z.iter().zip(&w) {
+            assert!(
+                (m.omega.re - w).abs() < 1e-10 * w && m.omega.im.abs() < 1e-10 * w,
+                "{m:?} vs {w}"
+            );
+        }
+    }
+
+    #[test]
+    fn matrix_exponential_of_a_rotation() {
+        // exp([[0, θ], [−θ, 0]]) = [[cos θ, sin θ], [−sin θ, cos θ]] to 1e-14
+        let t = 7.3;
+        let a = Mat::<c64>::from_fn(2, 2, |i, j| match (i, j) {
+            (0, 1) => c64::new(t, 0.0),
+            (1, 0) => c64::new(-t, 0.0),
+            _ => c64::new(0.0, 0.0),
+        });
+        let e = expm(&a);
+        assert!((e[(0, 0)].re - t.cos()).abs() < 1e-13 && (e[(0, 1)].re - t.sin()).abs() < 1e-13);
+    }
+}
