@@ -13,6 +13,7 @@ pub mod eigen;
 mod error;
 mod linear;
 pub mod statics;
+pub mod transient;
 
 pub use error::SolveError;
 pub use linear::{Inertia, SymmetricFactor};
