@@ -1,6 +1,6 @@
 //! Runs a deck's analyses: build the model, number the DOFs, assemble once, solve.
 
-use crate::deck::{self, Analysis, Built, Deck, MethodSpec};
+use crate::deck::{self, Analysis, Built, Deck, IntegratorSpec, MethodSpec};
 use fe_core::{Assembler, Coeffs, DofMap, FeError};
 use solvers::eigen::{self, EigenMethod, EigenOptions, ModeRequest, Modes};
 use solvers::SolveError;
@@ -25,6 +25,21 @@ pub enum Outcome {
     Modal(Modes),
     /// Static displacements over the equations.
     Static(Vec<f64>),
+    /// A transient run: peaks at the output points and the history file.
+    Transient(TransientResult),
+}
+
+/// What a transient analysis reports.
+#[derive(Debug)]
+pub struct TransientResult {
+    /// Steps taken.
+    pub steps: usize,
+    /// Time step (s).
+    pub dt: f64,
+    /// The history CSV (file name in the output folder).
+    pub history_csv: String,
+    /// Peaks per output point.
+    pub peaks: Vec<crate::transient::Peaks>,
 }
 
 /// One finished analysis with the model it ran on.
@@ -83,11 +98,15 @@ fn solve_error(built: &Built, dofs: &DofMap, e: SolveError) -> String {
     }
 }
 
-/// Runs one analysis of a validated deck.
-pub fn run_one(d: &Deck, a: &Analysis) -> Result<AnalysisResult, RunError> {
+/// Runs one analysis of a validated deck; transient histories are streamed into `out`.
+pub fn run_one(
+    d: &Deck,
+    a: &Analysis,
+    out: Option<&std::path::Path>,
+) -> Result<AnalysisResult, RunError> {
     let name = a.name().to_string();
     let fail = |message: String| RunError {
-        analysis: name.clone(),
+        analysis: a.name().to_string(),
         message,
     };
     let built = deck::build(d, a.layers());
@@ -146,6 +165,119 @@ pub fn run_one(d: &Deck, a: &Analysis) -> Result<AnalysisResult, RunError> {
                 ));
             }
             Outcome::Modal(modes)
+        }
+        Analysis::Transient {
+            dt,
+            duration,
+            integrator,
+            beta,
+            gamma,
+            alpha,
+            rho_inf,
+            rayleigh,
+            output_every,
+            points,
+            speed,
+            daf,
+            ..
+        } => {
+            use crate::transient::{DeckLoads, HistoryWriter, Probe};
+            use solvers::transient::{integrate, AlphaParams, LinearSystem, LoadHistory, TimeGrid};
+            let out =
+                out.ok_or_else(|| fail("a transient analysis needs an output folder".into()))?;
+            let m = asm.assemble(&built.model, Coeffs::MASS);
+            let (a0, a1) = rayleigh.map_or((0.0, 0.0), |r| r.coefficients());
+            let c = asm.assemble(
+                &built.model,
+                Coeffs {
+                    m: a0,
+                    c: 1.0,
+                    k: a1,
+                },
+            );
+            let params = match integrator {
+                IntegratorSpec::Newmark => Ok(AlphaParams::newmark(
+                    beta.unwrap_or(0.25),
+                    gamma.unwrap_or(0.5),
+                )),
+                IntegratorSpec::Hht => AlphaParams::hht(alpha.unwrap_or(-0.05)),
+                IntegratorSpec::GeneralizedAlpha => {
+                    AlphaParams::generalized_alpha(rho_inf.unwrap_or(0.8))
+                }
+            }
+            .map_err(|e| fail(e.to_string()))?;
+            let steps = (duration / dt).round().max(1.0) as usize;
+            let mut loads = DeckLoads::new(d, &built, &dofs, *speed);
+            if loads.has_moving() && loads.crossing_time() > duration + 0.5 * dt {
+                warnings.push(format!(
+                    "the moving loads leave the structure at t = {:.4} s, after the end of the run ({duration} s)",
+                    loads.crossing_time()
+                ));
+            }
+            let probes: Vec<Probe> = points
+                .iter()
+                .map(|p| Probe::new(&built, &dofs, p))
+                .collect();
+            let file = format!("{name}_history.csv");
+            let io = |e: std::io::Error| {
+                fail(format!("cannot write {}: {e}", out.join(&file).display()))
+            };
+            let mut writer =
+                HistoryWriter::create(&out.join(&file), probes, *output_every as usize)
+                    .map_err(io)?;
+            let zeros = vec![0.0; dofs.n_eq()];
+            let sys = LinearSystem {
+                k: &k,
+                m: &m,
+                c: &c,
+            };
+            let res = integrate(
+                sys,
+                params,
+                TimeGrid { dt: *dt, steps },
+                &zeros,
+                &zeros,
+                &mut loads,
+                &mut writer,
+            );
+            let res = res.map_err(|e| {
+                fail(match e {
+                    solvers::transient::TransientError::Setup(e) => solve_error(&built, &dofs, e),
+                    e => e.to_string(),
+                })
+            });
+            let mut peaks = writer.finish().map_err(io)?;
+            res?;
+            if *daf {
+                // quasi-static response K u = f(t) at every step: the reference of the DAF
+                let mut fac = solvers::SymmetricFactor::analyze(k.symbolic())
+                    .map_err(|e| fail(e.to_string()))?;
+                fac.factor(k.as_ref())
+                    .map_err(|e| fail(solve_error(&built, &dofs, e)))?;
+                let probes: Vec<Probe> = points
+                    .iter()
+                    .map(|p| Probe::new(&built, &dofs, p))
+                    .collect();
+                let mut f = vec![0.0; dofs.n_eq()];
+                let mut max = vec![0.0f64; probes.len()];
+                for step in 0..=steps {
+                    loads.load_into(step as f64 * dt, &mut f);
+                    let n = f.len();
+                    fac.solve_in_place(faer::MatMut::from_column_major_slice_mut(&mut f, n, 1));
+                    for (mx, p) in max.iter_mut().zip(&probes) {
+                        *mx = mx.max(p.value(&f).abs());
+                    }
+                }
+                for (pk, mx) in peaks.iter_mut().zip(max) {
+                    pk.static_abs_max = Some(mx);
+                }
+            }
+            Outcome::Transient(TransientResult {
+                steps,
+                dt: *dt,
+                history_csv: file,
+                peaks,
+            })
         }
         Analysis::Static { .. } => {
             let f = asm.load_vector(&built.model, &dofs).map_err(fe)?;

@@ -8,4 +8,5 @@
 pub mod analysis;
 pub mod deck;
 pub mod output;
+pub mod transient;
 pub mod verify;

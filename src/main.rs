@@ -206,7 +206,7 @@ fn run(deck_path: &std::path::Path, out: &std::path::Path) -> ExitCode {
     let mut analyses = serde_json::Map::new();
     let mut code = ExitCode::SUCCESS;
     for a in &d.analysis {
-        match analysis::run_one(&d, a) {
+        match analysis::run_one(&d, a, Some(out)) {
             Ok(r) => {
                 // a closed stdout (vbi run ... | head) must not abort the run
                 let _ = std::io::stdout().write_all(output::table(&r).as_bytes());

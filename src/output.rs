@@ -107,6 +107,27 @@ pub fn write_analysis(dir: &Path, r: &AnalysisResult) -> std::io::Result<Value> 
                 json!("mass (phi^T M phi = 1, units m/sqrt(kg))"),
             );
         }
+        Outcome::Transient(tr) => {
+            e.insert("type".into(), json!("transient"));
+            e.insert("steps".into(), json!(tr.steps));
+            e.insert("dt_s".into(), json!(tr.dt));
+            e.insert("history_csv".into(), json!(tr.history_csv));
+            let mut pts = Map::new();
+            for p in &tr.peaks {
+                let mut v = json!({
+                    "uz_max_m": num(p.uz_max.0), "t_at_uz_max_s": p.uz_max.1,
+                    "uz_min_m": num(p.uz_min.0), "t_at_uz_min_s": p.uz_min.1,
+                    "uz_abs_max_m": num(p.uz_abs_max()),
+                    "vz_abs_max_m_s": num(p.vz_abs_max), "az_abs_max_m_s2": num(p.az_abs_max),
+                });
+                if let Some(s) = p.static_abs_max {
+                    v["static_uz_abs_max_m"] = num(s);
+                    v["daf"] = num(p.uz_abs_max() / s);
+                }
+                pts.insert(p.name.clone(), v);
+            }
+            e.insert("points".into(), Value::Object(pts));
+        }
         Outcome::Static(u) => {
             let file = format!("{}_displacements.csv", r.name);
             let header = ["uz_m".to_string(), "ry_rad".to_string()];
@@ -163,6 +184,26 @@ pub fn table(r: &AnalysisResult) -> String {
                     "  Sturm check: {} eigenvalues below {:.4e} rad²/s², {} found",
                     st.count, st.shift, st.found
                 );
+            }
+        }
+        Outcome::Transient(tr) => {
+            let _ = writeln!(
+                s,
+                "analysis \"{}\": transient, {} steps of {} s ({} DOFs)",
+                r.name, tr.steps, tr.dt, r.size.dofs
+            );
+            for p in &tr.peaks {
+                let _ = write!(
+                    s,
+                    "  point {:<14} max |uz| = {:.6e} m, max |az| = {:.4e} m/s²",
+                    p.name,
+                    p.uz_abs_max(),
+                    p.az_abs_max
+                );
+                if let Some(st) = p.static_abs_max {
+                    let _ = write!(s, ", DAF = {:.4}", p.uz_abs_max() / st);
+                }
+                s.push('\n');
             }
         }
         Outcome::Static(u) => {

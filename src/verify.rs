@@ -136,7 +136,7 @@ pub fn verify_one(d: &Deck, a: &Analysis) -> Result<Verification, String> {
         shift: *shift,
         layers: layers.clone(),
     };
-    let r = run_one(d, &extended).map_err(|e| e.to_string())?;
+    let r = run_one(d, &extended, None).map_err(|e| e.to_string())?;
     let Outcome::Modal(m) = r.outcome else {
         unreachable!("modal analysis")
     };

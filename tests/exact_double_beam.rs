@@ -198,7 +198,7 @@ fn fe_mode_shapes_match_the_exact_modes() {
     let text = with_elements(&example("ch2_case3.toml"), 200);
     let d = deck::parse(&text, "c3.toml").unwrap();
     let a = &d.analysis[0];
-    let r = vbi::analysis::run_one(&d, a).unwrap();
+    let r = vbi::analysis::run_one(&d, a, None).unwrap();
     let vbi::analysis::Outcome::Modal(fe) = &r.outcome else {
         panic!()
     };

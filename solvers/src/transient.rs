@@ -145,19 +145,27 @@ fn axpy(y: &mut [f64], a: &SpMat, x: &[f64], s: f64) {
     );
 }
 
-/// Integrates from (u0, v0) at t = 0 for `steps` steps of `dt`; a0 from the equation of
-/// motion. Returns the number of steps taken.
+/// A uniform time grid: `steps` steps of `dt` (s) from t = 0.
+#[derive(Copy, Clone, Debug, PartialEq)]
+pub struct TimeGrid {
+    /// Time step Δt (s).
+    pub dt: f64,
+    /// Number of steps.
+    pub steps: usize,
+}
+
+/// Integrates from (u0, v0) at t = 0 over `grid`; a0 from the equation of motion.
+/// Returns the number of steps taken.
 pub fn integrate(
     sys: LinearSystem,
     p: AlphaParams,
-    dt: f64,
-    steps: usize,
+    grid: TimeGrid,
     u0: &[f64],
     v0: &[f64],
     loads: &mut dyn LoadHistory,
     obs: &mut dyn StepObserver,
 ) -> Result<usize, TransientError> {
-    let n = u0.len();
+    let (n, dt, steps) = (u0.len(), grid.dt, grid.steps);
     if !(dt.is_finite() && dt > 0.0) {
         return Err(
             SolveError::BadRequest(format!("time step must be positive, found {dt}")).into(),
@@ -301,8 +309,10 @@ mod tests {
                 c: &c,
             },
             AlphaParams::newmark(0.25, 0.5),
-            1e-3,
-            10_000,
+            TimeGrid {
+                dt: 1e-3,
+                steps: 10_000,
+            },
             &u0,
             &v0,
             &mut NoLoad,
@@ -365,8 +375,7 @@ mod tests {
                         c: &c,
                     },
                     params,
-                    dt,
-                    steps,
+                    TimeGrid { dt, steps },
                     &phi,
                     &vec![0.0; n],
                     &mut NoLoad,
@@ -403,8 +412,7 @@ mod tests {
                 c: &c,
             },
             AlphaParams::newmark(0.0, 0.5),
-            dt,
-            100_000,
+            TimeGrid { dt, steps: 100_000 },
             &u0,
             &vec![0.0; 30],
             &mut NoLoad,

@@ -25,10 +25,13 @@ pub struct BeamInfo {
 /// A model built from a deck.
 #[derive(Debug)]
 pub struct Built {
-    /// The FE model.
+    /// The FE model; `model.loads` holds every point and distributed load at its
+    /// amplitude (time factor 1), as statics uses them.
     pub model: Model,
     /// The deck's beams, in deck order.
     pub beams: Vec<BeamInfo>,
+    /// The same loads grouped by deck load with their time functions (transients).
+    pub load_groups: Vec<(Vec<NodalLoad>, TimeFunction)>,
 }
 
 /// Layer k and c (N/m², N·s/m²) after the analysis' overrides.
@@ -167,10 +170,20 @@ pub fn build(d: &Deck, overrides: &BTreeMap<String, LayerOverride>) -> Built {
             m.j,
         )));
     }
-    for l in &d.load {
-        add_load(&mut model, l, &beams);
+    let load_groups: Vec<(Vec<NodalLoad>, TimeFunction)> = d
+        .load
+        .iter()
+        .filter_map(|l| nodal_loads(l, &beams))
+        .collect();
+    model.loads = load_groups
+        .iter()
+        .flat_map(|g| g.0.iter().copied())
+        .collect();
+    Built {
+        model,
+        beams,
+        load_groups,
     }
-    Built { model, beams }
 }
 
 /// A support at a beam node: fixed DOFs or springs to ground.
@@ -196,33 +209,50 @@ fn support(model: &mut Model, n: NodeId, spec: &EndSpec, layers: &BTreeMap<Strin
     }
 }
 
-/// Consistent nodal loads of a deck load (Hermite shape functions of the loaded elements).
-fn add_load(model: &mut Model, l: &Load, beams: &[BeamInfo]) {
+/// The four DOFs of element `e` of a beam: [uz_a, ry_a, uz_b, ry_b].
+pub fn element_dofs(b: &BeamInfo, e: usize) -> [NodeDof; 4] {
+    let (a, z) = (b.nodes[e], b.nodes[e + 1]);
+    [(a, Dof::Uz), (a, Dof::Ry), (z, Dof::Uz), (z, Dof::Ry)].map(|(n, d)| NodeDof::new(n, d))
+}
+
+/// Consistent nodal loads of a point or distributed deck load (Hermite shape functions
+/// of the loaded elements) with its time function; `None` for moving loads.
+fn nodal_loads(l: &Load, beams: &[BeamInfo]) -> Option<(Vec<NodalLoad>, TimeFunction)> {
     let beam_of = |name: &str| {
         beams
             .iter()
             .find(|b| b.name == name)
             .expect("validated beam reference")
     };
-    let dofs = |b: &BeamInfo, e: usize| {
-        let (a, z) = (b.nodes[e], b.nodes[e + 1]);
-        [(a, Dof::Uz), (a, Dof::Ry), (z, Dof::Uz), (z, Dof::Ry)].map(|(n, d)| NodeDof::new(n, d))
-    };
+    let mut out = Vec::new();
     let mut push = |d: [NodeDof; 4], f: [f64; 4]| {
-        model.loads.extend(
+        out.extend(
             d.into_iter()
                 .zip(f)
                 .map(|(dof, value)| NodalLoad { dof, value }),
-        );
+        )
     };
-    match l {
-        Load::Point { beam, x, fz, my } => {
+    let time = match l {
+        Load::Point {
+            beam,
+            x,
+            fz,
+            my,
+            time,
+        } => {
             let b = beam_of(beam);
             let (e, xi) = b.mesh.locate(*x).expect("validated load position");
             let len = b.mesh.x[e + 1] - b.mesh.x[e];
-            push(dofs(b, e), hermite::point_load(xi, len, *fz, *my));
+            push(element_dofs(b, e), hermite::point_load(xi, len, *fz, *my));
+            time
         }
-        Load::Distributed { beam, q, from, to } => {
+        Load::Distributed {
+            beam,
+            q,
+            from,
+            to,
+            time,
+        } => {
             let b = beam_of(beam);
             let m = &b.mesh;
             let (a, z) = (from.unwrap_or(m.x[0]), to.unwrap_or(m.x[m.x.len() - 1]));
@@ -232,11 +262,14 @@ fn add_load(model: &mut Model, l: &Load, beams: &[BeamInfo]) {
                 if s1 > s0 {
                     let len = x1 - x0;
                     push(
-                        dofs(b, e),
+                        element_dofs(b, e),
                         hermite::segment_load(*q, len, (s0 - x0) / len, (s1 - x0) / len),
                     );
                 }
             }
+            time
         }
-    }
+        Load::Moving { .. } => return None,
+    };
+    Some((out, time.clone()))
 }

@@ -282,6 +282,9 @@ pub enum Load {
         /// Moment about y (N·m).
         #[serde(default)]
         my: f64,
+        /// Time variation (transient analyses), default constant.
+        #[serde(default)]
+        time: TimeFunction,
     },
     /// A uniform load q over [from, to] (default the whole beam).
     Distributed {
@@ -293,7 +296,137 @@ pub enum Load {
         from: Option<f64>,
         /// End (m), default the beam end.
         to: Option<f64>,
+        /// Time variation (transient analyses), default constant.
+        #[serde(default)]
+        time: TimeFunction,
     },
+    /// Point forces moving along a beam at constant speed (transient analyses only): the
+    /// force j is at x = x0 + v·t − axles[j] while on the beam.
+    Moving {
+        /// Beam name.
+        beam: String,
+        /// Force of each axle (N), positive up (a train's weight is negative).
+        fz: f64,
+        /// Speed v (m/s), > 0; a transient analysis may override it.
+        speed: f64,
+        /// Position of the first axle at t = 0 (m), default the beam start.
+        x0: Option<f64>,
+        /// Distances of the axles behind the first (m), default [0] (a single force).
+        #[serde(default = "single_axle")]
+        axles: Vec<f64>,
+        /// Circular frequency Ω (rad/s) of a moving harmonic force fz·sin Ωt; default none.
+        omega: Option<f64>,
+    },
+}
+
+fn single_axle() -> Vec<f64> {
+    vec![0.0]
+}
+
+/// Time variation g(t) of a load: F(t) = F·g(t).
+#[derive(Clone, Debug, Default, Deserialize, PartialEq)]
+#[serde(deny_unknown_fields, tag = "type", rename_all = "snake_case")]
+pub enum TimeFunction {
+    /// g = 1.
+    #[default]
+    Constant,
+    /// g = sin(Ωt + φ).
+    Harmonic {
+        /// Ω (rad/s).
+        omega: f64,
+        /// φ (rad), default 0.
+        #[serde(default)]
+        phase: f64,
+    },
+    /// g piecewise linear through (t_i, g_i), held constant outside the table.
+    Table {
+        /// Times (s), increasing.
+        t: Vec<f64>,
+        /// Factors g_i.
+        value: Vec<f64>,
+    },
+}
+
+impl TimeFunction {
+    /// g(t).
+    pub fn at(&self, t: f64) -> f64 {
+        match self {
+            TimeFunction::Constant => 1.0,
+            TimeFunction::Harmonic { omega, phase } => (omega * t + phase).sin(),
+            TimeFunction::Table { t: ts, value } => {
+                let i = ts.partition_point(|&x| x <= t);
+                if i == 0 {
+                    value[0]
+                } else if i == ts.len() {
+                    value[ts.len() - 1]
+                } else {
+                    let r = (t - ts[i - 1]) / (ts[i] - ts[i - 1]);
+                    value[i - 1] + r * (value[i] - value[i - 1])
+                }
+            }
+        }
+    }
+}
+
+/// Time integrator of a transient analysis.
+#[derive(Copy, Clone, Debug, Default, Deserialize, PartialEq, Eq)]
+#[serde(rename_all = "snake_case")]
+pub enum IntegratorSpec {
+    /// Newmark-β (β, γ; default average acceleration ¼, ½).
+    #[default]
+    Newmark,
+    /// HHT-α (α ∈ [−1/3, 0]).
+    Hht,
+    /// Generalized-α (ρ∞ ∈ [0, 1]).
+    GeneralizedAlpha,
+}
+
+/// Rayleigh damping C += a₀M + a₁K, given directly or by two frequencies and ratios.
+#[derive(Copy, Clone, Debug, Default, Deserialize, PartialEq)]
+#[serde(deny_unknown_fields)]
+pub struct RayleighSpec {
+    /// a₀ (1/s).
+    pub alpha: Option<f64>,
+    /// a₁ (s).
+    pub beta: Option<f64>,
+    /// First frequency (Hz).
+    pub f1_hz: Option<f64>,
+    /// Damping ratio at f1.
+    pub zeta1: Option<f64>,
+    /// Second frequency (Hz).
+    pub f2_hz: Option<f64>,
+    /// Damping ratio at f2.
+    pub zeta2: Option<f64>,
+}
+
+impl RayleighSpec {
+    /// (a₀, a₁); from frequencies: a₀ = 2ω₁ω₂(ζ₁ω₂ − ζ₂ω₁)/(ω₂² − ω₁²),
+    /// a₁ = 2(ζ₂ω₂ − ζ₁ω₁)/(ω₂² − ω₁²) (Chopra 2012, Eq. 11.4.9). Validated form assumed.
+    pub fn coefficients(&self) -> (f64, f64) {
+        match (self.f1_hz, self.zeta1, self.f2_hz, self.zeta2) {
+            (Some(f1), Some(z1), Some(f2), Some(z2)) => {
+                let (w1, w2) = (std::f64::consts::TAU * f1, std::f64::consts::TAU * f2);
+                let d = w2 * w2 - w1 * w1;
+                (
+                    2.0 * w1 * w2 * (z1 * w2 - z2 * w1) / d,
+                    2.0 * (z2 * w2 - z1 * w1) / d,
+                )
+            }
+            _ => (self.alpha.unwrap_or(0.0), self.beta.unwrap_or(0.0)),
+        }
+    }
+}
+
+/// An output point of a transient analysis.
+#[derive(Clone, Debug, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct PointSpec {
+    /// Name used in the CSV header and summary.json.
+    pub name: String,
+    /// Beam name.
+    pub beam: String,
+    /// Position (m), anywhere on the beam (Hermite interpolation between nodes).
+    pub x: f64,
 }
 
 /// Per-analysis change of a layer's properties.
@@ -319,6 +452,10 @@ pub enum MethodSpec {
     Lanczos,
 }
 
+fn one() -> i64 {
+    1
+}
+
 /// An analysis.
 #[derive(Debug, Deserialize)]
 #[serde(deny_unknown_fields, tag = "type", rename_all = "snake_case")]
@@ -340,6 +477,43 @@ pub enum Analysis {
         #[serde(default)]
         layers: BTreeMap<String, LayerOverride>,
     },
+    /// Direct time integration from rest.
+    Transient {
+        /// Unique name.
+        name: String,
+        /// Time step Δt (s).
+        dt: f64,
+        /// Duration (s).
+        duration: f64,
+        /// Integrator, default newmark.
+        #[serde(default)]
+        integrator: IntegratorSpec,
+        /// Newmark β, default ¼.
+        beta: Option<f64>,
+        /// Newmark γ, default ½.
+        gamma: Option<f64>,
+        /// HHT α, default −0.05.
+        alpha: Option<f64>,
+        /// Generalized-α ρ∞, default 0.8.
+        rho_inf: Option<f64>,
+        /// Rayleigh damping (added to the elements' damping).
+        rayleigh: Option<RayleighSpec>,
+        /// Write every k-th step to the history CSV (peaks use every step), default 1.
+        #[serde(default = "one")]
+        output_every: i64,
+        /// Output points.
+        #[serde(default)]
+        points: Vec<PointSpec>,
+        /// Speed (m/s) of every moving load in this analysis.
+        speed: Option<f64>,
+        /// Also compute the quasi-static response and the dynamic amplification factor
+        /// DAF = max|w_dyn| / max|w_static| at each point.
+        #[serde(default)]
+        daf: bool,
+        /// Layer property overrides for this analysis, by layer name.
+        #[serde(default)]
+        layers: BTreeMap<String, LayerOverride>,
+    },
     /// Linear statics K u = f under the deck's loads.
     Static {
         /// Unique name.
@@ -354,14 +528,18 @@ impl Analysis {
     /// The analysis name.
     pub fn name(&self) -> &str {
         match self {
-            Analysis::Modal { name, .. } | Analysis::Static { name, .. } => name,
+            Analysis::Modal { name, .. }
+            | Analysis::Static { name, .. }
+            | Analysis::Transient { name, .. } => name,
         }
     }
 
     /// Its layer overrides.
     pub fn layers(&self) -> &BTreeMap<String, LayerOverride> {
         match self {
-            Analysis::Modal { layers, .. } | Analysis::Static { layers, .. } => layers,
+            Analysis::Modal { layers, .. }
+            | Analysis::Static { layers, .. }
+            | Analysis::Transient { layers, .. } => layers,
         }
     }
 }

@@ -42,6 +42,25 @@ impl Checker<'_> {
         }
     }
 
+    fn time_function(&mut self, key: KeyPath, t: &TimeFunction) {
+        match t {
+            TimeFunction::Constant => {}
+            TimeFunction::Harmonic { omega, phase } => {
+                self.finite(key.key("omega"), *omega, "rad/s");
+                self.finite(key.key("phase"), *phase, "rad");
+            }
+            TimeFunction::Table { t, value } => {
+                let ok = !t.is_empty()
+                    && t.len() == value.len()
+                    && t.iter().chain(value.iter()).all(|v| v.is_finite())
+                    && t.windows(2).all(|w| w[1] > w[0]);
+                if !ok {
+                    self.fail(key, "expected equally long lists `t` (s, increasing) and `value` of finite numbers".into());
+                }
+            }
+        }
+    }
+
     fn unique<'s>(&mut self, what: &str, names: impl Iterator<Item = &'s str>) {
         let mut seen = HashSet::new();
         for (i, n) in names.enumerate() {
@@ -255,7 +274,14 @@ pub(super) fn validate(d: &Deck, loc: &Locator) -> Vec<Issue> {
     for (i, l) in d.load.iter().enumerate() {
         let k = root.key("load").index(i);
         match l {
-            Load::Point { beam, x, fz, my } => {
+            Load::Point {
+                beam,
+                x,
+                fz,
+                my,
+                time,
+            } => {
+                c.time_function(k.key("time"), time);
                 c.finite(k.key("fz"), *fz, "N");
                 c.finite(k.key("my"), *my, "N·m");
                 if let Some(m) = beam_ref(&mut c, k.key("beam"), beam) {
@@ -271,7 +297,14 @@ pub(super) fn validate(d: &Deck, loc: &Locator) -> Vec<Issue> {
                     }
                 }
             }
-            Load::Distributed { beam, q, from, to } => {
+            Load::Distributed {
+                beam,
+                q,
+                from,
+                to,
+                time,
+            } => {
+                c.time_function(k.key("time"), time);
                 c.finite(k.key("q"), *q, "N/m");
                 if let Some(m) = beam_ref(&mut c, k.key("beam"), beam) {
                     let (x0, x1) = (m.x[0], m.x[m.x.len() - 1]);
@@ -281,9 +314,41 @@ pub(super) fn validate(d: &Deck, loc: &Locator) -> Vec<Issue> {
                     }
                 }
             }
+            Load::Moving { .. } => {}
         }
     }
 
+    for (i, l) in d.load.iter().enumerate() {
+        if let Load::Moving {
+            beam,
+            fz,
+            speed,
+            x0,
+            axles,
+            omega,
+        } = l
+        {
+            let k = root.key("load").index(i);
+            beam_ref(&mut c, k.key("beam"), beam);
+            c.finite(k.key("fz"), *fz, "N");
+            c.positive(k.key("speed"), *speed, "m/s");
+            if let Some(x) = x0 {
+                c.finite(k.key("x0"), *x, "m");
+            }
+            if axles.is_empty() {
+                c.fail(
+                    k.key("axles"),
+                    "expected at least one axle offset (m)".into(),
+                );
+            }
+            for (j, a) in axles.iter().enumerate() {
+                c.non_negative(k.key("axles").index(j), *a, "m behind the first axle");
+            }
+            if let Some(w) = omega {
+                c.finite(k.key("omega"), *w, "rad/s");
+            }
+        }
+    }
     if let Some(v) = &d.verify {
         c.positive(
             root.key("verify").key("tolerance"),

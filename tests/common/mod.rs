@@ -21,10 +21,10 @@ pub fn modal_omegas(text: &str) -> Vec<(String, Vec<f64>)> {
     d.analysis
         .iter()
         .map(|a| {
-            let r = run_one(&d, a).unwrap_or_else(|e| panic!("{e}"));
+            let r = run_one(&d, a, None).unwrap_or_else(|e| panic!("{e}"));
             match r.outcome {
                 Outcome::Modal(m) => (r.name, m.omega()),
-                Outcome::Static(_) => panic!("not modal"),
+                _ => panic!("not modal"),
             }
         })
         .collect()
@@ -75,7 +75,7 @@ pub fn scratch(test: &str) -> std::path::PathBuf {
 pub fn static_uz(text: &str, beam: &str) -> Vec<(f64, f64, f64)> {
     use fe_core::{Dof, NodeDof};
     let d = deck::parse(text, "test.toml").unwrap_or_else(|e| panic!("{e}"));
-    let r = run_one(&d, &d.analysis[0]).unwrap_or_else(|e| panic!("{e}"));
+    let r = run_one(&d, &d.analysis[0], None).unwrap_or_else(|e| panic!("{e}"));
     let Outcome::Static(u) = &r.outcome else {
         panic!("not static")
     };

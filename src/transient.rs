@@ -1,0 +1,279 @@
+//! Transient analyses of a deck: time-varying and moving loads as a
+//! [`LoadHistory`], output points with Hermite interpolation, a streamed history CSV
+//! and peak values.
+
+use crate::deck::{element_dofs, Built, Deck, Load, PointSpec, TimeFunction};
+use elements::hermite;
+use fe_core::DofMap;
+use meshes::LineMesh;
+use solvers::transient::{LoadHistory, StepObserver};
+use std::io::Write;
+
+/// Equation numbers of the four DOFs of element `e` of beam `b`.
+fn element_eqs(built: &Built, dofs: &DofMap, b: usize, e: usize) -> [Option<usize>; 4] {
+    element_dofs(&built.beams[b], e).map(|d| dofs.eq(d))
+}
+
+/// Point forces moving along one beam.
+struct Moving {
+    mesh: LineMesh,
+    eqs: Vec<[Option<usize>; 4]>,
+    fz: f64,
+    speed: f64,
+    x0: f64,
+    axles: Vec<f64>,
+    omega: Option<f64>,
+}
+
+/// The deck's loads over the equations as functions of time.
+pub struct DeckLoads {
+    patterns: Vec<(Vec<f64>, TimeFunction)>,
+    moving: Vec<Moving>,
+}
+
+impl DeckLoads {
+    /// Load patterns of the point/distributed loads and the moving loads, with the moving
+    /// loads' speed replaced by `speed` when given.
+    pub fn new(d: &Deck, built: &Built, dofs: &DofMap, speed: Option<f64>) -> Self {
+        let n = dofs.n_eq();
+        let patterns = built
+            .load_groups
+            .iter()
+            .map(|(loads, g)| {
+                let mut f = vec![0.0; n];
+                for l in loads {
+                    if let Some(e) = dofs.eq(l.dof) {
+                        f[e] += l.value;
+                    }
+                }
+                (f, g.clone())
+            })
+            .collect();
+        let moving = d
+            .load
+            .iter()
+            .filter_map(|l| match l {
+                Load::Moving {
+                    beam,
+                    fz,
+                    speed: v,
+                    x0,
+                    axles,
+                    omega,
+                } => {
+                    let b = built
+                        .beams
+                        .iter()
+                        .position(|b| &b.name == beam)
+                        .expect("validated beam");
+                    let mesh = built.beams[b].mesh.clone();
+                    Some(Moving {
+                        eqs: (0..mesh.n_elements())
+                            .map(|e| element_eqs(built, dofs, b, e))
+                            .collect(),
+                        x0: x0.unwrap_or(mesh.x[0]),
+                        mesh,
+                        fz: *fz,
+                        speed: speed.unwrap_or(*v),
+                        axles: axles.clone(),
+                        omega: *omega,
+                    })
+                }
+                _ => None,
+            })
+            .collect();
+        Self { patterns, moving }
+    }
+
+    /// Whether any moving load exists.
+    pub fn has_moving(&self) -> bool {
+        !self.moving.is_empty()
+    }
+
+    /// Time (s) for every moving load's last axle to leave its beam (0 without moving loads).
+    pub fn crossing_time(&self) -> f64 {
+        self.moving
+            .iter()
+            .map(|m| {
+                let end = m.mesh.x[m.mesh.x.len() - 1];
+                let last = m.axles.iter().copied().fold(0.0, f64::max);
+                (end - m.x0 + last) / m.speed
+            })
+            .fold(0.0, f64::max)
+    }
+}
+
+impl LoadHistory for DeckLoads {
+    fn load_into(&mut self, t: f64, f: &mut [f64]) {
+        f.fill(0.0);
+        for (p, g) in &self.patterns {
+            let s = g.at(t);
+            if s != 0.0 {
+                f.iter_mut().zip(p).for_each(|(a, b)| *a += s * b);
+            }
+        }
+        for m in &self.moving {
+            let amp = m.fz * m.omega.map_or(1.0, |w| (w * t).sin());
+            for &off in &m.axles {
+                // consistent nodal loads Nᵀ(ξ)·F of the element under the axle
+                if let Some((e, xi)) = m.mesh.locate(m.x0 + m.speed * t - off) {
+                    let len = m.mesh.x[e + 1] - m.mesh.x[e];
+                    let n = hermite::shape(xi, len);
+                    for (eq, ni) in m.eqs[e].iter().zip(n) {
+                        if let Some(eq) = eq {
+                            f[*eq] += ni * amp;
+                        }
+                    }
+                }
+            }
+        }
+    }
+}
+
+/// An output point: w(x) = Σ N_i(ξ) d_i over the element containing x.
+pub struct Probe {
+    /// Point name.
+    pub name: String,
+    eqs: [Option<usize>; 4],
+    n: [f64; 4],
+}
+
+impl Probe {
+    /// The probe of a deck point.
+    pub fn new(built: &Built, dofs: &DofMap, p: &PointSpec) -> Self {
+        let b = built
+            .beams
+            .iter()
+            .position(|b| b.name == p.beam)
+            .expect("validated beam");
+        let mesh = &built.beams[b].mesh;
+        let (e, xi) = mesh.locate(p.x).expect("validated point position");
+        Self {
+            name: p.name.clone(),
+            eqs: element_eqs(built, dofs, b, e),
+            n: hermite::shape(xi, mesh.x[e + 1] - mesh.x[e]),
+        }
+    }
+
+    /// The interpolated value of a vector over the equations.
+    pub fn value(&self, x: &[f64]) -> f64 {
+        self.eqs
+            .iter()
+            .zip(self.n)
+            .map(|(e, n)| e.map_or(0.0, |e| n * x[e]))
+            .sum()
+    }
+}
+
+/// Peak values at one output point over all steps.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Peaks {
+    /// Point name.
+    pub name: String,
+    /// Largest uz (m) and its time (s).
+    pub uz_max: (f64, f64),
+    /// Smallest uz (m) and its time (s).
+    pub uz_min: (f64, f64),
+    /// Largest |vz| (m/s).
+    pub vz_abs_max: f64,
+    /// Largest |az| (m/s²).
+    pub az_abs_max: f64,
+    /// Largest |uz| of the quasi-static response (m), when asked for.
+    pub static_abs_max: Option<f64>,
+}
+
+impl Peaks {
+    /// max |uz| (m).
+    pub fn uz_abs_max(&self) -> f64 {
+        self.uz_max.0.abs().max(self.uz_min.0.abs())
+    }
+}
+
+/// Streams t, uz, vz, az of every probe to CSV every k-th step and tracks peaks at every
+/// step. The file is flushed when the writer is dropped, so a run that stops early
+/// leaves a valid CSV up to its last step.
+pub struct HistoryWriter {
+    out: std::io::BufWriter<std::fs::File>,
+    probes: Vec<Probe>,
+    every: usize,
+    /// Peaks so far, one per probe.
+    pub peaks: Vec<Peaks>,
+}
+
+impl HistoryWriter {
+    /// Creates the CSV and writes its header.
+    pub fn create(
+        path: &std::path::Path,
+        probes: Vec<Probe>,
+        every: usize,
+    ) -> std::io::Result<Self> {
+        let mut out = std::io::BufWriter::new(std::fs::File::create(path)?);
+        write!(out, "t_s")?;
+        for p in &probes {
+            write!(out, ",{0}_uz_m,{0}_vz_m_s,{0}_az_m_s2", p.name)?;
+        }
+        writeln!(out)?;
+        let peaks = probes
+            .iter()
+            .map(|p| Peaks {
+                name: p.name.clone(),
+                uz_max: (f64::NEG_INFINITY, 0.0),
+                uz_min: (f64::INFINITY, 0.0),
+                vz_abs_max: 0.0,
+                az_abs_max: 0.0,
+                static_abs_max: None,
+            })
+            .collect();
+        Ok(Self {
+            out,
+            probes,
+            every,
+            peaks,
+        })
+    }
+
+    /// Flushes the file.
+    pub fn finish(mut self) -> std::io::Result<Vec<Peaks>> {
+        self.out.flush()?;
+        Ok(self.peaks)
+    }
+
+    /// The probes.
+    pub fn probes(&self) -> &[Probe] {
+        &self.probes
+    }
+}
+
+impl StepObserver for HistoryWriter {
+    fn observe(
+        &mut self,
+        step: usize,
+        t: f64,
+        u: &[f64],
+        v: &[f64],
+        a: &[f64],
+    ) -> Result<(), String> {
+        let write = step % self.every == 0;
+        if write {
+            write!(self.out, "{t:e}").map_err(|e| e.to_string())?;
+        }
+        for (p, pk) in self.probes.iter().zip(self.peaks.iter_mut()) {
+            let (w, vz, az) = (p.value(u), p.value(v), p.value(a));
+            if w > pk.uz_max.0 {
+                pk.uz_max = (w, t);
+            }
+            if w < pk.uz_min.0 {
+                pk.uz_min = (w, t);
+            }
+            pk.vz_abs_max = pk.vz_abs_max.max(vz.abs());
+            pk.az_abs_max = pk.az_abs_max.max(az.abs());
+            if write {
+                write!(self.out, ",{w:e},{vz:e},{az:e}").map_err(|e| e.to_string())?;
+            }
+        }
+        if write {
+            writeln!(self.out).map_err(|e| e.to_string())?;
+        }
+        Ok(())
+    }
+}

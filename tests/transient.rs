@@ -1,0 +1,177 @@
+//! Transient analyses against analytical solutions (issue 4): a moving force on a simply
+//! supported beam (Frýba's series), and the harmonic midspan force on the SS–SS double
+//! beam (the exact modal solution of seed Eq. 2-37).
+
+mod common;
+use common::*;
+
+/// Columns of a history CSV by header name.
+fn history(path: &std::path::Path) -> std::collections::HashMap<String, Vec<f64>> {
+    let text = std::fs::read_to_string(path).unwrap();
+    let mut lines = text.lines();
+    let header: Vec<String> = lines
+        .next()
+        .unwrap()
+        .split(',')
+        .map(str::to_string)
+        .collect();
+    let mut cols: Vec<Vec<f64>> = vec![Vec::new(); header.len()];
+    for l in lines {
+        for (c, v) in l.split(',').enumerate() {
+            cols[c].push(v.parse().unwrap());
+        }
+    }
+    header.into_iter().zip(cols).collect()
+}
+
+/// Runs a deck text in a scratch folder; returns (summary, output folder).
+fn run(test: &str, text: &str) -> (serde_json::Value, std::path::PathBuf) {
+    let dir = scratch(test);
+    let deck = dir.join("deck.toml");
+    std::fs::write(&deck, text).unwrap();
+    let out = dir.join("out");
+    let (code, _, err) = vbi(&[
+        "run",
+        deck.to_str().unwrap(),
+        "--out",
+        out.to_str().unwrap(),
+    ]);
+    assert_eq!(code, 0, "{err}");
+    let s =
+        serde_json::from_str(&std::fs::read_to_string(out.join("summary.json")).unwrap()).unwrap();
+    (s, out)
+}
+
+#[test]
+fn moving_force_matches_frybas_series_within_half_a_percent() {
+    // Frýba 1999, Eq. 1.29 (undamped): w(x,t) = w₀ Σ_j [sin jΩt − (α/j) sin ω_j t] sin(jπx/L)
+    // / (j²(j² − α²)), w₀ = 2PL³/(π⁴EI), Ω = πv/L, ω_j = j²ω₁, α = Ω/ω₁, 0 ≤ t ≤ L/v.
+    // FE: 40 elements, Newmark average, Δt = 1e-4 s. Tolerance 0.5 % of the peak (issue 4).
+    let (s, out) = run("fryba", &example("moving_force_fryba.toml"));
+    let (p, l, ei, m): (f64, f64, f64, f64) = (-1e4, 10.0, 4e6, 100.0);
+    let pi = std::f64::consts::PI;
+    let w1 = (pi / l).powi(2) * (ei / m).sqrt();
+    for (name, v) in [("v10", 10.0), ("v30", 30.0), ("v50", 50.0)] {
+        let h = history(&out.join(format!("{name}_history.csv")));
+        let (t, w) = (&h["t_s"], &h["mid_uz_m"]);
+        let big = pi * v / l;
+        let alpha = big / w1;
+        let w0 = 2.0 * p * l.powi(3) / (pi.powi(4) * ei);
+        let series = |t: f64| -> f64 {
+            (1..400)
+                .map(|j| {
+                    let j = j as f64;
+                    (((j * big * t).sin() - alpha / j * (j * j * w1 * t).sin())
+                        * (j * pi / 2.0).sin())
+                        / (j * j * (j * j - alpha * alpha))
+                })
+                .sum::<f64>()
+                * w0
+        };
+        let peak = w.iter().map(|x| x.abs()).fold(0.0, f64::max);
+        let err = t
+            .iter()
+            .zip(w)
+            .filter(|(t, _)| **t <= l / v)
+            .map(|(t, w)| (w - series(*t)).abs())
+            .fold(0.0, f64::max);
+        assert!(
+            err < 5e-3 * peak,
+            "{name}: max error {err:e} of peak {peak:e}"
+        );
+        // DAF against the quasi-static crossing, whose peak is PL³/48EI (nodally exact);
+        // sampled at the steps, the force passes within δ = vΔt/2 of midspan, and
+        // w(L/2 − δ)/w(L/2) = 1 − 12(δ/L)² + …, so the relative error is below 3(vΔt/L)²
+        let pt = &s["analyses"][name]["points"]["mid"];
+        let st = pt["static_uz_abs_max_m"].as_f64().unwrap();
+        let exact = (p * l.powi(3) / (48.0 * ei)).abs();
+        assert!(
+            (st - exact).abs() <= 3.0 * (v * 1e-4 / l).powi(2) * exact + 1e-12 * exact,
+            "{st} vs {exact}"
+        );
+        let daf = pt["daf"].as_f64().unwrap();
+        assert!((daf - pt["uz_abs_max_m"].as_f64().unwrap() / st).abs() < 1e-12);
+        assert!(daf > 1.0);
+    }
+}
+
+#[test]
+fn harmonic_midspan_force_on_the_double_beam_matches_the_exact_modal_solution() {
+    // seed §2.5.2: f₁ = 10 000 sin(37.68 t) N at midspan of the upper beam, SS–SS, K = 1e5,
+    // 2 s from rest. Exact: Eq. 2-37 over the exact modes below 20 000 rad/s (hinted by the
+    // closed form so that close pairs separate). Tolerance 0.5 % of each beam's peak.
+    use solvers::analytical::double_beam::{harmonic_point_response, Beam, DoubleBeam, End};
+    let (s, out) = run("forced", &example("ch2_forced_ss.toml"));
+    let ss = End::SimplySupported;
+    let b = Beam {
+        ei: E,
+        m: M,
+        start: ss,
+        end: ss,
+    };
+    let db = DoubleBeam {
+        length: L,
+        upper: b,
+        lower: b,
+        k: 1e5,
+    };
+    let hints: Vec<f64> = (1..100)
+        .flat_map(|n| {
+            let l4 = (n as f64 * std::f64::consts::PI / L).powi(4);
+            [(l4 * E / M).sqrt(), (l4 * E / M + 2e5 / M).sqrt()]
+        })
+        .collect();
+    let modes = db.modes(&db.natural_frequencies(20_000.0, &hints).unwrap());
+    let h = history(&out.join("forced_history.csv"));
+    for (beam, col) in [(0usize, "mid_upper_uz_m"), (1, "mid_lower_uz_m")] {
+        let w = &h[col];
+        let peak = w.iter().map(|x| x.abs()).fold(0.0, f64::max);
+        let err = h["t_s"]
+            .iter()
+            .zip(w)
+            .map(|(t, w)| {
+                (w - harmonic_point_response(&modes, 1e4, (0, 5.0), (beam, 5.0), 37.68, Some(*t)))
+                    .abs()
+            })
+            .fold(0.0, f64::max);
+        assert!(
+            err < 5e-3 * peak,
+            "{col}: max error {err:e} of peak {peak:e}"
+        );
+        let reported = s["analyses"]["forced"]["points"][col.trim_end_matches("_uz_m")]
+            ["uz_abs_max_m"]
+            .as_f64()
+            .unwrap();
+        assert!(reported >= peak, "peaks use every step, the CSV every 10th");
+    }
+}
+
+#[test]
+fn a_divergent_run_names_step_and_time_and_keeps_its_history() {
+    // Newmark with β = 1e-6 is only conditionally stable: with Δt = 1e-3 s the stiffest
+    // modes of a 100-element beam grow without bound
+    let text = example("moving_force_fryba.toml")
+        .split("[[analysis]]")
+        .next()
+        .unwrap()
+        .replace("elements = 40", "elements = 100")
+        .to_string()
+        + "[[analysis]]\nname = \"bad\"\ntype = \"transient\"\ndt = 1e-3\nduration = 1.0\nbeta = 1e-6\npoints = [{ name = \"mid\", beam = \"beam\", x = 5.0 }]\n";
+    let (code, err, summary) = run_text("diverge", &text);
+    assert_eq!(code, 3, "{err}");
+    assert!(
+        err.contains("not finite at step") && err.contains("t = "),
+        "{err}"
+    );
+    let s = summary.unwrap();
+    assert!(s["analyses"]["bad"]["error"]
+        .as_str()
+        .unwrap()
+        .contains("diverged"));
+    let dir = std::env::temp_dir().join(format!(
+        "vbi-test-{}-diverge/out/bad_history.csv",
+        std::process::id()
+    ));
+    let h = history(&dir);
+    assert!(h["t_s"].len() > 1 && h["mid_uz_m"].iter().all(|v| v.is_finite()));
+}
