@@ -26,20 +26,9 @@ fn history(path: &std::path::Path) -> std::collections::HashMap<String, Vec<f64>
 
 /// Runs a deck text in a scratch folder; returns (summary, output folder).
 fn run(test: &str, text: &str) -> (serde_json::Value, std::path::PathBuf) {
-    let dir = scratch(test);
-    let deck = dir.join("deck.toml");
-    std::fs::write(&deck, text).unwrap();
-    let out = dir.join("out");
-    let (code, _, err) = vbi(&[
-        "run",
-        deck.to_str().unwrap(),
-        "--out",
-        out.to_str().unwrap(),
-    ]);
+    let (code, err, summary) = run_text(test, text);
     assert_eq!(code, 0, "{err}");
-    let s =
-        serde_json::from_str(&std::fs::read_to_string(out.join("summary.json")).unwrap()).unwrap();
-    (s, out)
+    (summary.expect("summary.json"), out_dir(test))
 }
 
 #[test]

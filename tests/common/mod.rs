@@ -98,13 +98,20 @@ pub fn model_part(text: &str) -> String {
     text.split("[[analysis]]").next().unwrap().to_string()
 }
 
+/// The output folder [`run_text`] uses for `test`.
+pub fn out_dir(test: &str) -> std::path::PathBuf {
+    std::env::temp_dir()
+        .join(format!("vbi-test-{}-{test}", std::process::id()))
+        .join("out")
+}
+
 /// Writes `text` as a deck in a scratch folder and runs `vbi run` on it; returns the exit
 /// code, stderr and summary.json (when written).
 pub fn run_text(test: &str, text: &str) -> (i32, String, Option<serde_json::Value>) {
     let dir = scratch(test);
     let deck = dir.join("deck.toml");
     std::fs::write(&deck, text).unwrap();
-    let out = dir.join("out");
+    let out = out_dir(test);
     let (code, _, err) = vbi(&[
         "run",
         deck.to_str().unwrap(),
