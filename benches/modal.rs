@@ -10,51 +10,13 @@ use fe_core::{Assembler, Coeffs, DofMap};
 use solvers::eigen::{self, EigenMethod, EigenOptions, ModeRequest};
 use vbi::deck;
 
+mod common;
+
 const SPANS: [usize; 3] = [39, 390, 3906];
 
 fn viaduct(spans: usize) -> deck::Deck {
-    let list = vec!["32.0"; spans].join(", ");
-    let text = format!(
-        r#"
-[[section]]
-name = "slab"
-E = 3.45e10
-I = 0.0093
-rho = 2500
-A = 0.91
-[[section]]
-name = "girder"
-E = 3.45e10
-I = 8.0
-rho = 2500
-A = 8.0
-[[beam]]
-name = "slab"
-section = "slab"
-spans = [{list}]
-elements = 64
-z = 1.0
-start = "free"
-end = "free"
-supports = "free"
-[[beam]]
-name = "girder"
-section = "girder"
-spans = [{list}]
-elements = 64
-start = "simply_supported"
-end = "simply_supported"
-[[layer]]
-name = "pad"
-upper = "slab"
-lower = "girder"
-k = 1e7
-[[analysis]]
-name = "modes"
-type = "modal"
-modes = 20
-"#
-    );
+    let text = common::viaduct_text(spans)
+        + "[[analysis]]\nname = \"modes\"\ntype = \"modal\"\nmodes = 20\n";
     deck::parse(&text, "viaduct.toml").expect("valid benchmark deck")
 }
 

@@ -179,6 +179,9 @@ pub fn run_one(
             points,
             speed,
             daf,
+            modes,
+            modal_damping,
+            static_correction,
             ..
         } => {
             use crate::transient::{DeckLoads, HistoryWriter, Probe};
@@ -196,7 +199,7 @@ pub fn run_one(
                 },
             );
             let params = match integrator {
-                IntegratorSpec::Newmark => Ok(AlphaParams::newmark(
+                IntegratorSpec::Newmark | IntegratorSpec::Modal => Ok(AlphaParams::newmark(
                     beta.unwrap_or(0.25),
                     gamma.unwrap_or(0.5),
                 )),
@@ -206,6 +209,14 @@ pub fn run_one(
                 }
             }
             .map_err(|e| fail(e.to_string()))?;
+            let element_damping = asm.assemble(&built.model, Coeffs::DAMPING);
+            if *integrator == IntegratorSpec::Modal
+                && element_damping.val().iter().any(|&v| v != 0.0)
+            {
+                return Err(fail(
+                    "the model has element dashpots (non-proportional damping): modal superposition covers modal and Rayleigh damping only; use a direct integrator".into(),
+                ));
+            }
             let steps = (duration / dt).round().max(1.0) as usize;
             let mut loads = DeckLoads::new(d, &built, &dofs, *speed);
             if loads.has_moving() && loads.crossing_time() > duration + 0.5 * dt {
@@ -231,15 +242,37 @@ pub fn run_one(
                 m: &m,
                 c: &c,
             };
-            let res = integrate(
-                sys,
-                params,
-                TimeGrid { dt: *dt, steps },
-                &zeros,
-                &zeros,
-                &mut loads,
-                &mut writer,
-            );
+            let grid = TimeGrid { dt: *dt, steps };
+            let res = match (integrator, modes) {
+                (IntegratorSpec::Modal, Some(nm)) => {
+                    let req = eigen::ModeRequest::Lowest((*nm as usize).min(dofs.n_eq()));
+                    let md = eigen::solve(&k, &m, req, &EigenOptions::default())
+                        .map_err(|e| fail(solve_error(&built, &dofs, e)))?;
+                    // ζ_j = ζ_modal + a₀/(2ω_j) + a₁ω_j/2 (Rayleigh, Chopra 2012, Eq. 11.4.6)
+                    let zeta: Vec<f64> = md
+                        .omega()
+                        .iter()
+                        .map(|&w| {
+                            modal_damping.unwrap_or(0.0)
+                                + if w > 0.0 {
+                                    a0 / (2.0 * w) + a1 * w / 2.0
+                                } else {
+                                    0.0
+                                }
+                        })
+                        .collect();
+                    let corr = static_correction.then_some(&k);
+                    solvers::modal_superposition::integrate_modal(
+                        &md,
+                        &zeta,
+                        grid,
+                        &mut loads,
+                        corr,
+                        &mut writer,
+                    )
+                }
+                _ => integrate(sys, params, grid, &zeros, &zeros, &mut loads, &mut writer),
+            };
             let res = res.map_err(|e| {
                 fail(match e {
                     solvers::transient::TransientError::Setup(e) => solve_error(&built, &dofs, e),

@@ -164,3 +164,53 @@ fn a_divergent_run_names_step_and_time_and_keeps_its_history() {
     let h = history(&dir);
     assert!(h["t_s"].len() > 1 && h["mid_uz_m"].iter().all(|v| v.is_finite()));
 }
+
+#[test]
+fn modal_superposition_agrees_with_direct_integration_on_the_double_beam() {
+    // issue 4: the seed §2.5.2 case by direct integration (Newmark) and by modal
+    // superposition (40 modes, exact per-step integration, static correction) agree within
+    // 0.5 % of each beam's peak midspan displacement over 2 s; without the static
+    // correction 40 modes still agree (the point load's omitted modes are quasi-static)
+    let base = example("ch2_forced_ss.toml");
+    let (_, direct) = run("modal-direct", &base);
+    let hd = history(&direct.join("forced_history.csv"));
+    for (test, extra) in [
+        (
+            "modal-corr",
+            "integrator = \"modal\"\nmodes = 40\nstatic_correction = true\n",
+        ),
+        ("modal-plain", "integrator = \"modal\"\nmodes = 40\n"),
+    ] {
+        let text = base.replace(
+            "type = \"transient\"\n",
+            &format!("type = \"transient\"\n{extra}"),
+        );
+        let (_, out) = run(test, &text);
+        let hm = history(&out.join("forced_history.csv"));
+        for col in ["mid_upper_uz_m", "mid_lower_uz_m"] {
+            let peak = hd[col].iter().map(|x| x.abs()).fold(0.0, f64::max);
+            let err = hd[col]
+                .iter()
+                .zip(&hm[col])
+                .map(|(a, b)| (a - b).abs())
+                .fold(0.0, f64::max);
+            assert!(
+                err < 5e-3 * peak,
+                "{test} {col}: max difference {err:e} of peak {peak:e}"
+            );
+        }
+    }
+}
+
+#[test]
+fn modal_superposition_rejects_element_dashpots() {
+    let text = example("ch2_forced_ss.toml")
+        .replace("k = 1e5         # N/m^2", "k = 1e5\nc = 100.0")
+        .replace(
+            "type = \"transient\"\n",
+            "type = \"transient\"\nintegrator = \"modal\"\nmodes = 10\n",
+        );
+    let (code, err, _) = run_text("modal-dashpot", &text);
+    assert_eq!(code, 3, "{err}");
+    assert!(err.contains("non-proportional damping"), "{err}");
+}

@@ -12,6 +12,7 @@ pub mod analytical;
 pub mod eigen;
 mod error;
 mod linear;
+pub mod modal_superposition;
 pub mod statics;
 pub mod transient;
 

@@ -379,6 +379,9 @@ pub enum IntegratorSpec {
     Hht,
     /// Generalized-α (ρ∞ ∈ [0, 1]).
     GeneralizedAlpha,
+    /// Modal superposition with exact integration of each mode over a step
+    /// (piecewise-linear load); needs `modes`.
+    Modal,
 }
 
 /// Rayleigh damping C += a₀M + a₁K, given directly or by two frequencies and ratios.
@@ -457,6 +460,8 @@ fn one() -> i64 {
 }
 
 /// An analysis.
+// a deck holds a handful of analyses: boxing the large transient variant buys nothing
+#[allow(clippy::large_enum_variant)]
 #[derive(Debug, Deserialize)]
 #[serde(deny_unknown_fields, tag = "type", rename_all = "snake_case")]
 pub enum Analysis {
@@ -485,9 +490,16 @@ pub enum Analysis {
         dt: f64,
         /// Duration (s).
         duration: f64,
-        /// Integrator, default newmark.
+        /// Integrator, default newmark (direct integration).
         #[serde(default)]
         integrator: IntegratorSpec,
+        /// Modal superposition over this many lowest modes instead of direct integration.
+        modes: Option<i64>,
+        /// Modal damping ratio of every retained mode (modal superposition), default 0.
+        modal_damping: Option<f64>,
+        /// Add the static correction (mode-acceleration method) to modal superposition.
+        #[serde(default)]
+        static_correction: bool,
         /// Newmark β, default ¼.
         beta: Option<f64>,
         /// Newmark γ, default ½.

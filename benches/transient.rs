@@ -1,0 +1,104 @@
+//! Benchmark (issue 4): a 2 s linear transient at Δt = 1e-4 s (20 000 steps, Newmark
+//! average acceleration) of double-beam viaducts of about 1e3, 1e4 and 1e5 DOFs under a
+//! 170 kN axle at 80 m/s, with the per-step floor: one forward/back substitution with the
+//! factored effective matrix and one sparse K·x product of the same model.
+//!
+//! Run with `cargo bench --bench transient`; sizes are printed before the timings. Steps
+//! per second = 20 000 / time; DOF·steps per second = DOFs × that.
+
+use fe_core::{Assembler, Coeffs, DofMap};
+use solvers::SymmetricFactor;
+use vbi::deck;
+
+mod common;
+
+const SPANS: [usize; 3] = [4, 39, 390];
+
+fn deck_of(spans: usize) -> deck::Deck {
+    let text = common::viaduct_text(spans)
+        + r#"
+[[load]]
+type = "moving"
+beam = "slab"
+fz = -1.7e5
+speed = 80.0
+[[analysis]]
+name = "t"
+type = "transient"
+dt = 1e-4
+duration = 2.0
+output_every = 100
+points = [{ name = "mid1", beam = "girder", x = 16.0 }]
+"#;
+    deck::parse(&text, "viaduct.toml").expect("valid benchmark deck")
+}
+
+fn main() {
+    for s in SPANS {
+        let b = deck::build(&deck_of(s), &Default::default());
+        let dofs = DofMap::build(&b.model).unwrap();
+        let asm = Assembler::new(&b.model, &dofs).unwrap();
+        eprintln!(
+            "viaduct {s} spans: {} nodes, {} DOFs, {} non-zeros of K",
+            b.model.nodes.len(),
+            dofs.n_eq(),
+            asm.nnz()
+        );
+    }
+    divan::main();
+}
+
+/// The whole analysis as `vbi run` does it (assembly, factorisation, 20 000 steps, CSV).
+#[divan::bench(args = SPANS, sample_count = 1, sample_size = 1)]
+fn transient_2s(bencher: divan::Bencher, spans: usize) {
+    let d = deck_of(spans);
+    let out = std::env::temp_dir().join(format!("vbi-bench-transient-{spans}"));
+    std::fs::create_dir_all(&out).unwrap();
+    bencher.bench_local(|| vbi::analysis::run_one(&d, &d.analysis[0], Some(&out)).unwrap());
+}
+
+/// One forward/back substitution with the factored H = M + γΔt C + βΔt² K.
+#[divan::bench(args = SPANS, sample_count = 20, sample_size = 10)]
+fn floor_substitution(bencher: divan::Bencher, spans: usize) {
+    let b = deck::build(&deck_of(spans), &Default::default());
+    let dofs = DofMap::build(&b.model).unwrap();
+    let asm = Assembler::new(&b.model, &dofs).unwrap();
+    let dt = 1e-4;
+    let h = asm.assemble(
+        &b.model,
+        Coeffs {
+            m: 1.0,
+            c: 0.5 * dt,
+            k: 0.25 * dt * dt,
+        },
+    );
+    let mut fac = SymmetricFactor::analyze(h.symbolic()).unwrap();
+    fac.factor(h.as_ref()).unwrap();
+    let n = dofs.n_eq();
+    let mut x = vec![1.0; n];
+    bencher.bench_local(|| {
+        fac.solve_in_place(faer::MatMut::from_column_major_slice_mut(&mut x, n, 1))
+    });
+}
+
+/// One sparse product y = K x.
+#[divan::bench(args = SPANS, sample_count = 20, sample_size = 10)]
+fn floor_matvec(bencher: divan::Bencher, spans: usize) {
+    let b = deck::build(&deck_of(spans), &Default::default());
+    let dofs = DofMap::build(&b.model).unwrap();
+    let asm = Assembler::new(&b.model, &dofs).unwrap();
+    let k = asm.assemble(&b.model, Coeffs::STIFFNESS);
+    let n = dofs.n_eq();
+    let x = vec![1.0; n];
+    let mut y = vec![0.0; n];
+    bencher.bench_local(|| {
+        faer::sparse::linalg::matmul::sparse_dense_matmul(
+            faer::MatMut::from_column_major_slice_mut(&mut y, n, 1),
+            faer::Accum::Replace,
+            k.as_ref(),
+            faer::MatRef::from_column_major_slice(&x, n, 1),
+            1.0,
+            faer::Par::Seq,
+        )
+    });
+}

@@ -1,0 +1,194 @@
+//! Linear transient response by modal superposition.
+//!
+//! With mass-normalised modes φ_j (ω_j, modal damping ratio ζ_j), u = Σ φ_j q_j and each
+//! modal coordinate obeys q̈ + 2ζωq̇ + ω²q = p(t), p = φ_jᵀ f(t). Over a step the load is
+//! taken linear between its end values and the modal equation is integrated exactly
+//! (Nigam and Jennings 1969; Chopra 2012, §5.2, Table 5.2.1), so the only error is the
+//! truncation to the retained modes. The static correction (mode-acceleration method,
+//! Chopra 2012, §12.12) adds K⁻¹f − Σ φ_j p_j/ω_j², the quasi-static part of the
+//! omitted modes.
+
+use crate::eigen::Modes;
+use crate::transient::{LoadHistory, StepObserver, TimeGrid, TransientError};
+use crate::{SolveError, SymmetricFactor};
+use faer::MatMut;
+use fe_core::SpMat;
+
+/// Exact one-step recurrence of one mode: [q, q̇]_{i+1} from [q, q̇]_i and p_i, p_{i+1}.
+#[derive(Copy, Clone, Debug)]
+struct Recurrence {
+    a: f64,
+    b: f64,
+    c: f64,
+    d: f64,
+    a1: f64,
+    b1: f64,
+    c1: f64,
+    d1: f64,
+}
+
+impl Recurrence {
+    /// Chopra (2012) Table 5.2.1 for 0 ≤ ζ < 1 and ω > 0 (unit modal mass, k = ω²);
+    /// for ω = 0 (rigid-body mode) the exact q̈ = p with linear p.
+    fn new(w: f64, z: f64, h: f64) -> Self {
+        if w == 0.0 {
+            return Self {
+                a: 1.0,
+                b: h,
+                c: h * h / 3.0,
+                d: h * h / 6.0,
+                a1: 0.0,
+                b1: 1.0,
+                c1: h / 2.0,
+                d1: h / 2.0,
+            };
+        }
+        let k = w * w;
+        let r = (1.0 - z * z).sqrt();
+        let wd = w * r;
+        let e = (-z * w * h).exp();
+        let (s, c) = ((wd * h).sin(), (wd * h).cos());
+        Self {
+            a: e * (z / r * s + c),
+            b: e * s / wd,
+            c: (2.0 * z / (w * h)
+                + e * (((1.0 - 2.0 * z * z) / (wd * h) - z / r) * s
+                    - (1.0 + 2.0 * z / (w * h)) * c))
+                / k,
+            d: (1.0 - 2.0 * z / (w * h)
+                + e * ((2.0 * z * z - 1.0) / (wd * h) * s + 2.0 * z / (w * h) * c))
+                / k,
+            a1: -e * w / r * s,
+            b1: e * (c - z / r * s),
+            c1: (-1.0 / h + e * ((w / r + z / (h * r)) * s + c / h)) / k,
+            d1: (1.0 - e * (z / r * s + c)) / (k * h),
+        }
+    }
+}
+
+/// Integrates from rest over `grid` with the given modes and modal damping ratios
+/// (one per mode, each in [0, 1)). With `static_correction = Some(K)`, u includes the
+/// mode-acceleration correction (one substitution with the factored K per step).
+pub fn integrate_modal(
+    modes: &Modes,
+    zeta: &[f64],
+    grid: TimeGrid,
+    loads: &mut dyn LoadHistory,
+    static_correction: Option<&SpMat>,
+    obs: &mut dyn StepObserver,
+) -> Result<usize, TransientError> {
+    let (n, nm, h) = (modes.shapes.nrows(), modes.len(), grid.dt);
+    if zeta.len() != nm || zeta.iter().any(|z| !(0.0..1.0).contains(z)) {
+        return Err(SolveError::BadRequest(
+            "modal damping ratios must be given per mode, each in [0, 1)".into(),
+        )
+        .into());
+    }
+    let w = modes.omega();
+    let rec: Vec<Recurrence> = w
+        .iter()
+        .zip(zeta)
+        .map(|(&w, &z)| Recurrence::new(w, z, h))
+        .collect();
+    let mut kfac = match static_correction {
+        Some(k) => {
+            let mut f = SymmetricFactor::analyze(k.symbolic())?;
+            f.factor(k.as_ref())?;
+            Some(f)
+        }
+        None => None,
+    };
+    let phi = modes.shapes.as_ref();
+    let (mut q, mut qd, mut qdd) = (vec![0.0; nm], vec![0.0; nm], vec![0.0; nm]);
+    let (mut p_old, mut p_new) = (vec![0.0; nm], vec![0.0; nm]);
+    let mut f = vec![0.0; n];
+    let (mut u, mut v, mut a) = (vec![0.0; n], vec![0.0; n], vec![0.0; n]);
+    let project = |f: &[f64], p: &mut [f64]| {
+        for (j, pj) in p.iter_mut().enumerate() {
+            *pj = (0..n).map(|i| phi[(i, j)] * f[i]).sum();
+        }
+    };
+    loads.load_into(0.0, &mut f);
+    project(&f, &mut p_old);
+    for step in 0..=grid.steps {
+        let t = step as f64 * h;
+        if step > 0 {
+            loads.load_into(t, &mut f);
+            project(&f, &mut p_new);
+            for j in 0..nm {
+                let r = &rec[j];
+                let (q0, v0) = (q[j], qd[j]);
+                q[j] = r.a * q0 + r.b * v0 + r.c * p_old[j] + r.d * p_new[j];
+                qd[j] = r.a1 * q0 + r.b1 * v0 + r.c1 * p_old[j] + r.d1 * p_new[j];
+            }
+            std::mem::swap(&mut p_old, &mut p_new);
+        } else {
+            // at rest: q = q̇ = 0; the load at t = 0 gives the initial modal accelerations
+        }
+        for j in 0..nm {
+            qdd[j] = p_old[j] - 2.0 * zeta[j] * w[j] * qd[j] - w[j] * w[j] * q[j];
+        }
+        for i in 0..n {
+            let (mut ui, mut vi, mut ai) = (0.0, 0.0, 0.0);
+            for j in 0..nm {
+                let pij = phi[(i, j)];
+                ui += pij * q[j];
+                vi += pij * qd[j];
+                ai += pij * qdd[j];
+            }
+            (u[i], v[i], a[i]) = (ui, vi, ai);
+        }
+        if let Some(fac) = kfac.as_mut() {
+            // u += K⁻¹f − Σ φ_j p_j/ω_j² (f still holds the load at t)
+            fac.solve_in_place(MatMut::from_column_major_slice_mut(&mut f, n, 1));
+            for i in 0..n {
+                let quasi: f64 = (0..nm)
+                    .filter(|&j| w[j] > 0.0)
+                    .map(|j| phi[(i, j)] * p_old[j] / (w[j] * w[j]))
+                    .sum();
+                u[i] += f[i] - quasi;
+            }
+        }
+        if !u.iter().chain(&v).chain(&a).all(|x| x.is_finite()) {
+            return Err(TransientError::NotFinite { step, time: t });
+        }
+        obs.observe(step, t, &u, &v, &a)
+            .map_err(|message| TransientError::Output {
+                step,
+                time: t,
+                message,
+            })?;
+    }
+    Ok(grid.steps)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn recurrence_reproduces_the_damped_sdof_step_response() {
+        // q̈ + 2ζωq̇ + ω²q = p₀ (constant) from rest: q = p₀/ω² [1 − e^{−ζωt}(cos ω_D t +
+        // ζ/√(1−ζ²) sin ω_D t)] (Chopra 2012, Eq. 4.3.3); the recurrence is exact: 1e-12
+        let (w, z, h, p0) = (12.0, 0.05, 0.013, 3.0);
+        let r = Recurrence::new(w, z, h);
+        let (mut q, mut v) = (0.0, 0.0);
+        for i in 1..=500 {
+            (q, v) = (
+                r.a * q + r.b * v + (r.c + r.d) * p0,
+                r.a1 * q + r.b1 * v + (r.c1 + r.d1) * p0,
+            );
+            let t = i as f64 * h;
+            let wd = w * (1.0 - z * z).sqrt();
+            let exact = p0 / (w * w)
+                * (1.0
+                    - (-z * w * t).exp()
+                        * ((wd * t).cos() + z / (1.0 - z * z).sqrt() * (wd * t).sin()));
+            assert!(
+                (q - exact).abs() < 1e-12 * p0 / (w * w),
+                "step {i}: {q} vs {exact}"
+            );
+        }
+        let _ = v;
+    }
+}
