@@ -27,6 +27,19 @@ pub enum Outcome {
     Static(Vec<f64>),
     /// A transient run: peaks at the output points and the history file.
     Transient(TransientResult),
+    /// A frequency response: amplitude peaks per point and the curve file.
+    FrequencyResponse(FrequencyResult),
+}
+
+/// What a frequency-response analysis reports.
+#[derive(Debug)]
+pub struct FrequencyResult {
+    /// The curve CSV (file name in the output folder).
+    pub csv: String,
+    /// Number of frequencies.
+    pub count: usize,
+    /// Per point: name, largest amplitude (m) and the Ω (rad/s) where it occurs.
+    pub peaks: Vec<(String, f64, f64)>,
 }
 
 /// What a transient analysis reports.
@@ -310,6 +323,101 @@ pub fn run_one(
                 dt: *dt,
                 history_csv: file,
                 peaks,
+            })
+        }
+        Analysis::FrequencyResponse {
+            omega_rad_s,
+            omega_range_rad_s,
+            rayleigh,
+            points,
+            ..
+        } => {
+            use crate::transient::Probe;
+            use faer::c64;
+            use faer::linalg::solvers::Solve;
+            use faer::sparse::linalg::solvers::{Lu, SymbolicLu};
+            use faer::sparse::SparseColMat;
+            let out =
+                out.ok_or_else(|| fail("a frequency response needs an output folder".into()))?;
+            let m = asm.assemble(&built.model, Coeffs::MASS);
+            let (a0, a1) = rayleigh.map_or((0.0, 0.0), |r| r.coefficients());
+            let c = asm.assemble(
+                &built.model,
+                Coeffs {
+                    m: a0,
+                    c: 1.0,
+                    k: a1,
+                },
+            );
+            let omegas: Vec<f64> = match (omega_rad_s, omega_range_rad_s) {
+                (Some(list), _) => list.clone(),
+                (None, Some([from, to, count])) => {
+                    let n = *count as usize;
+                    (0..n)
+                        .map(|i| from + (to - from) * i as f64 / (n.max(2) - 1) as f64)
+                        .collect()
+                }
+                (None, None) => unreachable!("validated: omega_rad_s or omega_range_rad_s"),
+            };
+            let f = asm.load_vector(&built.model, &dofs).map_err(fe)?;
+            let rhs = faer::Mat::<c64>::from_fn(f.len(), 1, |i, _| c64::new(f[i], 0.0));
+            let probes: Vec<Probe> = points
+                .iter()
+                .map(|p| Probe::new(&built, &dofs, p))
+                .collect();
+            let pattern = k
+                .symbolic()
+                .to_owned()
+                .map_err(|e| fail(format!("{e:?}")))?;
+            let symbolic = SymbolicLu::try_new(k.symbolic())
+                .map_err(|e| fail(format!("sparse LU analysis: {e:?}")))?;
+            let mut csv = String::from("omega_rad_s,freq_hz");
+            for p in &probes {
+                csv.push_str(&format!(",{0}_amp_m,{0}_phase_rad", p.name));
+            }
+            csv.push('\n');
+            let mut peaks: Vec<(f64, f64)> = vec![(0.0, 0.0); probes.len()];
+            let (mut re, mut im) = (vec![0.0; f.len()], vec![0.0; f.len()]);
+            for &w in &omegas {
+                // (K − Ω²M + iΩC) U = F on the shared pattern
+                let vals: Vec<c64> = k
+                    .val()
+                    .iter()
+                    .zip(m.val())
+                    .zip(c.val())
+                    .map(|((kv, mv), cv)| c64::new(kv - w * w * mv, w * cv))
+                    .collect();
+                let a = SparseColMat::new(pattern.clone(), vals);
+                let lu = Lu::try_new_with_symbolic(symbolic.clone(), a.as_ref())
+                    .map_err(|e| fail(format!("the dynamic stiffness is singular at Ω = {w} rad/s (an undamped resonance?): {e:?}")))?;
+                let u = lu.solve(&rhs);
+                for i in 0..f.len() {
+                    (re[i], im[i]) = (u[(i, 0)].re, u[(i, 0)].im);
+                }
+                csv.push_str(&format!("{w:e},{:e}", w / std::f64::consts::TAU));
+                for (p, pk) in probes.iter().zip(peaks.iter_mut()) {
+                    let z = c64::new(p.value(&re), p.value(&im));
+                    if !(z.re.is_finite() && z.im.is_finite()) {
+                        return Err(fail(format!("the response is not finite at Ω = {w} rad/s")));
+                    }
+                    if z.norm() > pk.0 {
+                        *pk = (z.norm(), w);
+                    }
+                    csv.push_str(&format!(",{:e},{:e}", z.norm(), z.arg()));
+                }
+                csv.push('\n');
+            }
+            let file = format!("{name}_frf.csv");
+            crate::output::write_atomic(&out.join(&file), &csv)
+                .map_err(|e| fail(format!("cannot write {}: {e}", out.join(&file).display())))?;
+            Outcome::FrequencyResponse(FrequencyResult {
+                csv: file,
+                count: omegas.len(),
+                peaks: probes
+                    .iter()
+                    .zip(peaks)
+                    .map(|(p, (a, w))| (p.name.clone(), a, w))
+                    .collect(),
             })
         }
         Analysis::Static { .. } => {

@@ -107,6 +107,16 @@ pub fn write_analysis(dir: &Path, r: &AnalysisResult) -> std::io::Result<Value> 
                 json!("mass (phi^T M phi = 1, units m/sqrt(kg))"),
             );
         }
+        Outcome::FrequencyResponse(fr) => {
+            e.insert("type".into(), json!("frequency_response"));
+            e.insert("frequencies".into(), json!(fr.count));
+            e.insert("frf_csv".into(), json!(fr.csv));
+            let mut pts = Map::new();
+            for (name, amp, w) in &fr.peaks {
+                pts.insert(name.clone(), json!({"peak_amplitude_m": num(*amp), "omega_at_peak_rad_s": w, "freq_at_peak_hz": w / std::f64::consts::TAU}));
+            }
+            e.insert("points".into(), Value::Object(pts));
+        }
         Outcome::Transient(tr) => {
             e.insert("type".into(), json!("transient"));
             e.insert("steps".into(), json!(tr.steps));
@@ -183,6 +193,20 @@ pub fn table(r: &AnalysisResult) -> String {
                     s,
                     "  Sturm check: {} eigenvalues below {:.4e} rad²/s², {} found",
                     st.count, st.shift, st.found
+                );
+            }
+        }
+        Outcome::FrequencyResponse(fr) => {
+            let _ = writeln!(
+                s,
+                "analysis \"{}\": frequency response, {} frequencies ({} DOFs)",
+                r.name, fr.count, r.size.dofs
+            );
+            for (name, amp, w) in &fr.peaks {
+                let _ = writeln!(
+                    s,
+                    "  point {name:<14} peak amplitude {amp:.6e} m at {w:.4} rad/s ({:.4} Hz)",
+                    w / std::f64::consts::TAU
                 );
             }
         }

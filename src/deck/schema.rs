@@ -526,6 +526,23 @@ pub enum Analysis {
         #[serde(default)]
         layers: BTreeMap<String, LayerOverride>,
     },
+    /// Steady-state response (K − Ω²M + iΩC) U = F to the deck's point and distributed
+    /// loads at their amplitudes, each varying as e^{iΩt}.
+    FrequencyResponse {
+        /// Unique name.
+        name: String,
+        /// Excitation frequencies Ω (rad/s).
+        omega_rad_s: Option<Vec<f64>>,
+        /// Or a linear range [from, to, count] of Ω (rad/s).
+        omega_range_rad_s: Option<[f64; 3]>,
+        /// Rayleigh damping (added to the elements' damping).
+        rayleigh: Option<RayleighSpec>,
+        /// Output points.
+        points: Vec<PointSpec>,
+        /// Layer property overrides for this analysis, by layer name.
+        #[serde(default)]
+        layers: BTreeMap<String, LayerOverride>,
+    },
     /// Linear statics K u = f under the deck's loads.
     Static {
         /// Unique name.
@@ -542,7 +559,8 @@ impl Analysis {
         match self {
             Analysis::Modal { name, .. }
             | Analysis::Static { name, .. }
-            | Analysis::Transient { name, .. } => name,
+            | Analysis::Transient { name, .. }
+            | Analysis::FrequencyResponse { name, .. } => name,
         }
     }
 
@@ -551,7 +569,8 @@ impl Analysis {
         match self {
             Analysis::Modal { layers, .. }
             | Analysis::Static { layers, .. }
-            | Analysis::Transient { layers, .. } => layers,
+            | Analysis::Transient { layers, .. }
+            | Analysis::FrequencyResponse { layers, .. } => layers,
         }
     }
 }

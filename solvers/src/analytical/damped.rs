@@ -18,6 +18,7 @@
 //! each step.
 
 use super::double_beam::{DoubleBeam, End};
+use faer::linalg::solvers::Solve;
 use faer::{c64, Mat};
 
 /// A double beam with a viscoelastic layer and end dashpots.
@@ -108,14 +109,33 @@ impl DampedDoubleBeam {
     fn characteristic(&self, w: c64, c: f64) -> c64 {
         let e = &self.elastic;
         let phi = expm(&(self.system_matrix(w, c) * faer::Scale(c64::new(e.length, 0.0))));
-        let frac = if self.c > 0.0 { c / self.c } else { 0.0 };
+        let (b0, bl) = self.boundary_rows(w, c);
         let mut m = Mat::<c64>::zeros(8, 8);
-        let mut row = 0;
+        m.subrows_mut(0, 4).copy_from(&b0);
+        m.subrows_mut(4, 4).copy_from(&bl * &phi);
+        // positive scaling of each row to unit max modulus keeps roots and conditioning
+        for r in 0..8 {
+            let s = (0..8).map(|j| m[(r, j)].norm()).fold(0.0, f64::max);
+            if s > 0.0 {
+                for j in 0..8 {
+                    m[(r, j)] /= s;
+                }
+            }
+        }
+        m.determinant()
+    }
+
+    /// The end conditions as rows on the state: B₀ y(0) = 0 and B_L y(L) = 0 (4 × 8 each),
+    /// with k̃ = kz + iω c_z at elastic ends (dashpots scaled by c/C).
+    fn boundary_rows(&self, w: c64, c: f64) -> (Mat<c64>, Mat<c64>) {
+        let e = &self.elastic;
+        let frac = if self.c > 0.0 { c / self.c } else { 0.0 };
+        let mut b = [Mat::<c64>::zeros(4, 8), Mat::<c64>::zeros(4, 8)];
+        let mut row = [0, 0];
         for (i, beam) in [e.upper, e.lower].iter().enumerate() {
             for (side, end) in [beam.start, beam.end].into_iter().enumerate() {
-                let at_start = side == 0;
-                let sign = if at_start { 1.0 } else { -1.0 };
-                // rows Σ coef_k W^{(k)} = 0, with k̃ = kz + iω c_z
+                let sign = if side == 0 { 1.0 } else { -1.0 };
+                // rows Σ coef_k W^{(k)} = 0
                 let rows: [[(usize, c64); 2]; 2] = match end {
                     End::SimplySupported => [[(0, one()), (0, zero())], [(2, one()), (2, zero())]],
                     End::Clamped => [[(0, one()), (0, zero())], [(1, one()), (1, zero())]],
@@ -131,29 +151,49 @@ impl DampedDoubleBeam {
                 };
                 for r in rows {
                     for (deriv, coef) in r {
-                        let col = 4 * i + deriv;
-                        if at_start {
-                            m[(row, col)] += coef;
-                        } else {
-                            for j in 0..8 {
-                                m[(row, j)] += coef * phi[(col, j)];
-                            }
-                        }
+                        b[side][(row[side], 4 * i + deriv)] += coef;
                     }
-                    row += 1;
+                    row[side] += 1;
                 }
             }
         }
-        // positive scaling of each row to unit max modulus keeps roots and conditioning
-        for r in 0..8 {
-            let s = (0..8).map(|j| m[(r, j)].norm()).fold(0.0, f64::max);
-            if s > 0.0 {
-                for j in 0..8 {
-                    m[(r, j)] /= s;
-                }
-            }
+        let [b0, bl] = b;
+        (b0, bl)
+    }
+
+    /// Steady-state complex amplitude W (m) of beam `out.0` (0 upper, 1 lower) at
+    /// x = `out.1` under a point force F e^{iΩt} (N) on beam `load.0` at x = `load.1`, solved
+    /// exactly: y' = A(Ω)y on each side of the load, the shear jump e·ΔW''' = F at x_f, and
+    /// the eight end conditions (no modal truncation; the damping enters exactly). The
+    /// amplitude of the response to F sin Ωt is |W|.
+    pub fn point_receptance(
+        &self,
+        f: f64,
+        load: (usize, f64),
+        out: (usize, f64),
+        big_omega: f64,
+    ) -> c64 {
+        let e = &self.elastic;
+        let w = c64::new(big_omega, 0.0);
+        let a = self.system_matrix(w, self.c);
+        let phi = |x: f64| expm(&(&a * faer::Scale(c64::new(x, 0.0))));
+        let ei = [e.upper.ei, e.lower.ei][load.0];
+        let mut jump = Mat::<c64>::zeros(8, 1);
+        jump[(4 * load.0 + 3, 0)] = c64::new(f / ei, 0.0);
+        let (b0, bl) = self.boundary_rows(w, self.c);
+        // [B₀; B_L Φ(L)] y₀ = [0; −B_L Φ(L − x_f) J]
+        let mut m = Mat::<c64>::zeros(8, 8);
+        m.subrows_mut(0, 4).copy_from(&b0);
+        m.subrows_mut(4, 4).copy_from(&bl * phi(e.length));
+        let mut rhs = Mat::<c64>::zeros(8, 1);
+        rhs.subrows_mut(4, 4)
+            .copy_from(-(&bl * phi(e.length - load.1) * &jump));
+        let y0 = m.partial_piv_lu().solve(&rhs);
+        let mut y = phi(out.1) * &y0;
+        if out.1 > load.1 {
+            y += phi(out.1 - load.1) * &jump;
         }
-        m.determinant()
+        y[(4 * out.0, 0)]
     }
 
     /// Follows each undamped frequency in `undamped` (rad/s, from
@@ -290,6 +330,34 @@ mod tests {
             assert!(
                 (m.omega.re - w).abs() < 1e-10 * w && m.omega.im.abs() < 1e-10 * w,
                 "{m:?} vs {w}"
+            );
+        }
+    }
+
+    #[test]
+    fn receptance_is_reciprocal_and_matches_the_undamped_modal_expansion() {
+        // Maxwell–Betti: W_out(load) = W_load(out); undamped, the exact receptance equals the
+        // modal sum Σ φ(x_f)φ(x)/(ω_n² − Ω²) of the exact modes (below 6000 rad/s: 1e-4)
+        use super::super::double_beam::harmonic_point_response;
+        let db = case(1e5, 30.0, 0.8, 0.2);
+        let r1 = db.point_receptance(1.0, (0, 3.0), (1, 7.5), 50.0);
+        let r2 = db.point_receptance(1.0, (1, 7.5), (0, 3.0), 50.0);
+        assert!((r1 - r2).norm() < 1e-9 * r1.norm(), "{r1} vs {r2}");
+        let und = DampedDoubleBeam {
+            c: 0.0,
+            end_dashpots: [[0.0; 2]; 2],
+            ..db
+        };
+        let w = und.elastic.natural_frequencies(6000.0, &[]).unwrap();
+        let modes = und.elastic.modes(&w);
+        for big in [5.0, 50.0, 120.0] {
+            let exact = und.point_receptance(-1e4, (0, 5.0), (0, 2.5), big);
+            assert!(exact.im.abs() < 1e-12 * exact.norm());
+            let modal = harmonic_point_response(&modes, -1e4, (0, 5.0), (0, 2.5), big, None);
+            assert!(
+                (exact.norm() - modal).abs() < 1e-4 * modal,
+                "Ω = {big}: {} vs {modal}",
+                exact.norm()
             );
         }
     }
