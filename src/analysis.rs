@@ -27,6 +27,9 @@ pub enum Outcome {
     Static(Vec<f64>),
     /// A transient run: peaks at the output points and the history file.
     Transient(TransientResult),
+    /// Complex modes of the damped system: the first oscillating ones and the over-damped
+    /// (real) eigenvalues below them.
+    DampedModal(Vec<solvers::eigen::damped::DampedMode>),
     /// A frequency response: amplitude peaks per point and the curve file.
     FrequencyResponse(FrequencyResult),
 }
@@ -135,6 +138,29 @@ pub fn run_one(
     let k = asm.assemble(&built.model, Coeffs::STIFFNESS);
     let mut warnings = Vec::new();
     let outcome = match a {
+        Analysis::Modal {
+            modes: Some(n),
+            damped: true,
+            ..
+        } => {
+            let m = asm.assemble(&built.model, Coeffs::MASS);
+            let c = asm.assemble(&built.model, Coeffs::DAMPING);
+            let all = eigen::damped::damped_modes(&k, &m, &c)
+                .map_err(|e| fail(solve_error(&built, &dofs, e)))?;
+            let n = *n as usize;
+            let last = all
+                .iter()
+                .filter(|d| !d.over_damped())
+                .nth(n.saturating_sub(1))
+                .map_or(f64::INFINITY, |d| d.omega());
+            let kept: Vec<_> = all.into_iter().filter(|d| d.omega() <= last).collect();
+            if kept.iter().filter(|d| !d.over_damped()).count() < n {
+                warnings.push(format!(
+                    "fewer than {n} oscillating modes: the others are over-damped"
+                ));
+            }
+            Outcome::DampedModal(kept)
+        }
         Analysis::Modal {
             modes,
             band_hz,

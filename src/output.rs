@@ -107,6 +107,42 @@ pub fn write_analysis(dir: &Path, r: &AnalysisResult) -> std::io::Result<Value> 
                 json!("mass (phi^T M phi = 1, units m/sqrt(kg))"),
             );
         }
+        Outcome::DampedModal(dm) => {
+            let osc: Vec<_> = dm.iter().filter(|d| !d.over_damped()).collect();
+            e.insert("type".into(), json!("modal"));
+            e.insert("damped".into(), json!(true));
+            e.insert("method".into(), json!("dense state space"));
+            e.insert("n_modes".into(), json!(osc.len()));
+            e.insert(
+                "damped_omega_rad_s".into(),
+                Value::Array(osc.iter().map(|d| num(d.damped_frequency())).collect()),
+            );
+            e.insert(
+                "freq_hz".into(),
+                Value::Array(
+                    osc.iter()
+                        .map(|d| num(d.damped_frequency() / std::f64::consts::TAU))
+                        .collect(),
+                ),
+            );
+            e.insert(
+                "damping_ratio".into(),
+                Value::Array(osc.iter().map(|d| num(d.damping_ratio())).collect()),
+            );
+            e.insert(
+                "omega_rad_s".into(),
+                Value::Array(osc.iter().map(|d| num(d.omega())).collect()),
+            );
+            e.insert(
+                "over_damped_decay_rates_1_s".into(),
+                Value::Array(
+                    dm.iter()
+                        .filter(|d| d.over_damped())
+                        .map(|d| num(-d.lambda.re))
+                        .collect(),
+                ),
+            );
+        }
         Outcome::FrequencyResponse(fr) => {
             e.insert("type".into(), json!("frequency_response"));
             e.insert("frequencies".into(), json!(fr.count));
@@ -194,6 +230,32 @@ pub fn table(r: &AnalysisResult) -> String {
                     "  Sturm check: {} eigenvalues below {:.4e} rad²/s², {} found",
                     st.count, st.shift, st.found
                 );
+            }
+        }
+        Outcome::DampedModal(dm) => {
+            let _ = writeln!(
+                s,
+                "analysis \"{}\": damped modes, dense state space ({} DOFs)",
+                r.name, r.size.dofs
+            );
+            let _ = writeln!(
+                s,
+                "  mode   omega_D [rad/s]      f_D [Hz]    ratio xi   |lambda| [rad/s]"
+            );
+            for (i, d) in dm.iter().filter(|d| !d.over_damped()).enumerate() {
+                let w = d.damped_frequency();
+                let _ = writeln!(
+                    s,
+                    "  {:>4}  {:>14.6}  {:>12.6}  {:>10.5}  {:>16.6}",
+                    i + 1,
+                    w,
+                    w / std::f64::consts::TAU,
+                    d.damping_ratio(),
+                    d.omega()
+                );
+            }
+            for d in dm.iter().filter(|d| d.over_damped()) {
+                let _ = writeln!(s, "  over-damped: decay rate {:.6} 1/s", -d.lambda.re);
             }
         }
         Outcome::FrequencyResponse(fr) => {

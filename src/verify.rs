@@ -122,7 +122,7 @@ pub fn verify_one(d: &Deck, a: &Analysis) -> Result<Verification, String> {
         ..
     } = a
     else {
-        return Err("only modal analyses are verified so far".into());
+        return Err("only undamped modal analyses are verified so far".into());
     };
     let Some(n) = modes.map(|n| n as usize) else {
         return Err("verify needs `modes` (a count), not a band".into());
@@ -134,6 +134,7 @@ pub fn verify_one(d: &Deck, a: &Analysis) -> Result<Verification, String> {
         band_hz: None,
         method: *method,
         shift: *shift,
+        damped: false,
         layers: layers.clone(),
     };
     let r = run_one(d, &extended, None).map_err(|e| e.to_string())?;

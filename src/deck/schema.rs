@@ -478,6 +478,9 @@ pub enum Analysis {
         method: MethodSpec,
         /// Lanczos shift σ (rad²/s²), default −1.
         shift: Option<f64>,
+        /// Complex modes of the damped system (state space, dense) instead of K φ = ω²Mφ.
+        #[serde(default)]
+        damped: bool,
         /// Layer property overrides for this analysis, by layer name.
         #[serde(default)]
         layers: BTreeMap<String, LayerOverride>,

@@ -11,6 +11,7 @@
 //! Modes are M-normalised (φᵀ M φ = 1). ω is in rad/s, f = ω/2π in Hz. Eigenvalues that
 //! come out slightly negative from round-off (rigid-body modes) are reported as ω = 0.
 
+pub mod damped;
 pub mod dense;
 pub mod lanczos;
 
