@@ -3,6 +3,7 @@
 
 use crate::analysis::{run_one, Outcome};
 use crate::deck::{Analysis, Deck, EndSpec};
+use solvers::analytical::damped::DampedDoubleBeam;
 use solvers::analytical::double_beam::{Beam, DoubleBeam, End};
 
 /// One compared mode.
@@ -34,7 +35,7 @@ pub struct Verification {
 
 /// Builds the exact model of a deck's double beam with the analysis' layer overrides, or
 /// says why the deck is outside what the exact solution covers.
-pub fn exact_model(d: &Deck, a: &Analysis) -> Result<DoubleBeam, String> {
+pub fn exact_model(d: &Deck, a: &Analysis) -> Result<DampedDoubleBeam, String> {
     if d.beam.len() != 2 || d.layer.len() != 1 {
         return Err(format!(
             "the exact solution covers two beams joined by one layer; the deck has {} beams and {} layers",
@@ -48,10 +49,7 @@ pub fn exact_model(d: &Deck, a: &Analysis) -> Result<DoubleBeam, String> {
     let layer = &d.layer[0];
     let o = a.layers().get(&layer.name).cloned().unwrap_or_default();
     let (k, c) = (o.k.unwrap_or(layer.k), o.c.unwrap_or(layer.c));
-    if c != 0.0 {
-        return Err("the exact solution covers elastic layers (c = 0) only so far".into());
-    }
-    let beam = |name: &str| -> Result<(Beam, f64), String> {
+    let beam = |name: &str| -> Result<(Beam, f64, [f64; 2]), String> {
         let b = d
             .beam
             .iter()
@@ -75,39 +73,48 @@ pub fn exact_model(d: &Deck, a: &Analysis) -> Result<DoubleBeam, String> {
             s.ei.unwrap_or_else(|| s.e.unwrap_or(0.0) * s.i.unwrap_or(0.0));
         let m =
             s.m.unwrap_or_else(|| s.rho.unwrap_or(0.0) * s.a.unwrap_or(0.0));
-        let end = |e: &EndSpec| -> Result<End, String> {
+        // (condition, translational dashpot c_z in N·s/m)
+        let end = |e: &EndSpec| -> Result<(End, f64), String> {
             Ok(match e {
-                EndSpec::SimplySupported => End::SimplySupported,
-                EndSpec::Clamped => End::Clamped,
-                EndSpec::Free => End::Free,
-                EndSpec::Elastic { kz, kr, cz, cr } if *cz == 0.0 && *cr == 0.0 => {
-                    End::Elastic { kz: *kz, kr: *kr }
+                EndSpec::SimplySupported => (End::SimplySupported, 0.0),
+                EndSpec::Clamped => (End::Clamped, 0.0),
+                EndSpec::Free => (End::Free, 0.0),
+                EndSpec::Elastic { kz, kr, cz, cr } if *cr == 0.0 => {
+                    (End::Elastic { kz: *kz, kr: *kr }, *cz)
                 }
                 EndSpec::Elastic { .. } => {
-                    return Err("end dashpots are not covered by the exact solution yet".into())
+                    return Err(
+                        "rotational end dashpots are not covered by the exact solution".into(),
+                    )
                 }
-                EndSpec::SeedSpring { .. } => End::Elastic { kz: k, kr: 0.0 },
+                EndSpec::SeedSpring { .. } => (End::Elastic { kz: k, kr: 0.0 }, c),
             })
         };
+        let ((start, c0), (stop, c1)) = (end(&b.start)?, end(&b.end)?);
         Ok((
             Beam {
                 ei,
                 m,
-                start: end(&b.start)?,
-                end: end(&b.end)?,
+                start,
+                end: stop,
             },
             l,
+            [c0, c1],
         ))
     };
-    let (upper, l) = beam(&layer.upper)?;
-    let (lower, _) = beam(&layer.lower)?;
-    let db = DoubleBeam {
-        length: l,
-        upper,
-        lower,
-        k,
+    let (upper, l, cu) = beam(&layer.upper)?;
+    let (lower, _, cl) = beam(&layer.lower)?;
+    let db = DampedDoubleBeam {
+        elastic: DoubleBeam {
+            length: l,
+            upper,
+            lower,
+            k,
+        },
+        c,
+        end_dashpots: [cu, cl],
     };
-    db.validate().map_err(|e| e.to_string())?;
+    db.elastic.validate().map_err(|e| e.to_string())?;
     Ok(db)
 }
 
@@ -119,15 +126,20 @@ pub fn verify_one(d: &Deck, a: &Analysis) -> Result<Verification, String> {
         layers,
         method,
         shift,
+        damped,
         ..
     } = a
     else {
-        return Err("only undamped modal analyses are verified so far".into());
+        return Err("only modal analyses are verified so far".into());
     };
     let Some(n) = modes.map(|n| n as usize) else {
         return Err("verify needs `modes` (a count), not a band".into());
     };
-    let db = exact_model(d, a)?;
+    let damped_db = exact_model(d, a)?;
+    if *damped {
+        return verify_damped(d, a, name, n, &damped_db);
+    }
+    let db = damped_db.elastic;
     let extended = Analysis::Modal {
         name: name.clone(),
         modes: Some(n as i64 + 1),
@@ -164,6 +176,65 @@ pub fn verify_one(d: &Deck, a: &Analysis) -> Result<Verification, String> {
         analysis: name.clone(),
         modes,
         exact_count_below_cut: exact.len(),
+        cut,
+    })
+}
+
+/// Damped modes: each of the first `n` oscillating FE modes against the exact complex
+/// frequency nearest to it (followed from the exact undamped roots by continuation in
+/// C). The error is the larger of the relative error of ω_D and the error of ξ.
+fn verify_damped(
+    d: &Deck,
+    a: &Analysis,
+    name: &str,
+    n: usize,
+    db: &DampedDoubleBeam,
+) -> Result<Verification, String> {
+    let r = run_one(d, a, None).map_err(|e| e.to_string())?;
+    let Outcome::DampedModal(fe) = r.outcome else {
+        unreachable!("damped modal analysis")
+    };
+    let fe: Vec<_> = fe
+        .into_iter()
+        .filter(|m| !m.over_damped())
+        .take(n)
+        .collect();
+    let cut = 1.5 * fe.last().map_or(0.0, |m| m.omega());
+    let hints: Vec<f64> = fe.iter().map(|m| m.omega()).collect();
+    let undamped = db
+        .elastic
+        .natural_frequencies(cut, &hints)
+        .map_err(|e| e.to_string())?;
+    let exact: Vec<_> = db
+        .complex_frequencies(&undamped)
+        .map_err(|e| e.to_string())?
+        .into_iter()
+        .filter(|m| !m.over_damped())
+        .collect();
+    let modes = fe
+        .iter()
+        .enumerate()
+        .filter_map(|(i, f)| {
+            let (wf, zf) = (f.damped_frequency(), f.damping_ratio());
+            let err = |e: &solvers::analytical::damped::ComplexMode| {
+                ((e.damped_frequency() - wf).abs() / e.damped_frequency())
+                    .max((e.damping_ratio() - zf).abs())
+            };
+            exact
+                .iter()
+                .min_by(|x, y| err(x).total_cmp(&err(y)))
+                .map(|e| ModeComparison {
+                    mode: i + 1,
+                    fe: wf,
+                    exact: e.damped_frequency(),
+                    rel_error: err(e),
+                })
+        })
+        .collect();
+    Ok(Verification {
+        analysis: name.to_string(),
+        modes,
+        exact_count_below_cut: fe.len(),
         cut,
     })
 }

@@ -14,7 +14,7 @@ fn exact_case(case: usize) -> Vec<Vec<f64>> {
     d.analysis
         .iter()
         .map(|a| {
-            let db = exact_model(&d, a).unwrap();
+            let db = exact_model(&d, a).unwrap().elastic;
             let w = db.natural_frequencies(300.0, &[]).unwrap();
             assert!(w.len() >= 6, "{w:?}");
             w[..6].to_vec()
@@ -160,17 +160,12 @@ fn decks_outside_the_exact_solution_are_rejected_clearly() {
     let spans = spans
         .replacen("length = 10.0", "spans = [5.0, 5.0]", 1)
         .replacen("elements = 100\n", "elements = 50\n", 1);
-    let viscous = base.replace(
-        "k = 1e5                 #",
-        "c = 100.0\nk = 1e5                 #",
-    );
     let zero_k = base.replace(
         "layers = { layer = { k = 1e5 } }",
         "layers = { layer = { k = 0.0 } }",
     );
     for (name, text, expect) in [
         ("spans", spans, "several spans"),
-        ("viscous", viscous, "elastic layers (c = 0) only"),
         ("zero-k", zero_k, "K must be positive"),
     ] {
         let dir = scratch(&format!("verify-{name}"));
@@ -202,7 +197,7 @@ fn fe_mode_shapes_match_the_exact_modes() {
     let vbi::analysis::Outcome::Modal(fe) = &r.outcome else {
         panic!()
     };
-    let db = exact_model(&d, a).unwrap();
+    let db = exact_model(&d, a).unwrap().elastic;
     let exact = db.modes(&db.natural_frequencies(200.0, &fe.omega()).unwrap());
     for (n, em) in exact.iter().take(6).enumerate() {
         let col = fe.shapes.col(n);
@@ -251,7 +246,7 @@ fn seed_fig_2_7_resonances_where_only_the_upper_beam_peaks() {
     // beam by the same order.
     for (case, mode, ratio) in [(2, 4, 12.1), (3, 3, 4.2), (3, 5, 27.0)] {
         let d = deck::parse(&example(&format!("ch2_case{case}.toml")), "c.toml").unwrap();
-        let db = exact_model(&d, &d.analysis[0]).unwrap();
+        let db = exact_model(&d, &d.analysis[0]).unwrap().elastic;
         let modes = db.modes(&db.natural_frequencies(3000.0, &[]).unwrap());
         let r = upper_to_lower(&modes[mode - 1], 10.0);
         assert!(
@@ -267,4 +262,26 @@ fn seed_fig_2_7_resonances_where_only_the_upper_beam_peaks() {
             "case {case} mode {mode}: upper {up:e} lower {lo:e}"
         );
     }
+}
+
+#[test]
+fn verify_covers_damped_modes_of_viscoelastic_decks() {
+    // Ch. 3 Case 2, C = 0 … 1e4: every FE complex mode within 1e-4 (ω_D relative, ξ
+    // absolute) of the exact one, including the nearly critically damped 14.59 rad/s mode
+    let dir = scratch("verify-damped");
+    let deck = format!(
+        "{}/examples/decks/ch3_damped_case2.toml",
+        env!("CARGO_MANIFEST_DIR")
+    );
+    let (code, _, err) = vbi(&["verify", &deck, "--out", dir.to_str().unwrap()]);
+    assert_eq!(code, 0, "{err}");
+    let s: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(dir.join("verify.json")).unwrap()).unwrap();
+    assert_eq!(s["analyses"].as_object().unwrap().len(), 4);
+    let m = &s["analyses"]["C1e4"]["modes"];
+    assert!(m
+        .as_array()
+        .unwrap()
+        .iter()
+        .any(|x| (x["exact_omega_rad_s"].as_f64().unwrap() - 14.59).abs() < 0.005));
 }

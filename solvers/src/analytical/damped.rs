@@ -210,16 +210,29 @@ impl DampedDoubleBeam {
         }
         let mut out = Vec::new();
         for &w0 in undamped.iter().filter(|w| **w > 0.0) {
-            let mut w = c64::new(w0, 0.0);
-            let mut prev = w;
-            for step in 1..=STEPS {
-                let c = self.c * step as f64 / STEPS as f64;
+            // continuation in C with step halving where the secant fails (down to 1/2¹⁰
+            // of the nominal step C/STEPS)
+            let (mut w, mut prev, mut c_now) = (c64::new(w0, 0.0), c64::new(w0, 0.0), 0.0);
+            let mut dc = self.c / STEPS as f64;
+            while c_now < self.c {
+                let c_next = (c_now + dc).min(self.c);
                 // linear extrapolation along the path as the first guess
-                let guess = w + (w - prev);
-                prev = w;
-                w = self
-                    .secant(guess, c)
-                    .ok_or(DampedError::Lost { undamped: w0, c })?;
+                let guess = w + (w - prev) * ((c_next - c_now) / dc);
+                match self.secant(guess, c_next) {
+                    Some(x) => {
+                        (prev, w, c_now) = (w, x, c_next);
+                    }
+                    None if dc > self.c / STEPS as f64 / 1024.0 => {
+                        dc *= 0.5;
+                        prev = w;
+                    }
+                    None => {
+                        return Err(DampedError::Lost {
+                            undamped: w0,
+                            c: c_next,
+                        })
+                    }
+                }
             }
             out.push(ComplexMode {
                 omega: w,
