@@ -196,6 +196,14 @@ impl DampedDoubleBeam {
         y[(4 * out.0, 0)]
     }
 
+    /// The dynamic factor of seed §2.5.2.5: DF(Ω) = |W(x, Ω)| / |W(x, 0)|, the steady
+    /// amplitude at (beam `out.0`, x = `out.1`) over the static deflection at the same
+    /// point under a static force equal to the load amplitude (independent of F).
+    pub fn dynamic_factor(&self, load: (usize, f64), out: (usize, f64), big_omega: f64) -> f64 {
+        self.point_receptance(1.0, load, out, big_omega).norm()
+            / self.point_receptance(1.0, load, out, 0.0).norm()
+    }
+
     /// Follows each undamped frequency in `undamped` (rad/s, from
     /// [`DoubleBeam::natural_frequencies`] of `self.elastic`) to the layer damping `self.c`.
     pub fn complex_frequencies(&self, undamped: &[f64]) -> Result<Vec<ComplexMode>, DampedError> {
@@ -372,6 +380,39 @@ mod tests {
                 "Ω = {big}: {} vs {modal}",
                 exact.norm()
             );
+        }
+    }
+
+    #[test]
+    fn dynamic_factor_obeys_the_similarity_of_section_2_5_2_5() {
+        // seed §2.5.2.5: two systems with the same e/(L⁴m) per beam, K/m₁ and K/m₂ (and the
+        // same BCs) share frequencies and dynamic factors. (e, m, K) and (10e, 10m, 10K),
+        // with the spring ends scaled alike, give the same DF to 1e-9; DF(0) = 1.
+        let a = case(1e5, 100.0, 0.8, 0.2);
+        let scale = |db: DampedDoubleBeam, s: f64| {
+            let mut b = db;
+            for beam in [&mut b.elastic.upper, &mut b.elastic.lower] {
+                beam.ei *= s;
+                beam.m *= s;
+                for e in [&mut beam.start, &mut beam.end] {
+                    if let End::Elastic { kz, .. } = e {
+                        *kz *= s;
+                    }
+                }
+            }
+            b.elastic.k *= s;
+            b.c *= s;
+            b.end_dashpots = b.end_dashpots.map(|r| r.map(|c| c * s));
+            b
+        };
+        let b = scale(a, 10.0);
+        assert!((a.dynamic_factor((0, 5.0), (1, 5.0), 0.0) - 1.0).abs() < 1e-12);
+        for big in [3.0, 21.7, 50.0, 80.75, 140.0] {
+            let (da, db) = (
+                a.dynamic_factor((0, 5.0), (1, 5.0), big),
+                b.dynamic_factor((0, 5.0), (1, 5.0), big),
+            );
+            assert!((da - db).abs() < 1e-9 * da, "Ω = {big}: {da} vs {db}");
         }
     }
 
