@@ -66,3 +66,55 @@ fn ch3_case2_resonance_amplitudes_match_the_exact_solution() {
         }
     }
 }
+
+/// (Ω, upper amplitude, lower amplitude) rows of a frequency-response CSV.
+fn curve(path: &std::path::Path) -> Vec<(f64, f64, f64)> {
+    std::fs::read_to_string(path)
+        .unwrap()
+        .lines()
+        .skip(1)
+        .map(|l| {
+            let v: Vec<f64> = l.split(',').map(|x| x.parse().unwrap()).collect();
+            (v[0], v[2], v[4])
+        })
+        .collect()
+}
+
+#[test]
+fn seed_fig_2_7_resonance_peaks_where_only_the_upper_beam_peaks() {
+    // seed §2.5.2.1: the upper beam alone peaks at 62.22 rad/s (case 1) and at 80.75 and
+    // 130.86 rad/s (case 2); the exact roots are 62.2185, 80.7756 (the seed's 80.75 is
+    // perturbed near ω_Q0, see Table 2-3) and 130.8637. On the decks' 0.125 rad/s grid the
+    // FE curve has a local maximum of the upper midspan amplitude within one grid step of
+    // each, where it exceeds the lower beam's by more than 3×.
+    for (deck, peaks) in [
+        ("ch2_frf_fig2_7a", vec![62.2185]),
+        ("ch2_frf_fig2_7b", vec![80.7756, 130.8637]),
+    ] {
+        let (code, err, _) = run_text(deck, &example(&format!("{deck}.toml")));
+        assert_eq!(code, 0, "{err}");
+        let c = curve(&out_dir(deck).join("frf_frf.csv"));
+        for w in peaks {
+            let i = c.iter().position(|r| r.0 >= w).unwrap();
+            let j = (i - 2..=i + 1)
+                .max_by(|&a, &b| c[a].1.total_cmp(&c[b].1))
+                .unwrap();
+            assert!(
+                c[j].1 > c[j - 1].1 && c[j].1 > c[j + 1].1,
+                "{deck}: no local maximum near {w}"
+            );
+            assert!(
+                (c[j].0 - w).abs() <= 0.125,
+                "{deck}: peak at {} vs exact {w}",
+                c[j].0
+            );
+            assert!(
+                c[j].1 > 3.0 * c[j].2,
+                "{deck} at {}: upper {} lower {}",
+                c[j].0,
+                c[j].1,
+                c[j].2
+            );
+        }
+    }
+}
