@@ -21,17 +21,7 @@ fn viaduct(spans: usize) -> deck::Deck {
 }
 
 fn main() {
-    for s in SPANS {
-        let b = deck::build(&viaduct(s), &Default::default());
-        let dofs = DofMap::build(&b.model).unwrap();
-        let asm = Assembler::new(&b.model, &dofs).unwrap();
-        eprintln!(
-            "viaduct {s} spans: {} nodes, {} DOFs, {} non-zeros of K",
-            b.model.nodes.len(),
-            dofs.n_eq(),
-            asm.nnz()
-        );
-    }
+    common::print_sizes(SPANS.iter().map(|&s| (s, viaduct(s))));
     divan::main();
 }
 

@@ -34,17 +34,7 @@ points = [{ name = "mid1", beam = "girder", x = 16.0 }]
 }
 
 fn main() {
-    for s in SPANS {
-        let b = deck::build(&deck_of(s), &Default::default());
-        let dofs = DofMap::build(&b.model).unwrap();
-        let asm = Assembler::new(&b.model, &dofs).unwrap();
-        eprintln!(
-            "viaduct {s} spans: {} nodes, {} DOFs, {} non-zeros of K",
-            b.model.nodes.len(),
-            dofs.n_eq(),
-            asm.nnz()
-        );
-    }
+    common::print_sizes(SPANS.iter().map(|&s| (s, deck_of(s))));
     divan::main();
 }
 

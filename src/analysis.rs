@@ -114,6 +114,25 @@ fn solve_error(built: &Built, dofs: &DofMap, e: SolveError) -> String {
     }
 }
 
+/// M and C = (element dashpots) + a₀M + a₁K, with the Rayleigh coefficients (a₀, a₁).
+fn mass_and_damping(
+    asm: &Assembler,
+    built: &Built,
+    rayleigh: Option<&deck::RayleighSpec>,
+) -> (fe_core::SpMat, fe_core::SpMat, (f64, f64)) {
+    let (a0, a1) = rayleigh.map_or((0.0, 0.0), |r| r.coefficients());
+    let m = asm.assemble(&built.model, Coeffs::MASS);
+    let c = asm.assemble(
+        &built.model,
+        Coeffs {
+            m: a0,
+            c: 1.0,
+            k: a1,
+        },
+    );
+    (m, c, (a0, a1))
+}
+
 /// Runs one analysis of a validated deck; transient histories are streamed into `out`.
 pub fn run_one(
     d: &Deck,
@@ -227,16 +246,7 @@ pub fn run_one(
             use solvers::transient::{integrate, AlphaParams, LinearSystem, LoadHistory, TimeGrid};
             let out =
                 out.ok_or_else(|| fail("a transient analysis needs an output folder".into()))?;
-            let m = asm.assemble(&built.model, Coeffs::MASS);
-            let (a0, a1) = rayleigh.map_or((0.0, 0.0), |r| r.coefficients());
-            let c = asm.assemble(
-                &built.model,
-                Coeffs {
-                    m: a0,
-                    c: 1.0,
-                    k: a1,
-                },
-            );
+            let (m, c, (a0, a1)) = mass_and_damping(&asm, &built, rayleigh.as_ref());
             let params = match integrator {
                 IntegratorSpec::Newmark | IntegratorSpec::Modal => Ok(AlphaParams::newmark(
                     beta.unwrap_or(0.25),
@@ -365,16 +375,7 @@ pub fn run_one(
             use faer::sparse::SparseColMat;
             let out =
                 out.ok_or_else(|| fail("a frequency response needs an output folder".into()))?;
-            let m = asm.assemble(&built.model, Coeffs::MASS);
-            let (a0, a1) = rayleigh.map_or((0.0, 0.0), |r| r.coefficients());
-            let c = asm.assemble(
-                &built.model,
-                Coeffs {
-                    m: a0,
-                    c: 1.0,
-                    k: a1,
-                },
-            );
+            let (m, c, _) = mass_and_damping(&asm, &built, rayleigh.as_ref());
             let omegas: Vec<f64> = match (omega_rad_s, omega_range_rad_s) {
                 (Some(list), _) => list.clone(),
                 (None, Some([from, to, count])) => {

@@ -5,8 +5,6 @@
 
 mod common;
 use common::*;
-use solvers::analytical::damped::DampedDoubleBeam;
-use solvers::analytical::double_beam::{Beam, DoubleBeam, End};
 use vbi::analysis::{run_one, Outcome};
 
 #[test]
@@ -17,28 +15,7 @@ fn fe_damped_modes_match_the_exact_complex_frequencies() {
         let Outcome::DampedModal(fe) = r.outcome else {
             panic!()
         };
-        let sp = End::Elastic { kz: 1e4, kr: 0.0 };
-        let ss = End::SimplySupported;
-        let exact = DampedDoubleBeam {
-            elastic: DoubleBeam {
-                length: L,
-                upper: Beam {
-                    ei: E,
-                    m: M,
-                    start: sp,
-                    end: sp,
-                },
-                lower: Beam {
-                    ei: E,
-                    m: M,
-                    start: ss,
-                    end: ss,
-                },
-                k: 1e4,
-            },
-            c,
-            end_dashpots: [[c, c], [0.0, 0.0]],
-        };
+        let exact = ch3_case2_exact(c);
         let w0 = exact.elastic.natural_frequencies(130.0, &[]).unwrap();
         for m in exact
             .complex_frequencies(&w0[..6])

@@ -4,8 +4,6 @@
 
 mod common;
 use common::*;
-use solvers::analytical::damped::DampedDoubleBeam;
-use solvers::analytical::double_beam::{Beam, DoubleBeam, End};
 
 #[test]
 fn ch3_case2_resonance_amplitudes_match_the_exact_solution() {
@@ -29,28 +27,7 @@ fn ch3_case2_resonance_amplitudes_match_the_exact_solution() {
         omegas.len()
     );
     let csv = std::fs::read_to_string(out_dir("frf").join("frf_frf.csv")).unwrap();
-    let sp = End::Elastic { kz: 1e4, kr: 0.0 };
-    let ss = End::SimplySupported;
-    let exact = DampedDoubleBeam {
-        elastic: DoubleBeam {
-            length: L,
-            upper: Beam {
-                ei: E,
-                m: M,
-                start: sp,
-                end: sp,
-            },
-            lower: Beam {
-                ei: E,
-                m: M,
-                start: ss,
-                end: ss,
-            },
-            k: 1e4,
-        },
-        c: 100.0,
-        end_dashpots: [[100.0, 100.0], [0.0, 0.0]],
-    };
+    let exact = ch3_case2_exact(100.0);
     for (line, &w) in csv.lines().skip(1).zip(&omegas) {
         let v: Vec<f64> = line.split(',').map(|x| x.parse().unwrap()).collect();
         assert!((v[0] - w).abs() < 1e-12);

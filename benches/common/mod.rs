@@ -46,3 +46,18 @@ c = 2e4
 "#
     )
 }
+
+/// Prints nodes, DOFs and non-zeros of K of each benchmark model.
+pub fn print_sizes(models: impl Iterator<Item = (usize, vbi::deck::Deck)>) {
+    for (spans, d) in models {
+        let b = vbi::deck::build(&d, &Default::default());
+        let dofs = fe_core::DofMap::build(&b.model).unwrap();
+        let asm = fe_core::Assembler::new(&b.model, &dofs).unwrap();
+        eprintln!(
+            "viaduct {spans} spans: {} nodes, {} DOFs, {} non-zeros of K",
+            b.model.nodes.len(),
+            dofs.n_eq(),
+            asm.nnz()
+        );
+    }
+}

@@ -123,3 +123,31 @@ pub fn run_text(test: &str, text: &str) -> (i32, String, Option<serde_json::Valu
         .map(|s| serde_json::from_str(&s).unwrap());
     (code, err, summary)
 }
+
+/// The exact model of the seed's Ch. 3 Case 2 (identical beams, upper spring supported
+/// with K and C at its ends, lower simply supported, K = 1e4 N/m²) at layer damping c.
+pub fn ch3_case2_exact(c: f64) -> solvers::analytical::damped::DampedDoubleBeam {
+    use solvers::analytical::double_beam::{Beam, DoubleBeam, End};
+    let sp = End::Elastic { kz: 1e4, kr: 0.0 };
+    let ss = End::SimplySupported;
+    solvers::analytical::damped::DampedDoubleBeam {
+        elastic: DoubleBeam {
+            length: L,
+            upper: Beam {
+                ei: E,
+                m: M,
+                start: sp,
+                end: sp,
+            },
+            lower: Beam {
+                ei: E,
+                m: M,
+                start: ss,
+                end: ss,
+            },
+            k: 1e4,
+        },
+        c,
+        end_dashpots: [[c, c], [0.0, 0.0]],
+    }
+}
