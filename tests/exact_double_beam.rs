@@ -285,3 +285,19 @@ fn verify_covers_damped_modes_of_viscoelastic_decks() {
         .iter()
         .any(|x| (x["exact_omega_rad_s"].as_f64().unwrap() - 14.59).abs() < 0.005));
 }
+
+#[test]
+fn verify_covers_tables_3_3_and_3_4_by_fe_damped_modes() {
+    // Ch. 3 Cases 3 and 4 (e₁ = 0.08e, m₁ = 0.2m): the FE complex modes of every row of
+    // Tables 3-3 and 3-4 within the deck's default tolerance (1e-4) of the exact ones
+    let dir = scratch("verify-damped-3");
+    let deck = format!(
+        "{}/examples/decks/ch3_damped_case3.toml",
+        env!("CARGO_MANIFEST_DIR")
+    );
+    let (code, _, err) = vbi(&["verify", &deck, "--out", dir.to_str().unwrap()]);
+    assert_eq!(code, 0, "{err}");
+    let s: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(dir.join("verify.json")).unwrap()).unwrap();
+    assert_eq!(s["analyses"].as_object().unwrap().len(), 8);
+}
