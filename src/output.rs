@@ -165,6 +165,7 @@ pub fn write_analysis(dir: &Path, r: &AnalysisResult) -> std::io::Result<Value> 
                     "uz_min_m": num(p.uz_min.0), "t_at_uz_min_s": p.uz_min.1,
                     "uz_abs_max_m": num(p.uz_abs_max()),
                     "vz_abs_max_m_s": num(p.vz_abs_max), "az_abs_max_m_s2": num(p.az_abs_max),
+                    "my_abs_max_Nm": num(p.my_abs_max),
                 });
                 if let Some(s) = p.static_abs_max {
                     v["static_uz_abs_max_m"] = num(s);

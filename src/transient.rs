@@ -136,6 +136,8 @@ pub struct Probe {
     pub name: String,
     eqs: [Option<usize>; 4],
     n: [f64; 4],
+    /// EI·N''(ξ): bending moment M = EI w'' (N·m).
+    moment: [f64; 4],
 }
 
 impl Probe {
@@ -148,11 +150,23 @@ impl Probe {
             .expect("validated beam");
         let mesh = &built.beams[b].mesh;
         let (e, xi) = mesh.locate(p.x).expect("validated point position");
+        let len = mesh.x[e + 1] - mesh.x[e];
         Self {
             name: p.name.clone(),
             eqs: element_eqs(built, dofs, b, e),
-            n: hermite::shape(xi, mesh.x[e + 1] - mesh.x[e]),
+            n: hermite::shape(xi, len),
+            moment: hermite::curvature(xi, len).map(|c| built.beams[b].ei * c),
         }
+    }
+
+    /// The bending moment M = EI w'' (N·m, sagging positive) from displacements; within
+    /// an element the Hermite curvature is linear, so M converges at O(h²) between nodes.
+    pub fn bending_moment(&self, u: &[f64]) -> f64 {
+        self.eqs
+            .iter()
+            .zip(self.moment)
+            .map(|(e, b)| e.map_or(0.0, |e| b * u[e]))
+            .sum()
     }
 
     /// The interpolated value of a vector over the equations.
@@ -178,6 +192,8 @@ pub struct Peaks {
     pub vz_abs_max: f64,
     /// Largest |az| (m/s²).
     pub az_abs_max: f64,
+    /// Largest |M| (N·m), bending moment EI w''.
+    pub my_abs_max: f64,
     /// Largest |uz| of the quasi-static response (m), when asked for.
     pub static_abs_max: Option<f64>,
 }
@@ -210,7 +226,7 @@ impl HistoryWriter {
         let mut out = std::io::BufWriter::new(std::fs::File::create(path)?);
         write!(out, "t_s")?;
         for p in &probes {
-            write!(out, ",{0}_uz_m,{0}_vz_m_s,{0}_az_m_s2", p.name)?;
+            write!(out, ",{0}_uz_m,{0}_vz_m_s,{0}_az_m_s2,{0}_my_Nm", p.name)?;
         }
         writeln!(out)?;
         let peaks = probes
@@ -221,6 +237,7 @@ impl HistoryWriter {
                 uz_min: (f64::INFINITY, 0.0),
                 vz_abs_max: 0.0,
                 az_abs_max: 0.0,
+                my_abs_max: 0.0,
                 static_abs_max: None,
             })
             .collect();
@@ -265,10 +282,12 @@ impl StepObserver for HistoryWriter {
             if w < pk.uz_min.0 {
                 pk.uz_min = (w, t);
             }
+            let my = p.bending_moment(u);
             pk.vz_abs_max = pk.vz_abs_max.max(vz.abs());
             pk.az_abs_max = pk.az_abs_max.max(az.abs());
+            pk.my_abs_max = pk.my_abs_max.max(my.abs());
             if write {
-                write!(self.out, ",{w:e},{vz:e},{az:e}").map_err(|e| e.to_string())?;
+                write!(self.out, ",{w:e},{vz:e},{az:e},{my:e}").map_err(|e| e.to_string())?;
             }
         }
         if write {

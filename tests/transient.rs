@@ -214,3 +214,56 @@ fn modal_superposition_rejects_element_dashpots() {
     assert_eq!(code, 3, "{err}");
     assert!(err.contains("non-proportional damping"), "{err}");
 }
+
+#[test]
+fn bending_moment_output_tends_to_the_static_moment() {
+    // SS beam, P = −10 kN at midspan ramped on over 1 s, heavily damped (ζ = 0.7 at
+    // 3.14 and 30 Hz): after 4 s the response is static to well below 1e-4, and the Hermite
+    // elements are exact for a nodal point load, so M(L/2) = |P|L/4 = 25 kN·m (sagging:
+    // w'' > 0 under a downward load) to 1e-4; a quarter point, |P|L/8, to 1e-4 as well
+    let text = r#"
+[[section]]
+name = "s"
+EI = 4e6
+m = 100
+[[beam]]
+name = "beam"
+section = "s"
+length = 10.0
+elements = 40
+start = "simply_supported"
+end = "simply_supported"
+[[load]]
+type = "point"
+beam = "beam"
+x = 5.0
+fz = -1e4
+time = { type = "table", t = [0.0, 1.0], value = [0.0, 1.0] }
+[[analysis]]
+name = "ramp"
+type = "transient"
+dt = 1e-3
+duration = 4.0
+rayleigh = { f1_hz = 3.14, zeta1 = 0.7, f2_hz = 30.0, zeta2 = 0.7 }
+points = [{ name = "mid", beam = "beam", x = 5.0 }, { name = "quarter", beam = "beam", x = 2.5 }]
+"#;
+    let (s, out) = run("moment", text);
+    let h = history(&out.join("ramp_history.csv"));
+    let last = |c: &str| *h[c].last().unwrap();
+    assert!(
+        (last("mid_my_Nm") - 25_000.0).abs() < 1e-4 * 25_000.0,
+        "{}",
+        last("mid_my_Nm")
+    );
+    assert!(
+        (last("quarter_my_Nm") - 12_500.0).abs() < 1e-4 * 12_500.0,
+        "{}",
+        last("quarter_my_Nm")
+    );
+    assert!(
+        s["analyses"]["ramp"]["points"]["mid"]["my_abs_max_Nm"]
+            .as_f64()
+            .unwrap()
+            >= 25_000.0 * (1.0 - 1e-4)
+    );
+}

@@ -26,6 +26,16 @@ pub fn slope(xi: f64, l: f64) -> [f64; 4] {
     ]
 }
 
+/// d²N/dx² (1/m²): the curvature w'' = Σ N_i'' d_i (bending moment M = EI w'').
+pub fn curvature(xi: f64, l: f64) -> [f64; 4] {
+    [
+        (-6.0 + 12.0 * xi) / (l * l),
+        (-4.0 + 6.0 * xi) / l,
+        (6.0 - 12.0 * xi) / (l * l),
+        (-2.0 + 6.0 * xi) / l,
+    ]
+}
+
 /// The overlap matrix S = ∫₀ᴸ Nᵀ N dx (m) in closed form:
 /// S = L/420 · [[156, 22L, 54, −13L], [22L, 4L², 13L, −3L²], [54, 13L, 156, −22L],
 /// [−13L, −3L², −22L, 4L²]] (Przemieniecki 1968, Eq. 11.30: the consistent mass matrix
@@ -121,6 +131,18 @@ mod tests {
             let n = shape(xi, l);
             assert!((n[0] + n[2] - 1.0).abs() < 1e-15);
             assert!((n[1] + n[3] + l * n[2] - xi * l).abs() < 1e-14);
+        }
+    }
+
+    #[test]
+    fn curvature_is_the_derivative_of_the_slope() {
+        // central difference of slope() (error O(h²) ≈ 1e-9 at h = 1e-5)
+        let (l, h) = (1.3, 1e-5);
+        for xi in [0.1, 0.45, 0.9] {
+            let (a, b, c) = (slope(xi + h, l), slope(xi - h, l), curvature(xi, l));
+            for i in 0..4 {
+                assert!(((a[i] - b[i]) / (2.0 * h * l) - c[i]).abs() < 1e-7, "{i}");
+            }
         }
     }
 

@@ -20,6 +20,8 @@ pub struct BeamInfo {
     pub elements: Vec<usize>,
     /// Elevation (m).
     pub z: f64,
+    /// Flexural rigidity EI (N·m²).
+    pub ei: f64,
 }
 
 /// A model built from a deck.
@@ -119,6 +121,7 @@ pub fn build(d: &Deck, overrides: &BTreeMap<String, LayerOverride>) -> Built {
                 nodes,
                 elements,
                 z: b.z,
+                ei,
             });
         }
     }
