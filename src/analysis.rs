@@ -56,6 +56,8 @@ pub struct TransientResult {
     pub history_csv: String,
     /// Peaks per output point.
     pub peaks: Vec<crate::transient::Peaks>,
+    /// Largest |q| (N/m) per layer output point.
+    pub layer_peaks: Vec<(String, f64)>,
 }
 
 /// One finished analysis with the model it ran on.
@@ -240,6 +242,7 @@ pub fn run_one(
             modes,
             modal_damping,
             static_correction,
+            layer_points,
             ..
         } => {
             use crate::transient::{DeckLoads, HistoryWriter, Probe};
@@ -282,9 +285,17 @@ pub fn run_one(
             let io = |e: std::io::Error| {
                 fail(format!("cannot write {}: {e}", out.join(&file).display()))
             };
-            let mut writer =
-                HistoryWriter::create(&out.join(&file), probes, *output_every as usize)
-                    .map_err(io)?;
+            let layer_probes = layer_points
+                .iter()
+                .map(|p| crate::transient::LayerProbe::new(d, &built, &dofs, p))
+                .collect();
+            let mut writer = HistoryWriter::create(
+                &out.join(&file),
+                probes,
+                layer_probes,
+                *output_every as usize,
+            )
+            .map_err(io)?;
             let zeros = vec![0.0; dofs.n_eq()];
             let sys = LinearSystem {
                 k: &k,
@@ -328,7 +339,7 @@ pub fn run_one(
                     e => e.to_string(),
                 })
             });
-            let mut peaks = writer.finish().map_err(io)?;
+            let (mut peaks, layer_peaks) = writer.finish().map_err(io)?;
             res?;
             if *daf {
                 // quasi-static response K u = f(t) at every step: the reference of the DAF
@@ -359,6 +370,7 @@ pub fn run_one(
                 dt: *dt,
                 history_csv: file,
                 peaks,
+                layer_peaks,
             })
         }
         Analysis::FrequencyResponse {

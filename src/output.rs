@@ -174,6 +174,12 @@ pub fn write_analysis(dir: &Path, r: &AnalysisResult) -> std::io::Result<Value> 
                 pts.insert(p.name.clone(), v);
             }
             e.insert("points".into(), Value::Object(pts));
+            let layers: Map<String, Value> = tr
+                .layer_peaks
+                .iter()
+                .map(|(n, q)| (n.clone(), json!({"q_abs_max_N_m": num(*q)})))
+                .collect();
+            e.insert("layer_points".into(), Value::Object(layers));
         }
         Outcome::Static(u) => {
             let file = format!("{}_displacements.csv", r.name);

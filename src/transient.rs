@@ -2,7 +2,7 @@
 //! [`LoadHistory`], output points with Hermite interpolation, a streamed history CSV
 //! and peak values.
 
-use crate::deck::{element_dofs, Built, Deck, Load, PointSpec, TimeFunction};
+use crate::deck::{element_dofs, Built, Deck, LayerPointSpec, Load, PointSpec, TimeFunction};
 use elements::hermite;
 use fe_core::DofMap;
 use meshes::LineMesh;
@@ -179,6 +179,52 @@ impl Probe {
     }
 }
 
+/// A layer output point: q = k(w₁ − w₂) + c(ẇ₁ − ẇ₂) (N/m) from one probe on each beam.
+pub struct LayerProbe {
+    /// Point name.
+    pub name: String,
+    upper: Probe,
+    lower: Probe,
+    k: f64,
+    c: f64,
+}
+
+impl LayerProbe {
+    /// The probe of a deck layer point (layer k and c after the analysis' overrides).
+    pub fn new(d: &Deck, built: &Built, dofs: &DofMap, p: &LayerPointSpec) -> Self {
+        let l = d
+            .layer
+            .iter()
+            .find(|l| l.name == p.layer)
+            .expect("validated layer");
+        let at = |beam: &str| {
+            Probe::new(
+                built,
+                dofs,
+                &PointSpec {
+                    name: p.name.clone(),
+                    beam: beam.to_string(),
+                    x: p.x,
+                },
+            )
+        };
+        let (k, c) = built.layers[&l.name];
+        Self {
+            name: p.name.clone(),
+            upper: at(&l.upper),
+            lower: at(&l.lower),
+            k,
+            c,
+        }
+    }
+
+    /// q (N/m) from displacements and velocities.
+    pub fn force(&self, u: &[f64], v: &[f64]) -> f64 {
+        self.k * (self.upper.value(u) - self.lower.value(u))
+            + self.c * (self.upper.value(v) - self.lower.value(v))
+    }
+}
+
 /// Peak values at one output point over all steps.
 #[derive(Clone, Debug, PartialEq)]
 pub struct Peaks {
@@ -211,6 +257,9 @@ impl Peaks {
 pub struct HistoryWriter {
     out: std::io::BufWriter<std::fs::File>,
     probes: Vec<Probe>,
+    layer_probes: Vec<LayerProbe>,
+    /// Largest |q| (N/m) per layer probe.
+    pub layer_peaks: Vec<f64>,
     every: usize,
     /// Peaks so far, one per probe.
     pub peaks: Vec<Peaks>,
@@ -221,12 +270,16 @@ impl HistoryWriter {
     pub fn create(
         path: &std::path::Path,
         probes: Vec<Probe>,
+        layer_probes: Vec<LayerProbe>,
         every: usize,
     ) -> std::io::Result<Self> {
         let mut out = std::io::BufWriter::new(std::fs::File::create(path)?);
         write!(out, "t_s")?;
         for p in &probes {
             write!(out, ",{0}_uz_m,{0}_vz_m_s,{0}_az_m_s2,{0}_my_Nm", p.name)?;
+        }
+        for p in &layer_probes {
+            write!(out, ",{}_q_N_m", p.name)?;
         }
         writeln!(out)?;
         let peaks = probes
@@ -241,23 +294,27 @@ impl HistoryWriter {
                 static_abs_max: None,
             })
             .collect();
+        let layer_peaks = vec![0.0; layer_probes.len()];
         Ok(Self {
             out,
             probes,
+            layer_probes,
+            layer_peaks,
             every,
             peaks,
         })
     }
 
-    /// Flushes the file.
-    pub fn finish(mut self) -> std::io::Result<Vec<Peaks>> {
+    /// Flushes the file; returns the point peaks and the layer-force peaks (name, max |q|).
+    pub fn finish(mut self) -> std::io::Result<(Vec<Peaks>, Vec<(String, f64)>)> {
         self.out.flush()?;
-        Ok(self.peaks)
-    }
-
-    /// The probes.
-    pub fn probes(&self) -> &[Probe] {
-        &self.probes
+        let layers = self
+            .layer_probes
+            .iter()
+            .map(|p| p.name.clone())
+            .zip(self.layer_peaks)
+            .collect();
+        Ok((self.peaks, layers))
     }
 }
 
@@ -288,6 +345,13 @@ impl StepObserver for HistoryWriter {
             pk.my_abs_max = pk.my_abs_max.max(my.abs());
             if write {
                 write!(self.out, ",{w:e},{vz:e},{az:e},{my:e}").map_err(|e| e.to_string())?;
+            }
+        }
+        for (p, pk) in self.layer_probes.iter().zip(self.layer_peaks.iter_mut()) {
+            let q = p.force(u, v);
+            *pk = pk.max(q.abs());
+            if write {
+                write!(self.out, ",{q:e}").map_err(|e| e.to_string())?;
             }
         }
         if write {

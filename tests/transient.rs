@@ -267,3 +267,42 @@ points = [{ name = "mid", beam = "beam", x = 5.0 }, { name = "quarter", beam = "
             >= 25_000.0 * (1.0 - 1e-4)
     );
 }
+
+#[test]
+fn layer_force_output_tends_to_the_static_layer_force() {
+    // SS–SS identical double beam (seed Case 1, K = 1e5), q = −10 kN/m on the upper beam
+    // ramped on over 1 s and damped (ζ = 0.7): at 4 s the layer force per length at midspan
+    // is K·d(L/2), d = w₁ − w₂ = Σ_odd 4q/(nπ) sin(nπ/2)/(e(nπ/L)⁴ + 2K) (statics test), to 1e-4
+    let text = model_part(&example("ch2_case1.toml"))
+        + r#"
+[[load]]
+type = "distributed"
+beam = "upper"
+q = -1e4
+time = { type = "table", t = [0.0, 1.0], value = [0.0, 1.0] }
+[[analysis]]
+name = "ramp"
+type = "transient"
+dt = 1e-3
+duration = 4.0
+rayleigh = { f1_hz = 3.14, zeta1 = 0.7, f2_hz = 30.0, zeta2 = 0.7 }
+layers = { layer = { k = 1e5 } }
+layer_points = [{ name = "mid", layer = "layer", x = 5.0 }]
+"#;
+    let (s, out) = run("layer-force", &text);
+    let h = history(&out.join("ramp_history.csv"));
+    let q = *h["mid_q_N_m"].last().unwrap();
+    let pi = std::f64::consts::PI;
+    let d: f64 = (0..4000)
+        .map(|i| (2 * i + 1) as f64)
+        .map(|n| 4.0 * -1e4 / (n * pi) * (n * pi / 2.0).sin() / (E * (n * pi / L).powi(4) + 2e5))
+        .sum();
+    let exact = 1e5 * d;
+    assert!((q - exact).abs() < 1e-4 * exact.abs(), "{q} vs {exact}");
+    assert!(
+        s["analyses"]["ramp"]["layer_points"]["mid"]["q_abs_max_N_m"]
+            .as_f64()
+            .unwrap()
+            >= q.abs() * (1.0 - 1e-9)
+    );
+}

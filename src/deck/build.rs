@@ -34,6 +34,8 @@ pub struct Built {
     pub beams: Vec<BeamInfo>,
     /// The same loads grouped by deck load with their time functions (transients).
     pub load_groups: Vec<(Vec<NodalLoad>, TimeFunction)>,
+    /// Each layer's (k, c) after the analysis' overrides (N/m², N·s/m²).
+    pub layers: BTreeMap<String, (f64, f64)>,
 }
 
 /// Layer k and c (N/m², N·s/m²) after the analysis' overrides.
@@ -186,6 +188,7 @@ pub fn build(d: &Deck, overrides: &BTreeMap<String, LayerOverride>) -> Built {
         model,
         beams,
         load_groups,
+        layers,
     }
 }
 

@@ -420,6 +420,20 @@ impl RayleighSpec {
     }
 }
 
+/// A layer output point of a transient analysis: the layer force per length
+/// q = k(w₁ − w₂) + c(ẇ₁ − ẇ₂) (N/m) at x, positive when the layer is stretched (the
+/// upper beam above its rest position relative to the lower); the upper beam feels −q.
+#[derive(Clone, Debug, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct LayerPointSpec {
+    /// Name used in the CSV header and summary.json.
+    pub name: String,
+    /// Layer name.
+    pub layer: String,
+    /// Position (m) along the layer.
+    pub x: f64,
+}
+
 /// An output point of a transient analysis.
 #[derive(Clone, Debug, Deserialize)]
 #[serde(deny_unknown_fields)]
@@ -519,6 +533,9 @@ pub enum Analysis {
         /// Output points.
         #[serde(default)]
         points: Vec<PointSpec>,
+        /// Layer force output points.
+        #[serde(default)]
+        layer_points: Vec<LayerPointSpec>,
         /// Speed (m/s) of every moving load in this analysis.
         speed: Option<f64>,
         /// Also compute the quasi-static response and the dynamic amplification factor
