@@ -225,6 +225,9 @@ impl LayerProbe {
     }
 }
 
+/// Largest |q| (N/m) per layer output point, by name.
+pub type LayerPeaks = Vec<(String, f64)>;
+
 /// Peak values at one output point over all steps.
 #[derive(Clone, Debug, PartialEq)]
 pub struct Peaks {
@@ -306,7 +309,7 @@ impl HistoryWriter {
     }
 
     /// Flushes the file; returns the point peaks and the layer-force peaks (name, max |q|).
-    pub fn finish(mut self) -> std::io::Result<(Vec<Peaks>, Vec<(String, f64)>)> {
+    pub fn finish(mut self) -> std::io::Result<(Vec<Peaks>, LayerPeaks)> {
         self.out.flush()?;
         let layers = self
             .layer_probes
