@@ -306,3 +306,89 @@ layer_points = [{ name = "mid", layer = "layer", x = 5.0 }]
             >= q.abs() * (1.0 - 1e-9)
     );
 }
+
+#[test]
+fn suddenly_applied_distributed_load_matches_the_exact_duhamel_solution() {
+    // issue 3 (Eqs. 2-31 … 2-36): q = −10 kN/m on [2, 7] m of the upper beam from t = 0,
+    // SS–SS double beam (K = 1e5), 1 s. Exact: Duhamel integral over the exact modes below
+    // 20 000 rad/s (closed-form hints separate the pairs); FE: 100 elements, Newmark,
+    // Δt = 1e-4 s. Agreement within 0.5 % of each beam's peak at midspan (the load's step
+    // excites high modes, which Newmark's period error slightly detunes).
+    use solvers::analytical::double_beam::{duhamel_response, Beam, DoubleBeam, End, SpatialLoad};
+    let text = model_part(&example("ch2_forced_ss.toml"))
+        + "[[analysis]]\nname = \"step\"\ntype = \"transient\"\ndt = 1e-4\nduration = 1.0\npoints = [{ name = \"u\", beam = \"upper\", x = 5.0 }, { name = \"l\", beam = \"lower\", x = 5.0 }]\n";
+    let text = text.replace(
+        "[[load]]\ntype = \"point\"\nbeam = \"upper\"\nx = 5.0         # m\nfz = 1e4        # N (amplitude)\ntime = { type = \"harmonic\", omega = 37.68 }   # rad/s\n",
+        "[[load]]\ntype = \"distributed\"\nbeam = \"upper\"\nq = -1e4\nfrom = 2.0\nto = 7.0\n",
+    );
+    assert!(text.contains("type = \"distributed\""), "deck edit");
+    let (_, out) = run("duhamel", &text);
+    let h = history(&out.join("step_history.csv"));
+    let ss = End::SimplySupported;
+    let b = Beam {
+        ei: E,
+        m: M,
+        start: ss,
+        end: ss,
+    };
+    let db = DoubleBeam {
+        length: L,
+        upper: b,
+        lower: b,
+        k: 1e5,
+    };
+    let hints: Vec<f64> = (1..100)
+        .flat_map(|n| {
+            let l4 = (n as f64 * std::f64::consts::PI / L).powi(4);
+            [(l4 * E / M).sqrt(), (l4 * E / M + 2e5 / M).sqrt()]
+        })
+        .collect();
+    let modes = db.modes(&db.natural_frequencies(20_000.0, &hints).unwrap());
+    let load = SpatialLoad::Distributed {
+        beam: 0,
+        from: 2.0,
+        to: 7.0,
+        q: -1e4,
+    };
+    for (beam, col) in [(0usize, "u_uz_m"), (1, "l_uz_m")] {
+        let exact = duhamel_response(&modes, load, |_| 1.0, (beam, 5.0), 1e-4, 10_000);
+        let fe = &h[col];
+        let peak = exact.iter().map(|x| x.abs()).fold(0.0, f64::max);
+        let err = fe
+            .iter()
+            .zip(&exact)
+            .map(|(a, b)| (a - b).abs())
+            .fold(0.0, f64::max);
+        assert!(
+            err < 5e-3 * peak,
+            "{col}: max error {err:e} of peak {peak:e}"
+        );
+    }
+    // the harmonic point load through the same Duhamel recurrence equals the closed form
+    // Eq. 2-37 up to the linear interpolation of sin Ωt, whose error is at most (ΩΔt)²/8 of
+    // the amplitude; allowing for a dynamic amplification below 8, (ΩΔt)² = 1.4e-5 of the
+    // peak (observed 1.1e-6)
+    use solvers::analytical::double_beam::harmonic_point_response;
+    let pt = SpatialLoad::Point {
+        beam: 0,
+        x: 5.0,
+        f: 1e4,
+    };
+    let d = duhamel_response(&modes, pt, |t| (37.68 * t).sin(), (1, 5.0), 1e-4, 20_000);
+    let peak = d.iter().map(|x| x.abs()).fold(0.0, f64::max);
+    for (i, w) in d.iter().enumerate().step_by(97) {
+        let c = harmonic_point_response(
+            &modes,
+            1e4,
+            (0, 5.0),
+            (1, 5.0),
+            37.68,
+            Some(i as f64 * 1e-4),
+        );
+        assert!(
+            (w - c).abs() < (37.68f64 * 1e-4).powi(2) * peak,
+            "t = {}: {w} vs {c}",
+            i as f64 * 1e-4
+        );
+    }
+}

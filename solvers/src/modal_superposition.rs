@@ -16,7 +16,7 @@ use fe_core::SpMat;
 
 /// Exact one-step recurrence of one mode: [q, q̇]_{i+1} from [q, q̇]_i and p_i, p_{i+1}.
 #[derive(Copy, Clone, Debug)]
-struct Recurrence {
+pub(crate) struct Recurrence {
     a: f64,
     b: f64,
     c: f64,
@@ -28,9 +28,17 @@ struct Recurrence {
 }
 
 impl Recurrence {
+    /// One step: (q, q̇) at t_{i+1} from (q, q̇) at t_i and the loads p_i, p_{i+1}.
+    pub(crate) fn step(&self, q: f64, qd: f64, p0: f64, p1: f64) -> (f64, f64) {
+        (
+            self.a * q + self.b * qd + self.c * p0 + self.d * p1,
+            self.a1 * q + self.b1 * qd + self.c1 * p0 + self.d1 * p1,
+        )
+    }
+
     /// Chopra (2012) Table 5.2.1 for 0 ≤ ζ < 1 and ω > 0 (unit modal mass, k = ω²);
     /// for ω = 0 (rigid-body mode) the exact q̈ = p with linear p.
-    fn new(w: f64, z: f64, h: f64) -> Self {
+    pub(crate) fn new(w: f64, z: f64, h: f64) -> Self {
         if w == 0.0 {
             return Self {
                 a: 1.0,
@@ -116,10 +124,7 @@ pub fn integrate_modal(
             loads.load_into(t, &mut f);
             project(&f, &mut p_new);
             for j in 0..nm {
-                let r = &rec[j];
-                let (q0, v0) = (q[j], qd[j]);
-                q[j] = r.a * q0 + r.b * v0 + r.c * p_old[j] + r.d * p_new[j];
-                qd[j] = r.a1 * q0 + r.b1 * v0 + r.c1 * p_old[j] + r.d1 * p_new[j];
+                (q[j], qd[j]) = rec[j].step(q[j], qd[j], p_old[j], p_new[j]);
             }
             std::mem::swap(&mut p_old, &mut p_new);
         } else {

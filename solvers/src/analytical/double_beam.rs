@@ -578,6 +578,72 @@ pub fn harmonic_point_response(
     }
 }
 
+/// A load on the double beam for [`duhamel_response`]: F·g(t) at a point, or q·g(t) over
+/// [x_a, x_b], on beam 0 (upper) or 1 (lower).
+#[derive(Copy, Clone, Debug, PartialEq)]
+pub enum SpatialLoad {
+    /// Point force F (N) at x (m).
+    Point {
+        /// Beam (0 upper, 1 lower).
+        beam: usize,
+        /// Position (m).
+        x: f64,
+        /// Force (N).
+        f: f64,
+    },
+    /// Uniform load q (N/m) over [from, to] (m).
+    Distributed {
+        /// Beam (0 upper, 1 lower).
+        beam: usize,
+        /// Start (m).
+        from: f64,
+        /// End (m).
+        to: f64,
+        /// Intensity (N/m).
+        q: f64,
+    },
+}
+
+/// Response W_out(x, t_i) (m), t_i = i·dt, from rest, to a load L(x)·g(t) by modal
+/// expansion over `modes` (seed Eqs. 2-31 to 2-36): T_n'' + ω_n² T_n = g(t)·∫φ_n L dx, the
+/// Duhamel integral (2-36) evaluated exactly for g piecewise linear between the t_i
+/// (Nigam and Jennings 1969), so the only errors are the modal truncation and the linear
+/// interpolation of g.
+pub fn duhamel_response(
+    modes: &[ExactMode],
+    load: SpatialLoad,
+    g: impl Fn(f64) -> f64,
+    out: (usize, f64),
+    dt: f64,
+    steps: usize,
+) -> Vec<f64> {
+    let gen: Vec<f64> = modes
+        .iter()
+        .map(|m| match load {
+            SpatialLoad::Point { beam, x, f } => f * m.eval(x, 0)[beam],
+            SpatialLoad::Distributed { beam, from, to, q } => {
+                let l = to - from;
+                q * integrate(l, |s| m.eval(from + s, 0)[beam])
+            }
+        })
+        .collect();
+    let shape: Vec<f64> = modes.iter().map(|m| m.eval(out.1, 0)[out.0]).collect();
+    let rec: Vec<crate::modal_superposition::Recurrence> = modes
+        .iter()
+        .map(|m| crate::modal_superposition::Recurrence::new(m.omega, 0.0, dt))
+        .collect();
+    let (mut q, mut qd) = (vec![0.0; modes.len()], vec![0.0; modes.len()]);
+    let mut w = vec![0.0; steps + 1];
+    for i in 1..=steps {
+        let (g0, g1) = (g((i - 1) as f64 * dt), g(i as f64 * dt));
+        for j in 0..modes.len() {
+            (q[j], qd[j]) = rec[j].step(q[j], qd[j], gen[j] * g0, gen[j] * g1);
+        }
+        w[i] = q.iter().zip(&shape).map(|(a, b)| a * b).sum();
+    }
+    w
+}
+
 /// Uniform grid points of the root scan.
 const GRID: usize = 4000;
 /// Relative offsets of the extra grid points below each hint (FE converges from above).
