@@ -634,12 +634,12 @@ pub fn duhamel_response(
         .collect();
     let (mut q, mut qd) = (vec![0.0; modes.len()], vec![0.0; modes.len()]);
     let mut w = vec![0.0; steps + 1];
-    for i in 1..=steps {
+    for (i, wi) in w.iter_mut().enumerate().skip(1) {
         let (g0, g1) = (g((i - 1) as f64 * dt), g(i as f64 * dt));
         for j in 0..modes.len() {
             (q[j], qd[j]) = rec[j].step(q[j], qd[j], gen[j] * g0, gen[j] * g1);
         }
-        w[i] = q.iter().zip(&shape).map(|(a, b)| a * b).sum();
+        *wi = q.iter().zip(&shape).map(|(a, b)| a * b).sum();
     }
     w
 }
