@@ -246,7 +246,7 @@ pub fn run_one(
             ..
         } => {
             use crate::transient::{DeckLoads, HistoryWriter, Probe};
-            use solvers::transient::{integrate, AlphaParams, LinearSystem, LoadHistory, TimeGrid};
+            use solvers::transient::{integrate, AlphaParams, LoadHistory, System, TimeGrid};
             let out =
                 out.ok_or_else(|| fail("a transient analysis needs an output folder".into()))?;
             let (m, c, (a0, a1)) = mass_and_damping(&asm, &built, rayleigh.as_ref());
@@ -297,7 +297,13 @@ pub fn run_one(
             )
             .map_err(io)?;
             let zeros = vec![0.0; dofs.n_eq()];
-            let sys = LinearSystem {
+            let sys = System {
+                nonlinear: Some(solvers::transient::Nonlinear {
+                    model: &built.model,
+                    asm: &asm,
+                    tol: 1e-10,
+                    max_iter: 25,
+                }),
                 k: &k,
                 m: &m,
                 c: &c,

@@ -57,6 +57,12 @@ pub struct Assembler {
     slots: Vec<usize>,
     /// Start of each element's block in `slots`.
     offsets: Vec<usize>,
+    /// Equation of each local DOF (`usize::MAX` when eliminated), element after element.
+    eqs: Vec<usize>,
+    /// Start of each element's block in `eqs`.
+    eq_offsets: Vec<usize>,
+    /// Indices of the nonlinear elements (`Element::is_linear() == false`).
+    nonlinear: Vec<usize>,
 }
 
 impl Assembler {
@@ -99,11 +105,122 @@ impl Assembler {
             }
         }
         offsets.push(slots.len());
+        let mut all_eqs = Vec::new();
+        let mut eq_offsets = Vec::with_capacity(model.elements.len() + 1);
+        for e in &model.elements {
+            eq_offsets.push(all_eqs.len());
+            all_eqs.extend(e.dofs().iter().map(|d| dofs.eq(*d).unwrap_or(usize::MAX)));
+        }
+        eq_offsets.push(all_eqs.len());
+        let nonlinear = (0..model.elements.len())
+            .filter(|&i| !model.elements[i].is_linear())
+            .collect();
         Ok(Self {
             pattern,
             slots,
             offsets,
+            eqs: all_eqs,
+            eq_offsets,
+            nonlinear,
         })
+    }
+
+    /// Whether the model has nonlinear elements.
+    pub fn has_nonlinear(&self) -> bool {
+        !self.nonlinear.is_empty()
+    }
+
+    /// Adds, for the nonlinear elements, f_int(u, v) − (K_e u + C_e v) to `out` (over the
+    /// equations; eliminated DOFs are zero): what their internal force adds to the linear
+    /// part that the assembled K and C already hold. Stack buffers only: no allocation.
+    pub fn add_nonlinear_force_change(
+        &self,
+        model: &Model,
+        t: f64,
+        u: &[f64],
+        v: &[f64],
+        out: &mut [f64],
+    ) {
+        let (mut ul, mut vl, mut fl) = (
+            [0.0; MAX_LOCAL_DOFS],
+            [0.0; MAX_LOCAL_DOFS],
+            [0.0; MAX_LOCAL_DOFS],
+        );
+        let mut gl = [0.0; MAX_LOCAL_DOFS];
+        for &ie in &self.nonlinear {
+            let eqs = &self.eqs[self.eq_offsets[ie]..self.eq_offsets[ie + 1]];
+            let n = eqs.len();
+            for (k, &q) in eqs.iter().enumerate() {
+                (ul[k], vl[k]) = if q == usize::MAX {
+                    (0.0, 0.0)
+                } else {
+                    (u[q], v[q])
+                };
+            }
+            fl[..n].fill(0.0);
+            let state = crate::ElementState {
+                u: &ul[..n],
+                v: &vl[..n],
+                t,
+            };
+            model.elements[ie].internal_force(&state, &mut fl[..n]);
+            crate::linear_internal_force(model.elements[ie].as_ref(), &state, &mut gl[..n]);
+            for (k, &q) in eqs.iter().enumerate() {
+                if q != usize::MAX {
+                    out[q] += fl[k] - gl[k];
+                }
+            }
+        }
+    }
+
+    /// Adds `scale`·K_t(u, v) − `scale`·K_e of the nonlinear elements to `out` (same
+    /// pattern): the change of the tangent from the initial stiffness that the assembled
+    /// K already holds.
+    pub fn add_nonlinear_tangent_change(
+        &self,
+        model: &Model,
+        t: f64,
+        u: &[f64],
+        v: &[f64],
+        scale: f64,
+        out: &mut SpMat,
+    ) {
+        let vals = out.val_mut();
+        let (mut ul, mut vl) = ([0.0; MAX_LOCAL_DOFS], [0.0; MAX_LOCAL_DOFS]);
+        let (mut kt, mut k0) = (
+            [0.0; MAX_LOCAL_DOFS * MAX_LOCAL_DOFS],
+            [0.0; MAX_LOCAL_DOFS * MAX_LOCAL_DOFS],
+        );
+        for &ie in &self.nonlinear {
+            let eqs = &self.eqs[self.eq_offsets[ie]..self.eq_offsets[ie + 1]];
+            let n = eqs.len();
+            for (k, &q) in eqs.iter().enumerate() {
+                (ul[k], vl[k]) = if q == usize::MAX {
+                    (0.0, 0.0)
+                } else {
+                    (u[q], v[q])
+                };
+            }
+            let (kt, k0) = (&mut kt[..n * n], &mut k0[..n * n]);
+            kt.fill(0.0);
+            k0.fill(0.0);
+            let e = &model.elements[ie];
+            e.tangent(
+                &crate::ElementState {
+                    u: &ul[..n],
+                    v: &vl[..n],
+                    t,
+                },
+                MatMut::from_column_major_slice_mut(kt, n, n),
+            );
+            e.stiffness(MatMut::from_column_major_slice_mut(k0, n, n));
+            let slots = &self.slots[self.offsets[ie]..self.offsets[ie + 1]];
+            for ((&s, a), b) in slots.iter().zip(kt.iter()).zip(k0.iter()) {
+                if s != usize::MAX {
+                    vals[s] += scale * (a - b);
+                }
+            }
+        }
     }
 
     /// Number of equations.

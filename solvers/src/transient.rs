@@ -109,6 +109,18 @@ pub enum TransientError {
         /// Time (s).
         time: f64,
     },
+    /// Newton iterations did not converge within a step.
+    #[error("Newton iterations did not converge at step {step} (t = {time} s): relative residual {residual:.2e} after {iterations} iterations")]
+    NewtonFailed {
+        /// Step number.
+        step: usize,
+        /// Time (s).
+        time: f64,
+        /// Last relative residual.
+        residual: f64,
+        /// Iterations made.
+        iterations: usize,
+    },
     /// The observer (output) failed.
     #[error("output failed at step {step} (t = {time} s): {message}")]
     Output {
@@ -121,15 +133,31 @@ pub enum TransientError {
     },
 }
 
-/// Linear system matrices.
+/// The system: assembled M, C, K (for nonlinear elements K holds their initial
+/// stiffness) and, when the model has nonlinear elements, how to evaluate them.
 #[derive(Copy, Clone, Debug)]
-pub struct LinearSystem<'a> {
+pub struct System<'a> {
     /// Stiffness K.
     pub k: &'a SpMat,
     /// Mass M (positive definite).
     pub m: &'a SpMat,
     /// Damping C (same pattern).
     pub c: &'a SpMat,
+    /// Nonlinear elements, solved by Newton iterations within each step.
+    pub nonlinear: Option<Nonlinear<'a>>,
+}
+
+/// The nonlinear elements of a model and the Newton settings.
+#[derive(Copy, Clone, Debug)]
+pub struct Nonlinear<'a> {
+    /// The model (its nonlinear elements are evaluated).
+    pub model: &'a fe_core::Model,
+    /// Its assembler (pattern slots and equation numbers).
+    pub asm: &'a fe_core::Assembler,
+    /// Convergence: ‖R‖ ≤ tol·(‖f‖ + ‖M a‖ + ‖K u‖) at the balance point.
+    pub tol: f64,
+    /// Largest number of Newton iterations per step.
+    pub max_iter: usize,
 }
 
 /// y ← y + s·A x (sparse), allocation-free.
@@ -157,7 +185,7 @@ pub struct TimeGrid {
 /// Integrates from (u0, v0) at t = 0 over `grid`; a0 from the equation of motion.
 /// Returns the number of steps taken.
 pub fn integrate(
-    sys: LinearSystem,
+    sys: System,
     p: AlphaParams,
     grid: TimeGrid,
     u0: &[f64],
@@ -176,11 +204,17 @@ pub fn integrate(
     let mut f_new = vec![0.0; n];
     let mut rhs = vec![0.0; n];
     let mut tmp = vec![0.0; n];
-    // a0 = M⁻¹ (f0 − C v0 − K u0)
+    // a0 = M⁻¹ (f0 − C v0 − f_int(u0))
     loads.load_into(0.0, &mut f_old);
     rhs.copy_from_slice(&f_old);
     axpy(&mut rhs, sys.c, &v, -1.0);
     axpy(&mut rhs, sys.k, &u, -1.0);
+    if let Some(nl) = sys.nonlinear {
+        // a0 balances the full internal force, nonlinear part included
+        nl.asm
+            .add_nonlinear_force_change(nl.model, 0.0, &u, &v, &mut tmp);
+        rhs.iter_mut().zip(&tmp).for_each(|(r, d)| *r -= d);
+    }
     let mut mfac = SymmetricFactor::analyze(sys.m.symbolic())?;
     mfac.factor(sys.m.as_ref())?;
     mfac.solve_in_place(MatMut::from_column_major_slice_mut(&mut rhs, n, 1));
@@ -204,6 +238,11 @@ pub fn integrate(
     }
     let mut fac = SymmetricFactor::analyze(h.symbolic())?;
     fac.factor(h.as_ref())?;
+    // Newton workspace (only with nonlinear elements): its own factor of the tangent
+    let mut newton = match sys.nonlinear {
+        Some(nl) if nl.asm.has_nonlinear() => Some((nl, Newton::new(&h)?)),
+        _ => None,
+    };
     obs.observe(0, 0.0, &u, &v, &a)
         .map_err(|message| TransientError::Output {
             step: 0,
@@ -228,7 +267,27 @@ pub fn integrate(
         }
         axpy(&mut rhs, sys.k, &tmp, -1.0);
         fac.solve_in_place(MatMut::from_column_major_slice_mut(&mut rhs, n, 1));
-        // rhs now holds a_{n+1}
+        // rhs now holds a_{n+1} of the linear part; Newton corrects it
+        if let Some((nl, ws)) = newton.as_mut() {
+            let f_f: &[f64] = &f_new;
+            ws.iterate(
+                sys,
+                *nl,
+                p,
+                dt,
+                t,
+                (&u, &v, &a),
+                (f_f, &f_old),
+                &h,
+                &mut rhs,
+            )
+            .map_err(|(residual, iterations)| TransientError::NewtonFailed {
+                step,
+                time: t,
+                residual,
+                iterations,
+            })?;
+        }
         let mut finite = true;
         for i in 0..n {
             let an = rhs[i];
@@ -249,6 +308,98 @@ pub fn integrate(
             })?;
     }
     Ok(steps)
+}
+
+/// Buffers of the Newton iterations (allocated once per run).
+struct Newton {
+    h: SpMat,
+    fac: SymmetricFactor,
+    uf: Vec<f64>,
+    vf: Vec<f64>,
+    r: Vec<f64>,
+    tmp: Vec<f64>,
+}
+
+impl Newton {
+    fn new(h: &SpMat) -> Result<Self, SolveError> {
+        let n = h.nrows();
+        Ok(Self {
+            h: h.clone(),
+            fac: SymmetricFactor::analyze(h.symbolic())?,
+            uf: vec![0.0; n],
+            vf: vec![0.0; n],
+            r: vec![0.0; n],
+            tmp: vec![0.0; n],
+        })
+    }
+
+    /// Newton on a_{n+1} (in `a1`): R(a) = f_f − M a_m − C v_f − K u_f − Δf_nl(u_f, v_f)
+    /// with H = H_lin + (1 − αf)βΔt²(K_t − K_e). Err((residual, iterations)) when it fails.
+    #[allow(clippy::too_many_arguments)]
+    fn iterate(
+        &mut self,
+        sys: System,
+        nl: Nonlinear,
+        p: AlphaParams,
+        dt: f64,
+        t: f64,
+        (u, v, a): (&[f64], &[f64], &[f64]),
+        (f_new, f_old): (&[f64], &[f64]),
+        h_lin: &SpMat,
+        a1: &mut [f64],
+    ) -> Result<(), (f64, usize)> {
+        let (af, am) = (p.alpha_f, p.alpha_m);
+        let ck = (1.0 - af) * p.beta * dt * dt;
+        let tf = t - af * dt;
+        let mut rel = f64::INFINITY;
+        for iter in 0..=nl.max_iter {
+            for i in 0..u.len() {
+                let u1 = u[i] + dt * v[i] + dt * dt * ((0.5 - p.beta) * a[i] + p.beta * a1[i]);
+                let v1 = v[i] + dt * ((1.0 - p.gamma) * a[i] + p.gamma * a1[i]);
+                self.uf[i] = (1.0 - af) * u1 + af * u[i];
+                self.vf[i] = (1.0 - af) * v1 + af * v[i];
+                self.tmp[i] = (1.0 - am) * a1[i] + am * a[i];
+                self.r[i] = (1.0 - af) * f_new[i] + af * f_old[i];
+            }
+            let scale = norm(&self.r);
+            axpy(&mut self.r, sys.m, &self.tmp, -1.0);
+            let inertia = norm(&self.tmp);
+            axpy(&mut self.r, sys.c, &self.vf, -1.0);
+            // full elastic internal force K u_f + Δf_nl(u_f, v_f)
+            self.tmp.fill(0.0);
+            axpy(&mut self.tmp, sys.k, &self.uf, 1.0);
+            nl.asm
+                .add_nonlinear_force_change(nl.model, tf, &self.uf, &self.vf, &mut self.tmp);
+            let elastic = norm(&self.tmp);
+            for (r, f) in self.r.iter_mut().zip(&self.tmp) {
+                *r -= f;
+            }
+            rel = norm(&self.r) / (scale + inertia + elastic).max(f64::MIN_POSITIVE);
+            if rel <= nl.tol {
+                return Ok(());
+            }
+            if iter == nl.max_iter || !rel.is_finite() {
+                break;
+            }
+            self.h.val_mut().copy_from_slice(h_lin.val());
+            nl.asm
+                .add_nonlinear_tangent_change(nl.model, tf, &self.uf, &self.vf, ck, &mut self.h);
+            if self.fac.factor(self.h.as_ref()).is_err() {
+                break;
+            }
+            let n = self.r.len();
+            self.fac
+                .solve_in_place(MatMut::from_column_major_slice_mut(&mut self.r, n, 1));
+            for (x, d) in a1.iter_mut().zip(&self.r) {
+                *x += d;
+            }
+        }
+        Err((rel, nl.max_iter))
+    }
+}
+
+fn norm(x: &[f64]) -> f64 {
+    x.iter().map(|v| v * v).sum::<f64>().sqrt()
 }
 
 #[cfg(test)]
@@ -303,10 +454,11 @@ mod tests {
             e: Vec::new(),
         };
         integrate(
-            LinearSystem {
+            System {
                 k: &k,
                 m: &m,
                 c: &c,
+                nonlinear: None,
             },
             AlphaParams::newmark(0.25, 0.5),
             TimeGrid {
@@ -369,10 +521,11 @@ mod tests {
                 let dt = t_end / steps as f64;
                 let mut obs = Tip(Vec::new(), n / 2);
                 integrate(
-                    LinearSystem {
+                    System {
                         k: &k,
                         m: &m,
                         c: &c,
+                        nonlinear: None,
                     },
                     params,
                     TimeGrid { dt, steps },
@@ -406,10 +559,11 @@ mod tests {
             .collect();
         let mut obs = Tip(Vec::new(), 3);
         let e = integrate(
-            LinearSystem {
+            System {
                 k: &k,
                 m: &m,
                 c: &c,
+                nonlinear: None,
             },
             AlphaParams::newmark(0.0, 0.5),
             TimeGrid { dt, steps: 100_000 },
@@ -424,6 +578,136 @@ mod tests {
                 assert!(step > 1 && (time - step as f64 * dt).abs() < 1e-12)
             }
             e => panic!("{e}"),
+        }
+    }
+
+    /// Test elements: a unit-DOF mass and a hardening spring to ground f = k u + k₃ u³.
+    #[derive(Debug)]
+    struct Mass(fe_core::NodeDof, f64);
+    impl fe_core::Element for Mass {
+        fn kind(&self) -> &'static str {
+            "mass"
+        }
+        fn dofs(&self) -> &[fe_core::NodeDof] {
+            std::slice::from_ref(&self.0)
+        }
+        fn stiffness(&self, _out: MatMut<'_, f64>) {}
+        fn mass(&self, mut out: MatMut<'_, f64>) {
+            out[(0, 0)] = self.1;
+        }
+    }
+    #[derive(Debug)]
+    struct Cubic(fe_core::NodeDof, f64, f64);
+    impl fe_core::Element for Cubic {
+        fn kind(&self) -> &'static str {
+            "cubic spring"
+        }
+        fn dofs(&self) -> &[fe_core::NodeDof] {
+            std::slice::from_ref(&self.0)
+        }
+        fn stiffness(&self, mut out: MatMut<'_, f64>) {
+            out[(0, 0)] = self.1;
+        }
+        fn internal_force(&self, s: &fe_core::ElementState, out: &mut [f64]) {
+            out[0] = self.1 * s.u[0] + self.2 * s.u[0].powi(3);
+        }
+        fn tangent(&self, s: &fe_core::ElementState, mut out: MatMut<'_, f64>) {
+            out[(0, 0)] = self.1 + 3.0 * self.2 * s.u[0] * s.u[0];
+        }
+        fn is_linear(&self) -> bool {
+            false
+        }
+    }
+
+    /// u'' + (k u + k₃u³)/m = 0 by RK4 (the reference).
+    fn duffing_rk4(k: f64, k3: f64, m: f64, u0: f64, t: f64, steps: usize) -> f64 {
+        let h = t / steps as f64;
+        let f = |u: f64, v: f64| (v, -(k * u + k3 * u * u * u) / m);
+        let (mut u, mut v) = (u0, 0.0);
+        for _ in 0..steps {
+            let (a1, b1) = f(u, v);
+            let (a2, b2) = f(u + 0.5 * h * a1, v + 0.5 * h * b1);
+            let (a3, b3) = f(u + 0.5 * h * a2, v + 0.5 * h * b2);
+            let (a4, b4) = f(u + h * a3, v + h * b3);
+            u += h / 6.0 * (a1 + 2.0 * a2 + 2.0 * a3 + a4);
+            v += h / 6.0 * (b1 + 2.0 * b2 + 2.0 * b3 + b4);
+        }
+        u
+    }
+
+    fn duffing(
+        k3: f64,
+        dt: f64,
+        steps: usize,
+        max_iter: usize,
+    ) -> Result<Vec<f64>, TransientError> {
+        let mut model = fe_core::Model::default();
+        let node = model.add_node(0.0, 0.0);
+        let d = fe_core::NodeDof::new(node, fe_core::Dof::Uz);
+        model.add_element(Box::new(Mass(d, 2.0)));
+        model.add_element(Box::new(Cubic(d, 50.0, k3)));
+        let dofs = fe_core::DofMap::build(&model).unwrap();
+        let asm = fe_core::Assembler::new(&model, &dofs).unwrap();
+        let k = asm.assemble(&model, fe_core::Coeffs::STIFFNESS);
+        let m = asm.assemble(&model, fe_core::Coeffs::MASS);
+        let c = asm.assemble(&model, fe_core::Coeffs::DAMPING);
+        let nl = Nonlinear {
+            model: &model,
+            asm: &asm,
+            tol: 1e-12,
+            max_iter,
+        };
+        let mut obs = Tip(Vec::new(), 0);
+        integrate(
+            System {
+                k: &k,
+                m: &m,
+                c: &c,
+                nonlinear: Some(nl),
+            },
+            AlphaParams::newmark(0.25, 0.5),
+            TimeGrid { dt, steps },
+            &[0.3],
+            &[0.0],
+            &mut NoLoad,
+            &mut obs,
+        )?;
+        Ok(obs.0)
+    }
+
+    #[test]
+    fn newton_solves_a_duffing_oscillator_at_second_order() {
+        // m = 2, k = 50, k₃ = 2000 (the cubic force is 3.6× the linear one at u = 0.3):
+        // Newmark with Newton against RK4 (1e5 steps) at t = 1.37 s; order in Δt over
+        // Δt = 2e-3, 1e-3, 5e-4 in [1.9, 2.1]
+        let (t_end, k3) = (1.37, 2000.0);
+        let reference = duffing_rk4(50.0, k3, 2.0, 0.3, t_end, 100_000);
+        let errs: Vec<f64> = [2e-3, 1e-3, 5e-4]
+            .iter()
+            .map(|&dt| {
+                let steps = (t_end / dt).round() as usize;
+                (duffing(k3, dt, steps, 25).unwrap().last().unwrap() - reference).abs()
+            })
+            .collect();
+        for p in errs.windows(2) {
+            let order = (p[0] / p[1]).log2();
+            assert!((1.9..=2.1).contains(&order), "order {order} ({errs:?})");
+        }
+    }
+
+    #[test]
+    fn newton_failure_names_step_time_and_residual() {
+        match duffing(2000.0, 1e-3, 100, 0) {
+            Err(TransientError::NewtonFailed {
+                step,
+                time,
+                residual,
+                ..
+            }) => {
+                assert_eq!(step, 1);
+                assert!((time - 1e-3).abs() < 1e-15 && residual > 1e-12);
+            }
+            other => panic!("{other:?}"),
         }
     }
 }
