@@ -95,3 +95,39 @@ fn seed_fig_2_7_resonance_peaks_where_only_the_upper_beam_peaks() {
         }
     }
 }
+
+#[test]
+fn ch3_case3_resonance_amplitudes_match_the_exact_solution() {
+    // the smaller upper beam of Ch. 3 (e₁ = 0.08e, m₁ = 0.2m), K = 1e4, C = 100: at its
+    // damped frequencies (17.59, 27.02, 27.58, 41.30, 79.43 rad/s, Table 3-3/3-4 row) the FE
+    // amplitudes of both midspans within 1 % of the exact receptance
+    let omegas = [17.59, 27.02, 27.58, 41.30, 79.43];
+    let list = omegas
+        .iter()
+        .map(|w| w.to_string())
+        .collect::<Vec<_>>()
+        .join(", ");
+    let text = example("ch3_frf_case2.toml")
+        .replace("omega_range_rad_s = [1.0, 150.0, 1491]", &format!("omega_rad_s = [{list}]"))
+        .replacen("[[beam]]\nname = \"upper\"\nsection = \"s\"", "[[section]]\nname = \"small\"\nEI = 3.2e5\nm = 20\n\n[[beam]]\nname = \"upper\"\nsection = \"small\"", 1);
+    assert!(text.contains("section = \"small\""), "deck edit");
+    let (code, err, _) = run_text("frf3", &text);
+    assert_eq!(code, 0, "{err}");
+    let csv = std::fs::read_to_string(out_dir("frf3").join("frf_frf.csv")).unwrap();
+    let mut exact = ch3_case2_exact(100.0);
+    exact.elastic.upper.ei = 3.2e5;
+    exact.elastic.upper.m = 20.0;
+    for (line, &w) in csv.lines().skip(1).zip(&omegas) {
+        let v: Vec<f64> = line.split(',').map(|x| x.parse().unwrap()).collect();
+        for (beam, col) in [(0usize, 2usize), (1, 4)] {
+            let z = exact.point_receptance(-1e4, (0, 5.0), (beam, 5.0), w);
+            let rel = (v[col] - z.norm()).abs() / z.norm();
+            assert!(
+                rel < 0.01,
+                "Ω = {w}, beam {beam}: FE {} exact {} ({rel:.1e})",
+                v[col],
+                z.norm()
+            );
+        }
+    }
+}
