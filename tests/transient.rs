@@ -392,3 +392,61 @@ fn suddenly_applied_distributed_load_matches_the_exact_duhamel_solution() {
         );
     }
 }
+
+#[test]
+fn viscoelastic_forced_response_matches_the_exact_complex_modal_solution() {
+    // issue 3: Ch. 3 Case 2 (K = 1e4, C = 100, end dashpots C), f = −10 kN sin(30 t) at
+    // midspan of the upper beam, 2 s from rest. Exact: complex-modal solution on the 80
+    // lowest exact undamped modes with the full modal damping matrix; FE: direct
+    // Newmark integration, 100 elements, Δt = 1e-4 s, consistent layer damping. Within
+    // 0.5 % of each beam's peak at midspan.
+    use solvers::analytical::damped::complex_modal_response;
+    use solvers::analytical::double_beam::SpatialLoad;
+    let text = model_part(&example("ch3_frf_case2.toml")).replace(
+        "fz = -1e4       # N (amplitude)\n",
+        "fz = -1e4\ntime = { type = \"harmonic\", omega = 30.0 }\n",
+    ) + "[[analysis]]\nname = \"visco\"\ntype = \"transient\"\ndt = 1e-4\nduration = 2.0\npoints = [{ name = \"u\", beam = \"upper\", x = 5.0 }, { name = \"l\", beam = \"lower\", x = 5.0 }]\n";
+    assert!(text.contains("omega = 30.0"), "deck edit");
+    let (_, out) = run("visco", &text);
+    let h = history(&out.join("visco_history.csv"));
+    let exact = ch3_case2_exact(100.0);
+    // the FE frequencies (80 modes, Lanczos) as hints for the exact root search, which must
+    // then find exactly 80 roots below the midpoint of FE modes 80 and 81
+    let fe_modes = modal_omegas(
+        &(model_part(&example("ch3_frf_case2.toml"))
+            + "[[analysis]]\nname = \"m\"\ntype = \"modal\"\nmodes = 81\n"),
+    );
+    let hints = &fe_modes[0].1;
+    let cut = 0.5 * (hints[79] + hints[80]);
+    let roots = exact.elastic.natural_frequencies(cut, hints).unwrap();
+    assert_eq!(roots.len(), 80, "exact root count below the cut");
+    let modes = exact.elastic.modes(&roots);
+    let load = SpatialLoad::Point {
+        beam: 0,
+        x: 5.0,
+        f: -1e4,
+    };
+    for (beam, col) in [(0usize, "u_uz_m"), (1, "l_uz_m")] {
+        let w = complex_modal_response(
+            &exact,
+            &modes,
+            load,
+            |t| (30.0 * t).sin(),
+            (beam, 5.0),
+            1e-4,
+            20_000,
+        )
+        .unwrap();
+        let fe = &h[col];
+        let peak = w.iter().map(|x| x.abs()).fold(0.0, f64::max);
+        let err = fe
+            .iter()
+            .zip(&w)
+            .map(|(a, b)| (a - b).abs())
+            .fold(0.0, f64::max);
+        assert!(
+            err < 5e-3 * peak,
+            "{col}: max error {err:e} of peak {peak:e}"
+        );
+    }
+}

@@ -17,7 +17,7 @@
 //! from the undamped frequency (C = 0) by continuation in C, with a secant iteration at
 //! each step.
 
-use super::double_beam::{DoubleBeam, End};
+use super::double_beam::{generalised_load, integrate, DoubleBeam, End, ExactMode, SpatialLoad};
 use faer::linalg::solvers::Solve;
 use faer::{c64, Mat};
 
@@ -276,6 +276,107 @@ impl DampedDoubleBeam {
         }
         None
     }
+}
+
+/// Response W_out(x, t_i) (m), t_i = i·dt, from rest, of the double beam on a
+/// viscoelastic layer to a load L(x)·g(t), by the exact complex-modal method (the
+/// alternative the seed's §3.4 iteration converges to): expanded on the `modes` of the
+/// undamped system, the modal coordinates obey q'' + D q' + Ω²q = p(t) with the full
+/// modal damping matrix D_nm = C∫(φ_n1 − φ_n2)(φ_m1 − φ_m2)dx + Σ_ends c_z φ_n φ_m
+/// (digest §3.3: the fixed point of the seed's iteration); the 2N state equation is
+/// diagonalised, y' = Λy + V⁻¹[0; p], and each complex mode is integrated exactly for
+/// piecewise-linear g. Errors: modal truncation and the interpolation of g only.
+pub fn complex_modal_response(
+    beam: &DampedDoubleBeam,
+    modes: &[ExactMode],
+    load: SpatialLoad,
+    g: impl Fn(f64) -> f64,
+    out: (usize, f64),
+    dt: f64,
+    steps: usize,
+) -> Result<Vec<f64>, DampedError> {
+    let nm = modes.len();
+    let db = &beam.elastic;
+    let gen: Vec<f64> = modes.iter().map(|m| generalised_load(m, load)).collect();
+    let shape: Vec<f64> = modes.iter().map(|m| m.eval(out.1, 0)[out.0]).collect();
+    // D_nm: the layer over the length plus the dashpots at elastic ends
+    let mut d = Mat::<f64>::zeros(nm, nm);
+    for i in 0..nm {
+        for j in 0..=i {
+            let mut v = beam.c
+                * integrate(db.length, |x| {
+                    let (a, b) = (modes[i].eval(x, 0), modes[j].eval(x, 0));
+                    (a[0] - a[1]) * (b[0] - b[1])
+                });
+            for (bi, b) in [db.upper, db.lower].iter().enumerate() {
+                for (side, (end, x)) in [(b.start, 0.0), (b.end, db.length)].into_iter().enumerate()
+                {
+                    if let End::Elastic { .. } = end {
+                        v += beam.end_dashpots[bi][side]
+                            * modes[i].eval(x, 0)[bi]
+                            * modes[j].eval(x, 0)[bi];
+                    }
+                }
+            }
+            d[(i, j)] = v;
+            d[(j, i)] = v;
+        }
+    }
+    let mut a = Mat::<f64>::zeros(2 * nm, 2 * nm);
+    for i in 0..nm {
+        a[(i, nm + i)] = 1.0;
+        a[(nm + i, i)] = -modes[i].omega * modes[i].omega;
+        for j in 0..nm {
+            a[(nm + i, nm + j)] = -d[(i, j)];
+        }
+    }
+    let e = a
+        .eigen()
+        .map_err(|e| DampedError::Invalid(format!("state-space eigen decomposition: {e:?}")))?;
+    let v = e.U().to_owned();
+    let lam: Vec<c64> = (0..2 * nm).map(|k| e.S()[k]).collect();
+    let vinv = v
+        .partial_piv_lu()
+        .solve(Mat::<c64>::identity(2 * nm, 2 * nm));
+    // forcing of complex mode k per unit g: b_k = Σ_j V⁻¹[k, nm + j] p_j
+    let b: Vec<c64> = (0..2 * nm)
+        .map(|k| (0..nm).map(|j| vinv[(k, nm + j)] * gen[j]).sum())
+        .collect();
+    // output row: W = Σ_n φ_n(x) q_n = Re Σ_k (Σ_n φ_n V[n, k]) z_k
+    let row: Vec<c64> = (0..2 * nm)
+        .map(|k| (0..nm).map(|n| v[(n, k)] * shape[n]).sum())
+        .collect();
+    // exact step for z' = λz + b(g0 + (g1 − g0)τ/h): e₁ = (e^{λh} − 1)/λ, e₂ = (e^{λh} − 1 − λh)/(λ²h)
+    let coef: Vec<(c64, c64, c64)> = lam
+        .iter()
+        .map(|&l| {
+            let eh = (l * dt).exp();
+            let lh = l * dt;
+            // series for small |λh| avoids cancellation
+            let (e1, e2) = if lh.norm() < 1e-4 {
+                (
+                    c64::new(dt, 0.0) * (c64::new(1.0, 0.0) + lh * 0.5),
+                    c64::new(dt / 2.0, 0.0) * (c64::new(1.0, 0.0) + lh / 3.0),
+                )
+            } else {
+                ((eh - 1.0) / l, (eh - 1.0 - lh) / (l * l * dt))
+            };
+            (eh, e1, e2)
+        })
+        .collect();
+    let mut z = vec![c64::new(0.0, 0.0); 2 * nm];
+    let mut w = vec![0.0; steps + 1];
+    for (i, wi) in w.iter_mut().enumerate().skip(1) {
+        let (g0, g1) = (g((i - 1) as f64 * dt), g(i as f64 * dt));
+        let mut acc = c64::new(0.0, 0.0);
+        for k in 0..2 * nm {
+            let (eh, e1, e2) = coef[k];
+            z[k] = eh * z[k] + b[k] * (e1 * g0 + e2 * (g1 - g0));
+            acc += row[k] * z[k];
+        }
+        *wi = acc.re;
+    }
+    Ok(w)
 }
 
 fn one() -> c64 {

@@ -524,7 +524,7 @@ pub fn mass_product(a: &ExactMode, b: &ExactMode) -> f64 {
 
 /// Composite 4-point Gauss–Legendre rule over [0, L] on 128 panels (exact to round-off for
 /// the modes of the seed's cases, which oscillate at most a few dozen times per length).
-fn integrate(l: f64, f: impl Fn(f64) -> f64) -> f64 {
+pub fn integrate(l: f64, f: impl Fn(f64) -> f64) -> f64 {
     const PANELS: usize = 128;
     let a = (3.0 / 7.0 - 2.0 / 7.0 * (6.0f64 / 5.0).sqrt()).sqrt();
     let b = (3.0 / 7.0 + 2.0 / 7.0 * (6.0f64 / 5.0).sqrt()).sqrt();
@@ -604,6 +604,16 @@ pub enum SpatialLoad {
     },
 }
 
+/// The generalised force ∫φ_n L dx of a spatial load on a mass-normalised mode (per unit g).
+pub fn generalised_load(m: &ExactMode, load: SpatialLoad) -> f64 {
+    match load {
+        SpatialLoad::Point { beam, x, f } => f * m.eval(x, 0)[beam],
+        SpatialLoad::Distributed { beam, from, to, q } => {
+            q * integrate(to - from, |s| m.eval(from + s, 0)[beam])
+        }
+    }
+}
+
 /// Response W_out(x, t_i) (m), t_i = i·dt, from rest, to a load L(x)·g(t) by modal
 /// expansion over `modes` (seed Eqs. 2-31 to 2-36): T_n'' + ω_n² T_n = g(t)·∫φ_n L dx, the
 /// Duhamel integral (2-36) evaluated exactly for g piecewise linear between the t_i
@@ -617,16 +627,7 @@ pub fn duhamel_response(
     dt: f64,
     steps: usize,
 ) -> Vec<f64> {
-    let gen: Vec<f64> = modes
-        .iter()
-        .map(|m| match load {
-            SpatialLoad::Point { beam, x, f } => f * m.eval(x, 0)[beam],
-            SpatialLoad::Distributed { beam, from, to, q } => {
-                let l = to - from;
-                q * integrate(l, |s| m.eval(from + s, 0)[beam])
-            }
-        })
-        .collect();
+    let gen: Vec<f64> = modes.iter().map(|m| generalised_load(m, load)).collect();
     let shape: Vec<f64> = modes.iter().map(|m| m.eval(out.1, 0)[out.0]).collect();
     let rec: Vec<crate::modal_superposition::Recurrence> = modes
         .iter()
