@@ -5,6 +5,29 @@
 mod common;
 use common::*;
 
+/// FE midspan amplitudes of both beams (CSV columns 2 and 4) within 1 % of the exact
+/// receptance of −10 kN at midspan of the upper beam, at every Ω of the file.
+fn compare_midspans(
+    csv: &str,
+    omegas: &[f64],
+    exact: &solvers::analytical::damped::DampedDoubleBeam,
+) {
+    for (line, &w) in csv.lines().skip(1).zip(omegas) {
+        let v: Vec<f64> = line.split(',').map(|x| x.parse().unwrap()).collect();
+        assert!((v[0] - w).abs() < 1e-12);
+        for (beam, col) in [(0usize, 2usize), (1, 4)] {
+            let z = exact.point_receptance(-1e4, (0, 5.0), (beam, 5.0), w);
+            let rel = (v[col] - z.norm()).abs() / z.norm();
+            assert!(
+                rel < 0.01,
+                "Ω = {w}, beam {beam}: FE {} exact {} ({rel:.1e})",
+                v[col],
+                z.norm()
+            );
+        }
+    }
+}
+
 #[test]
 fn ch3_case2_resonance_amplitudes_match_the_exact_solution() {
     // at the damped frequencies of Table 3-2 (C = 100 row) and between them
@@ -28,20 +51,7 @@ fn ch3_case2_resonance_amplitudes_match_the_exact_solution() {
     );
     let csv = std::fs::read_to_string(out_dir("frf").join("frf_frf.csv")).unwrap();
     let exact = ch3_case2_exact(100.0);
-    for (line, &w) in csv.lines().skip(1).zip(&omegas) {
-        let v: Vec<f64> = line.split(',').map(|x| x.parse().unwrap()).collect();
-        assert!((v[0] - w).abs() < 1e-12);
-        for (beam, col) in [(0usize, 2usize), (1, 4)] {
-            let z = exact.point_receptance(-1e4, (0, 5.0), (beam, 5.0), w);
-            let rel = (v[col] - z.norm()).abs() / z.norm();
-            assert!(
-                rel < 0.01,
-                "Ω = {w}, beam {beam}: FE {} exact {} ({rel:.1e})",
-                v[col],
-                z.norm()
-            );
-        }
-    }
+    compare_midspans(&csv, &omegas, &exact);
 }
 
 /// (Ω, upper amplitude, lower amplitude) rows of a frequency-response CSV.
@@ -117,17 +127,5 @@ fn ch3_case3_resonance_amplitudes_match_the_exact_solution() {
     let mut exact = ch3_case2_exact(100.0);
     exact.elastic.upper.ei = 3.2e5;
     exact.elastic.upper.m = 20.0;
-    for (line, &w) in csv.lines().skip(1).zip(&omegas) {
-        let v: Vec<f64> = line.split(',').map(|x| x.parse().unwrap()).collect();
-        for (beam, col) in [(0usize, 2usize), (1, 4)] {
-            let z = exact.point_receptance(-1e4, (0, 5.0), (beam, 5.0), w);
-            let rel = (v[col] - z.norm()).abs() / z.norm();
-            assert!(
-                rel < 0.01,
-                "Ω = {w}, beam {beam}: FE {} exact {} ({rel:.1e})",
-                v[col],
-                z.norm()
-            );
-        }
-    }
+    compare_midspans(&csv, &omegas, &exact);
 }

@@ -89,27 +89,9 @@ fn harmonic_midspan_force_on_the_double_beam_matches_the_exact_modal_solution() 
     // seed §2.5.2: f₁ = 10 000 sin(37.68 t) N at midspan of the upper beam, SS–SS, K = 1e5,
     // 2 s from rest. Exact: Eq. 2-37 over the exact modes below 20 000 rad/s (hinted by the
     // closed form so that close pairs separate). Tolerance 0.5 % of each beam's peak.
-    use solvers::analytical::double_beam::{harmonic_point_response, Beam, DoubleBeam, End};
+    use solvers::analytical::double_beam::harmonic_point_response;
     let (s, out) = run("forced", &example("ch2_forced_ss.toml"));
-    let ss = End::SimplySupported;
-    let b = Beam {
-        ei: E,
-        m: M,
-        start: ss,
-        end: ss,
-    };
-    let db = DoubleBeam {
-        length: L,
-        upper: b,
-        lower: b,
-        k: 1e5,
-    };
-    let hints: Vec<f64> = (1..100)
-        .flat_map(|n| {
-            let l4 = (n as f64 * std::f64::consts::PI / L).powi(4);
-            [(l4 * E / M).sqrt(), (l4 * E / M + 2e5 / M).sqrt()]
-        })
-        .collect();
+    let (db, hints) = ss_double_beam(1e5);
     let modes = db.modes(&db.natural_frequencies(20_000.0, &hints).unwrap());
     let h = history(&out.join("forced_history.csv"));
     for (beam, col) in [(0usize, "mid_upper_uz_m"), (1, "mid_lower_uz_m")] {
@@ -314,7 +296,7 @@ fn suddenly_applied_distributed_load_matches_the_exact_duhamel_solution() {
     // 20 000 rad/s (closed-form hints separate the pairs); FE: 100 elements, Newmark,
     // Δt = 1e-4 s. Agreement within 0.5 % of each beam's peak at midspan (the load's step
     // excites high modes, which Newmark's period error slightly detunes).
-    use solvers::analytical::double_beam::{duhamel_response, Beam, DoubleBeam, End, SpatialLoad};
+    use solvers::analytical::double_beam::{duhamel_response, SpatialLoad};
     let text = model_part(&example("ch2_forced_ss.toml"))
         + "[[analysis]]\nname = \"step\"\ntype = \"transient\"\ndt = 1e-4\nduration = 1.0\npoints = [{ name = \"u\", beam = \"upper\", x = 5.0 }, { name = \"l\", beam = \"lower\", x = 5.0 }]\n";
     let text = text.replace(
@@ -324,25 +306,7 @@ fn suddenly_applied_distributed_load_matches_the_exact_duhamel_solution() {
     assert!(text.contains("type = \"distributed\""), "deck edit");
     let (_, out) = run("duhamel", &text);
     let h = history(&out.join("step_history.csv"));
-    let ss = End::SimplySupported;
-    let b = Beam {
-        ei: E,
-        m: M,
-        start: ss,
-        end: ss,
-    };
-    let db = DoubleBeam {
-        length: L,
-        upper: b,
-        lower: b,
-        k: 1e5,
-    };
-    let hints: Vec<f64> = (1..100)
-        .flat_map(|n| {
-            let l4 = (n as f64 * std::f64::consts::PI / L).powi(4);
-            [(l4 * E / M).sqrt(), (l4 * E / M + 2e5 / M).sqrt()]
-        })
-        .collect();
+    let (db, hints) = ss_double_beam(1e5);
     let modes = db.modes(&db.natural_frequencies(20_000.0, &hints).unwrap());
     let load = SpatialLoad::Distributed {
         beam: 0,

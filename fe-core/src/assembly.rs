@@ -125,6 +125,20 @@ impl Assembler {
         })
     }
 
+    /// Copies element `ie`'s displacements and velocities from the global vectors into
+    /// `ul`, `vl` (0 at eliminated DOFs); returns its equation numbers.
+    fn gather(&self, ie: usize, u: &[f64], v: &[f64], ul: &mut [f64], vl: &mut [f64]) -> &[usize] {
+        let eqs = &self.eqs[self.eq_offsets[ie]..self.eq_offsets[ie + 1]];
+        for (k, &q) in eqs.iter().enumerate() {
+            (ul[k], vl[k]) = if q == usize::MAX {
+                (0.0, 0.0)
+            } else {
+                (u[q], v[q])
+            };
+        }
+        eqs
+    }
+
     /// Whether the model has nonlinear elements.
     pub fn has_nonlinear(&self) -> bool {
         !self.nonlinear.is_empty()
@@ -148,15 +162,8 @@ impl Assembler {
         );
         let mut gl = [0.0; MAX_LOCAL_DOFS];
         for &ie in &self.nonlinear {
-            let eqs = &self.eqs[self.eq_offsets[ie]..self.eq_offsets[ie + 1]];
+            let eqs = self.gather(ie, u, v, &mut ul, &mut vl);
             let n = eqs.len();
-            for (k, &q) in eqs.iter().enumerate() {
-                (ul[k], vl[k]) = if q == usize::MAX {
-                    (0.0, 0.0)
-                } else {
-                    (u[q], v[q])
-                };
-            }
             fl[..n].fill(0.0);
             let state = crate::ElementState {
                 u: &ul[..n],
@@ -192,15 +199,8 @@ impl Assembler {
             [0.0; MAX_LOCAL_DOFS * MAX_LOCAL_DOFS],
         );
         for &ie in &self.nonlinear {
-            let eqs = &self.eqs[self.eq_offsets[ie]..self.eq_offsets[ie + 1]];
+            let eqs = self.gather(ie, u, v, &mut ul, &mut vl);
             let n = eqs.len();
-            for (k, &q) in eqs.iter().enumerate() {
-                (ul[k], vl[k]) = if q == usize::MAX {
-                    (0.0, 0.0)
-                } else {
-                    (u[q], v[q])
-                };
-            }
             let (kt, k0) = (&mut kt[..n * n], &mut k0[..n * n]);
             kt.fill(0.0);
             k0.fill(0.0);

@@ -151,3 +151,31 @@ pub fn ch3_case2_exact(c: f64) -> solvers::analytical::damped::DampedDoubleBeam 
         end_dashpots: [[c, c], [0.0, 0.0]],
     }
 }
+
+/// The seed's SS–SS identical double beam (standard set, layer K in N/m²) and its
+/// closed-form frequencies of n = 1…99 (both branches) as hints for the exact root search.
+pub fn ss_double_beam(k: f64) -> (solvers::analytical::double_beam::DoubleBeam, Vec<f64>) {
+    use solvers::analytical::double_beam::{Beam, DoubleBeam, End};
+    let ss = End::SimplySupported;
+    let b = Beam {
+        ei: E,
+        m: M,
+        start: ss,
+        end: ss,
+    };
+    let hints = (1..100)
+        .flat_map(|n| {
+            let l4 = (n as f64 * std::f64::consts::PI / L).powi(4);
+            [(l4 * E / M).sqrt(), (l4 * E / M + 2.0 * k / M).sqrt()]
+        })
+        .collect();
+    (
+        DoubleBeam {
+            length: L,
+            upper: b,
+            lower: b,
+            k,
+        },
+        hints,
+    )
+}
