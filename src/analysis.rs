@@ -261,9 +261,13 @@ pub fn run_one(
                 }
             }
             .map_err(|e| fail(e.to_string()))?;
-            let element_damping = asm.assemble(&built.model, Coeffs::DAMPING);
+            // modal superposition needs proportional damping: no element dashpots
             if *integrator == IntegratorSpec::Modal
-                && element_damping.val().iter().any(|&v| v != 0.0)
+                && asm
+                    .assemble(&built.model, Coeffs::DAMPING)
+                    .val()
+                    .iter()
+                    .any(|&v| v != 0.0)
             {
                 return Err(fail(
                     "the model has element dashpots (non-proportional damping): modal superposition covers modal and Rayleigh damping only; use a direct integrator".into(),

@@ -127,9 +127,8 @@ pub fn integrate_modal(
                 (q[j], qd[j]) = rec[j].step(q[j], qd[j], p_old[j], p_new[j]);
             }
             std::mem::swap(&mut p_old, &mut p_new);
-        } else {
-            // at rest: q = q̇ = 0; the load at t = 0 gives the initial modal accelerations
         }
+        // at step 0 the system is at rest (q = q̇ = 0): the load alone gives q̈
         for j in 0..nm {
             qdd[j] = p_old[j] - 2.0 * zeta[j] * w[j] * qd[j] - w[j] * w[j] * q[j];
         }

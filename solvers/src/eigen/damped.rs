@@ -84,9 +84,10 @@ pub fn damped_modes(k: &SpMat, m: &SpMat, c: &SpMat) -> Result<Vec<DampedMode>, 
         .collect();
     let mut out: Vec<DampedMode> = ev
         .into_iter()
-        .filter(|l| l.im > 1e-9 * l.norm() || l.im.abs() <= 1e-9 * l.norm())
+        // the upper half plane; a real λ (over-damped) has its round-off imaginary part dropped
+        .filter(|l| l.im >= -1e-9 * l.norm())
         .map(|l| DampedMode {
-            lambda: if l.im.abs() <= 1e-9 * l.norm() {
+            lambda: if l.im <= 1e-9 * l.norm() {
                 faer::c64::new(l.re, 0.0)
             } else {
                 l

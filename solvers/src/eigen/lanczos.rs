@@ -204,7 +204,8 @@ fn auto_shift(
 
 /// The largest Ritz value θ of a short Lanczos run (no locking, no convergence test).
 fn dominant_ritz_value(fac: &mut SymmetricFactor, m: &SpMat, steps: usize) -> (Option<f64>, usize) {
-    let (basis, done) = krylov(fac, m, &[], steps, u64::MAX);
+    let basis = krylov(fac, m, &[], steps, u64::MAX);
+    let done = basis.steps();
     let t = basis.tridiagonal();
     let top = t
         .self_adjoint_eigenvalues(Side::Lower)
@@ -314,14 +315,8 @@ impl Basis {
 }
 
 /// At most `steps` Lanczos steps from a deterministic start vector, M-orthogonal to the
-/// locked pairs; returns the basis and the number of steps taken.
-fn krylov(
-    fac: &mut SymmetricFactor,
-    m: &SpMat,
-    locked: &[Pair],
-    steps: usize,
-    seed: u64,
-) -> (Basis, usize) {
+/// locked pairs (fewer when an invariant subspace is reached; none for a zero start).
+fn krylov(fac: &mut SymmetricFactor, m: &SpMat, locked: &[Pair], steps: usize, seed: u64) -> Basis {
     let n = m.nrows();
     // start in the range of OP (purges components of massless DOFs), deflated
     let mut r = m * start_vector(n, seed);
@@ -337,7 +332,7 @@ fn krylov(
     let mr = m * &r;
     let nrm = (r.transpose() * &mr).max(0.0).sqrt();
     if nrm == 0.0 {
-        return (basis, 0);
+        return basis;
     }
     basis.q.col_mut(0).copy_from(&r * faer::Scale(1.0 / nrm));
     basis.mq.col_mut(0).copy_from(&mr * faer::Scale(1.0 / nrm));
@@ -363,8 +358,7 @@ fn krylov(
         q.col_mut(j + 1).copy_from(&w * faer::Scale(1.0 / b));
         mq.col_mut(j + 1).copy_from(&mw * faer::Scale(1.0 / b));
     }
-    let done = basis.steps();
-    (basis, done)
+    basis
 }
 
 /// One Lanczos run of at most `steps` steps; returns the converged Ritz pairs (as
@@ -378,7 +372,8 @@ fn lanczos_run(
     seed: u64,
     sigma: f64,
 ) -> (Vec<Pair>, usize) {
-    let (basis, done) = krylov(fac, m, locked, steps, seed);
+    let basis = krylov(fac, m, locked, steps, seed);
+    let done = basis.steps();
     if done == 0 {
         return (Vec::new(), 0);
     }
