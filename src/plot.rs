@@ -143,7 +143,13 @@ fn tick(v: f64, tiny: f64) -> String {
 /// Writes `<base>.png` and `<base>.svg`; returns the PNG path.
 pub fn write_chart(base: &Path, c: &Chart) -> Result<PathBuf, String> {
     font();
-    let (png, svg) = (base.with_extension("png"), base.with_extension("svg"));
+    // appended, not `with_extension`: analysis names may hold dots ("K1e6_C3.5e4")
+    let with = |ext: &str| {
+        let mut name = base.as_os_str().to_owned();
+        name.push(ext);
+        PathBuf::from(name)
+    };
+    let (png, svg) = (with(".png"), with(".svg"));
     draw(BitMapBackend::new(&png, (900, 560)).into_drawing_area(), c)
         .map_err(|e| format!("{}: {e}", png.display()))?;
     draw(SVGBackend::new(&svg, (900, 560)).into_drawing_area(), c)
@@ -519,4 +525,33 @@ pub fn plot_folder(dir: &Path) -> Result<Vec<(String, PathBuf)>, String> {
         }
     }
     Ok(written)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// A chart named after an analysis with a dot in its name ("K1e6_C3.5e4") keeps the
+    /// whole name: two such charts must not overwrite each other.
+    #[test]
+    fn dotted_names_keep_their_charts_apart() {
+        let dir = std::env::temp_dir().join(format!("vbi_plot_dots_{}", std::process::id()));
+        std::fs::create_dir_all(&dir).unwrap();
+        let c = Chart {
+            title: "t".into(),
+            x_label: "x".into(),
+            y_label: "y".into(),
+            series: vec![("s".into(), vec![(0.0, 0.0), (1.0, 1.0)])],
+            log_y: false,
+        };
+        for base in ["K1e6_C3.5e4_uz_m", "K1e6_C3.5e4_az_m_s2"] {
+            let png = write_chart(&dir.join(base), &c).unwrap();
+            assert_eq!(png, dir.join(format!("{base}.png")));
+        }
+        for f in ["K1e6_C3.5e4_uz_m", "K1e6_C3.5e4_az_m_s2"] {
+            assert!(dir.join(format!("{f}.png")).is_file());
+            assert!(dir.join(format!("{f}.svg")).is_file());
+        }
+        std::fs::remove_dir_all(&dir).unwrap();
+    }
 }

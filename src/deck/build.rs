@@ -196,14 +196,16 @@ pub fn build(d: &Deck, overrides: &BTreeMap<String, LayerOverride>) -> Built {
             DofSpec::Uz => Dof::Uz,
             DofSpec::Ry => Dof::Ry,
         };
-        let a = NodeDof::new(node_at(find(&s.beam), s.x), dof);
-        let el = match &s.to {
-            Some(to) => {
-                SpringDamper::between(a, NodeDof::new(node_at(find(to), s.x), dof), s.k, s.c)
-            }
-            None => SpringDamper::to_ground(a, s.k, s.c),
-        };
-        model.add_element(Box::new(el));
+        for x in s.positions() {
+            let a = NodeDof::new(node_at(find(&s.beam), x), dof);
+            let el = match &s.to {
+                Some(to) => {
+                    SpringDamper::between(a, NodeDof::new(node_at(find(to), x), dof), s.k, s.c)
+                }
+                None => SpringDamper::to_ground(a, s.k, s.c),
+            };
+            model.add_element(Box::new(el));
+        }
     }
     for m in &d.mass {
         model.add_element(Box::new(PointMass::new(

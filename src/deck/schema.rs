@@ -265,6 +265,31 @@ pub struct Spring {
     /// Damping (N·s/m, or N·m·s/rad on ry), default 0.
     #[serde(default)]
     pub c: f64,
+    /// A row of identical springs (rail pads, fasteners, bearings): one every `spacing`
+    /// (m) from `x` to `x_end`, each at a node.
+    pub spacing: Option<f64>,
+    /// Position of the last spring of the row (m), with `spacing`.
+    pub x_end: Option<f64>,
+}
+
+impl Spring {
+    /// The number of intervals of a row (`spacing`, `x_end`) rounded to the nearest whole
+    /// number, with the misfit |n·spacing − (x_end − x)| (m); (0, 0) for a single spring.
+    pub fn row(&self) -> (usize, f64) {
+        match (self.spacing, self.x_end) {
+            (Some(s), Some(e)) if s > 0.0 && e >= self.x && (e - self.x) / s < 1e7 => {
+                let n = ((e - self.x) / s).round();
+                (n as usize, (n * s - (e - self.x)).abs())
+            }
+            _ => (0, 0.0),
+        }
+    }
+
+    /// Positions of the springs (m): x, x + spacing, …, x_end (one position without a row).
+    pub fn positions(&self) -> impl Iterator<Item = f64> + '_ {
+        let s = self.spacing.unwrap_or(0.0);
+        (0..=self.row().0).map(move |i| self.x + i as f64 * s)
+    }
 }
 
 /// A point mass at a beam node.

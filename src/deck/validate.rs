@@ -211,10 +211,14 @@ pub(super) fn validate(d: &Deck, loc: &Locator) -> Vec<Issue> {
             None
         }
     };
-    let at_node = |c: &mut Checker, key: KeyPath, m: &LineMesh, x: f64, beam: &str| {
-        let (st, dist) = m.nearest_station(x);
+    // x is not within the geometric tolerance of a node of m
+    let off_node = |m: &LineMesh, x: f64| {
         let span = m.x[m.x.len() - 1] - m.x[0];
-        if !x.is_finite() || dist > GEOM_TOL * span.max(1.0) {
+        !x.is_finite() || m.nearest_station(x).1 > GEOM_TOL * span.max(1.0)
+    };
+    let at_node = |c: &mut Checker, key: KeyPath, m: &LineMesh, x: f64, beam: &str| {
+        if off_node(m, x) {
+            let st = m.nearest_station(x).0;
             c.fail(key, format!("expected the x (m) of a node of beam \"{beam}\"; found {x}, nearest node at {}", m.x[st]));
         }
     };
@@ -254,12 +258,55 @@ pub(super) fn validate(d: &Deck, loc: &Locator) -> Vec<Issue> {
 
     for (i, s) in d.spring.iter().enumerate() {
         let k = root.key("spring").index(i);
-        if let Some(m) = beam_ref(&mut c, k.key("beam"), &s.beam) {
-            at_node(&mut c, k.key("x"), &m, s.x, &s.beam);
-        }
-        if let Some(to) = &s.to {
-            if let Some(m) = beam_ref(&mut c, k.key("to"), to) {
-                at_node(&mut c, k.key("x"), &m, s.x, to);
+        let row_ok = match (s.spacing, s.x_end) {
+            (None, None) => true,
+            (Some(sp), Some(e)) => {
+                c.positive(k.key("spacing"), sp, "m");
+                c.finite(k.key("x_end"), e, "m");
+                let (n, misfit) = s.row();
+                if !(sp > 0.0 && e.is_finite() && e >= s.x) {
+                    if e < s.x {
+                        c.fail(
+                            k.key("x_end"),
+                            format!("expected x_end ≥ x = {} (m), found {e}", s.x),
+                        );
+                    }
+                    false
+                } else if (e - s.x) / sp >= 1e7 {
+                    c.fail(k.key("spacing"), format!("expected fewer than 1e7 springs in the row, found a spacing of {sp} m over {} m", e - s.x));
+                    false
+                } else if misfit > GEOM_TOL * (e - s.x).max(1.0) {
+                    c.fail(k.key("x_end"), format!("expected x_end − x ({} m) to be a whole number of spacings ({sp} m); {n} spacings reach {}", e - s.x, s.x + n as f64 * sp));
+                    false
+                } else {
+                    true
+                }
+            }
+            (Some(_), None) => {
+                c.fail(
+                    k.key("spacing"),
+                    "a row of springs needs both `spacing` and `x_end` (m)".into(),
+                );
+                false
+            }
+            (None, Some(_)) => {
+                c.fail(
+                    k.key("x_end"),
+                    "a row of springs needs both `spacing` and `x_end` (m)".into(),
+                );
+                false
+            }
+        };
+        let beams =
+            std::iter::once((k.key("beam"), &s.beam)).chain(s.to.iter().map(|t| (k.key("to"), t)));
+        for (key, name) in beams {
+            if let Some(m) = beam_ref(&mut c, key, name) {
+                if row_ok {
+                    // the first misplaced spring of the row is enough to report
+                    if let Some(x) = s.positions().find(|&x| off_node(&m, x)) {
+                        at_node(&mut c, k.key("x"), &m, x, name);
+                    }
+                }
             }
         }
         c.non_negative(k.key("k"), s.k, "N/m or N·m/rad");
