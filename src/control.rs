@@ -40,8 +40,8 @@ type LayerElement = ([Option<usize>; 8], [[f64; 4]; 4]);
 enum Command {
     /// Modal forces of the first (at most 8) controlled modes.
     Active([f64; 8]),
-    /// Layer K (N/m²), C (N·s/m²) and the current (A).
-    Layer(f64, f64, f64),
+    /// The commanded current (A); the layer's K and C follow the current in the coil.
+    Layer(f64),
 }
 
 /// Extremes over a run and the output file.
@@ -80,6 +80,10 @@ pub struct LayerController {
     queue: VecDeque<Command>,
     delay: usize,
     current: Command,
+    /// The current in the coil (A), following the command with the response lag.
+    coil: f64,
+    /// Fraction 1 − e^{−Δt/τ} of the step toward the command per time step (1: none).
+    lag: f64,
     work: Vec<f64>,
     /// (T_n, Ṫ_n) of the controlled modes at the last sensor reading.
     coords: Vec<(f64, f64)>,
@@ -206,7 +210,12 @@ impl LayerController {
                 .map_or(1, |p| ((p / dt).round() as usize).max(1)),
             queue: VecDeque::new(),
             delay: spec.delay.map_or(0, |p| (p / dt).round() as usize),
-            current: Command::Layer(k_nom, c_nom, 0.0),
+            current: Command::Layer(0.0),
+            coil: 0.0,
+            lag: spec
+                .response_time
+                .filter(|&tau| tau > 0.0)
+                .map_or(1.0, |tau| 1.0 - (-dt / tau).exp()),
             work: vec![0.0; n],
             coords: vec![(0.0, 0.0); wanted.len()],
             out: std::io::BufWriter::new(
@@ -235,7 +244,8 @@ impl LayerController {
             mk.i_max * (c_nom - mk.c_lim.0) / (mk.c_lim.1 - mk.c_lim.0).max(f64::MIN_POSITIVE)
         };
         mk.result.nominal.2 = mk.i0;
-        mk.current = Command::Layer(k_nom, c_nom, mk.i0);
+        mk.current = Command::Layer(mk.i0);
+        mk.coil = mk.i0;
         for &j in &wanted {
             let phi: Vec<f64> = fe_modes.shapes.col(j - 1).iter().copied().collect();
             let mut m_phi = vec![0.0; n];
@@ -288,19 +298,21 @@ impl LayerController {
         }
     }
 
+    /// The layer's K (N/m²) and C (N·s/m²) at current I (A): linear between the limits
+    /// (seed Eqs. 5-22, 5-23, 7-2, 7-3).
+    fn layer_at(&self, i: f64) -> (f64, f64) {
+        let s = i / self.i_max;
+        (
+            self.k_lim.0 + s * (self.k_lim.1 - self.k_lim.0),
+            self.c_lim.0 + s * (self.c_lim.1 - self.c_lim.0),
+        )
+    }
+
     /// The decision from the sensors (state u, v).
     fn decide(&self, u: &[f64], v: &[f64]) -> Command {
         let lqr = |n: usize| {
             let (m, (t, dt)) = (&self.modes[n], self.coords[n]);
             -m.g.0 * t - m.g.1 * dt
-        };
-        let layer_at = |i: f64| {
-            let s = i / self.i_max;
-            Command::Layer(
-                self.k_lim.0 + s * (self.k_lim.1 - self.k_lim.0),
-                self.c_lim.0 + s * (self.c_lim.1 - self.c_lim.0),
-                i,
-            )
         };
         match self.kind {
             ControllerKind::ActiveModalLqr => {
@@ -318,7 +330,7 @@ impl LayerController {
                 let (h, j) = (-dot(&m.l_phi, u), -dot(&m.l_phi, v));
                 let denom = h * (self.k_lim.1 - self.k_lim.0) + j * (self.c_lim.1 - self.c_lim.0);
                 let i = self.i0 + self.i_max * lqr(0) / denom;
-                layer_at(if i.is_finite() {
+                Command::Layer(if i.is_finite() {
                     i.clamp(0.0, self.i_max)
                 } else {
                     self.i0
@@ -326,7 +338,7 @@ impl LayerController {
             }
             ControllerKind::OnOff => {
                 let moving_away = self.coords[0].0 * self.coords[0].1 > 0.0;
-                layer_at(if moving_away { self.i_max } else { 0.0 })
+                Command::Layer(if moving_away { self.i_max } else { 0.0 })
             }
         }
     }
@@ -392,8 +404,12 @@ impl Controller for LayerController {
                     q += cn * m.dphi_ref;
                 }
             }
-            Command::Layer(kk, cc, ii) => {
-                (k, c, i) = (kk, cc, ii);
+            Command::Layer(target) => {
+                // first-order response of the coil current: exact for a command held
+                // over the step, I ← I + (I_cmd − I)(1 − e^{−Δt/τ})
+                self.coil += self.lag * (target - self.coil);
+                i = self.coil;
+                (k, c) = self.layer_at(i);
                 let (dk, dc) = (k - self.k_nom, c - self.c_nom);
                 if dk != 0.0 || dc != 0.0 {
                     for (w, (a, b)) in self.work.iter_mut().zip(up.iter().zip(vp)) {

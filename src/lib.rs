@@ -12,6 +12,7 @@ pub mod output;
 pub mod plot;
 pub mod report;
 pub mod spectrum;
+pub mod study;
 pub mod sweep;
 pub mod train;
 pub mod transient;

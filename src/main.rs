@@ -296,13 +296,34 @@ fn run(deck_path: &std::path::Path, out: &std::path::Path) -> ExitCode {
             }
         }
     }
-    let summary = serde_json::json!({
+    let deck_text = std::fs::read_to_string(deck_path).unwrap_or_default();
+    let mut study_text = String::new();
+    let mut summary = serde_json::json!({
         "vbi_version": env!("CARGO_PKG_VERSION"),
         "deck": deck_path.display().to_string(),
         "title": d.title,
         "units": "SI (N, m, kg, s); omega in rad/s, freq in Hz",
         "analyses": analyses,
     });
+    if let Some(spec) = &d.study {
+        let clock = std::time::Instant::now();
+        match vbi::study::run(&d, spec, deck_path, &deck_text, &analyses, out) {
+            Ok(s) => {
+                summary["study"] = s.summary;
+                study_text = s.markdown;
+                let _ = writeln!(
+                    std::io::stdout(),
+                    "study: {:.2} s, findings in report.md and summary.json",
+                    clock.elapsed().as_secs_f64()
+                );
+            }
+            Err(e) => {
+                eprintln!("error: {}: study: {e}", deck_path.display());
+                summary["study"] = serde_json::json!({ "error": e });
+                code = ExitCode::from(EXIT_SOLVE);
+            }
+        }
+    }
     let text = serde_json::to_string_pretty(&summary).expect("JSON of plain values");
     if let Err(e) = output::write_atomic(&out.join("summary.json"), &text) {
         eprintln!(
@@ -321,8 +342,15 @@ fn run(deck_path: &std::path::Path, out: &std::path::Path) -> ExitCode {
             }
         }
     }
-    let deck_text = std::fs::read_to_string(deck_path).unwrap_or_default();
-    let report = vbi::report::text(deck_path, &deck_text, &summary, &ran, &plots, out);
+    let report = vbi::report::text(
+        deck_path,
+        &deck_text,
+        &summary,
+        &ran,
+        &plots,
+        out,
+        &study_text,
+    );
     if let Err(e) = output::write_atomic(&out.join("report.md"), &report) {
         eprintln!(
             "error: cannot write {}: {e}",

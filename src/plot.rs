@@ -300,6 +300,39 @@ pub fn plot_folder(dir: &Path) -> Result<Vec<(String, PathBuf)>, String> {
                         },
                     )?;
                 }
+                if let Some(p) = a["control"]["history_csv"].as_str().map(|f| dir.join(f)) {
+                    // the layer's K, C and the control current over time (seed Fig. 7-14)
+                    let (h, c) = read_csv(&p)?;
+                    let t = column(&h, &c, "t_s").unwrap_or(&[]).to_vec();
+                    for (col, file, label) in [
+                        ("layer_k_N_m2", "layer_k", "layer stiffness K (N/m²)"),
+                        ("layer_c_N_s_m2", "layer_c", "layer damping C (N·s/m²)"),
+                        ("current_A", "current", "control current I (A)"),
+                    ] {
+                        let series: Vec<_> = columns_ending(&h, &c, &t, col, 1)
+                            .into_iter()
+                            .map(|(_, pts)| (name.clone(), pts))
+                            .collect();
+                        // only what the controller changes (an active one keeps K and C)
+                        let varies = |pts: &[(f64, f64)]| pts.iter().any(|p| p.1 != pts[0].1);
+                        if series.iter().any(|s| varies(&s.1)) {
+                            put(
+                                name,
+                                format!("{name}_{file}"),
+                                Chart {
+                                    title: format!(
+                                        "{name}: {}",
+                                        label.split(" (").next().unwrap_or(label)
+                                    ),
+                                    x_label: "time t (s)".into(),
+                                    y_label: label.into(),
+                                    series,
+                                    log_y: false,
+                                },
+                            )?;
+                        }
+                    }
+                }
             }
             Some("frequency_response") => {
                 if let Some(p) = csv("frf_csv") {

@@ -28,6 +28,7 @@ pub fn text(
     ran: &[Ran],
     plots: &[(String, PathBuf)],
     dir: &Path,
+    study: &str,
 ) -> String {
     let mut s = String::new();
     let _ = writeln!(s, "# vbi run report\n");
@@ -60,6 +61,9 @@ pub fn text(
             m["nnz"],
             r.wall_s
         );
+    }
+    if !study.is_empty() {
+        let _ = write!(s, "\n{study}");
     }
     for r in ran {
         let a = &summary["analyses"][&r.name];

@@ -375,8 +375,10 @@ impl PointCoupling for TrackCoupling {
             self.fleet.rigid_contacts();
         }
         self.fleet.equilibrate(w0, s).map_err(|e| e.to_string())?;
-        if self.mode == Some(ContactOverride::Linearised) {
-            self.fleet.linearise_contacts();
+        match self.mode {
+            Some(ContactOverride::Linearised) => self.fleet.linearise_contacts(),
+            Some(ContactOverride::ConstantForce) => self.fleet.freeze_contact_forces(),
+            _ => {}
         }
         p.copy_from_slice(self.fleet.forces());
         self.record(0, 0.0).map_err(|e| e.to_string())

@@ -135,3 +135,47 @@ fn bad_controllers_give_clear_errors() {
         assert!(err.contains(key) && err.contains(msg), "{name}: {err}");
     }
 }
+
+#[test]
+fn the_layer_current_follows_its_command_with_the_response_lag() {
+    // response_time τ: the coil current obeys dI/dt = (I_cmd − I)/τ, exact for a command
+    // held over a step: I_{n+1} − I_cmd = q (I_n − I_cmd) with q = e^{−Δt/τ}. The on–off
+    // law commands either 0 or I_m = 1, so every step must satisfy one of the two
+    // recurrences (to 1e-12), and both must occur; without the lag the current jumps
+    // between the two limits.
+    let tau = 0.02;
+    let text = example("ch5_case1.toml")
+        .replacen(
+            "name = \"on_off\"\ntype = \"on_off\"",
+            &format!("name = \"on_off\"\ntype = \"on_off\"\nresponse_time = {tau}   # s"),
+            1,
+        )
+        .replace("output_every = 4", "output_every = 1");
+    let (s, out) = run("response_lag", &text);
+    let dt = s["analyses"]["on_off"]["dt_s"].as_f64().unwrap();
+    let q = (-dt / tau).exp();
+    let i = &history(&out.join("on_off_control.csv"))["current_A"];
+    let (mut up, mut down) = (0, 0);
+    for w in i.windows(2) {
+        let towards_max = ((1.0 - w[1]) - q * (1.0 - w[0])).abs() < 1e-12;
+        let towards_zero = (w[1] - q * w[0]).abs() < 1e-12;
+        assert!(towards_max || towards_zero, "{} → {}", w[0], w[1]);
+        up += towards_max as usize;
+        down += towards_zero as usize;
+    }
+    assert!(up > 100 && down > 100, "{up} {down}");
+    assert!(i.iter().all(|x| (0.0..=1.0).contains(x)));
+    // a controller whose actuator is a force has no current to lag
+    let bad = example("ch5_case1.toml").replacen(
+        "name = \"active\"\ntype = \"active_modal_lqr\"",
+        "name = \"active\"\ntype = \"active_modal_lqr\"\nresponse_time = 0.01",
+        1,
+    );
+    let (code, err, _) = run_text("response_lag_active", &bad);
+    assert_eq!(code, 2, "{err}");
+    assert!(
+        err.contains("controller[0].response_time")
+            && err.contains("not to an active actuator force"),
+        "{err}"
+    );
+}

@@ -50,6 +50,8 @@ pub struct Deck {
     pub verify: Option<VerifySpec>,
     /// What `vbi run` writes besides summary.json, report.md and the CSV files.
     pub output: Option<OutputSpec>,
+    /// Findings over the analyses (comparisons, trends, convergence, consistency checks).
+    pub study: Option<StudySpec>,
     /// The folder of the deck file (relative paths in the deck start here).
     #[serde(skip)]
     pub dir: std::path::PathBuf,
@@ -843,6 +845,10 @@ pub enum ContactOverride {
     Linearised,
     /// Every contact rigid: the moving-mass / moving-oscillator simplification.
     Rigid,
+    /// Every contact force held at its static value: moving constant axle loads through
+    /// the coupled solution (the vehicles ride along without loading the structure
+    /// dynamically).
+    ConstantForce,
 }
 
 /// Optional outputs of `vbi run`.
@@ -909,6 +915,10 @@ pub struct ControllerSpec {
     pub period: Option<f64>,
     /// Delay between measuring and acting (s), default 0.
     pub delay: Option<f64>,
+    /// Response time τ (s) of the layer's current (semi-active, on–off): the coil current
+    /// follows the command as dI/dt = (I_cmd − I)/τ (an electromagnet's L/R, the MR
+    /// material's own few ms); default 0 (instantaneous, as in the seed).
+    pub response_time: Option<f64>,
     /// Position (m) along the layer where the actuator force per length is reported,
     /// default the layer's middle.
     pub x_ref: Option<f64>,
@@ -932,4 +942,145 @@ impl TrackKind {
             TrackKind::DirectFastened => 5.0,
         }
     }
+}
+
+/// Findings over a deck's analyses, written to report.md and to summary.json ("study").
+#[derive(Debug, Default, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct StudySpec {
+    /// Reductions of a case against a baseline.
+    #[serde(default)]
+    pub compare: Vec<CompareSpec>,
+    /// Expected trends of peak responses over a sequence of analyses.
+    #[serde(default)]
+    pub trend: Vec<TrendSpec>,
+    /// Mesh and time-step convergence of transient analyses.
+    pub convergence: Option<ConvergenceSpec>,
+    /// A train analysis rerun with its trains as moving constant axle loads.
+    pub moving_load_check: Option<MovingLoadCheckSpec>,
+    /// Resonance speeds of a mode under regularly spaced loads.
+    pub resonance: Option<ResonanceSpec>,
+    /// Text for the report (Markdown): modelling choices, how to read the findings.
+    pub notes: Option<String>,
+}
+
+/// Resonance speeds v_i = f_n d / i of mode n under loads repeating every d (EN 1991-2
+/// 6.4.6.3.2 with d the regular coach length; Frýba 1999, ch. 5), and where the speeds of
+/// the analyses' trains lie.
+#[derive(Debug, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct ResonanceSpec {
+    /// A modal analysis of the same structure.
+    pub modal: String,
+    /// The mode n (1-based).
+    pub mode: i64,
+    /// Regular load spacings d (m): car length, spacing of trains, bogie centres.
+    pub spacings: Vec<f64>,
+    /// Transient analyses with trains whose speeds are placed.
+    pub analyses: Vec<String>,
+    /// Relative band |v / v_i − 1| called resonance, default 0.05.
+    #[serde(default = "five_percent")]
+    pub band: f64,
+}
+
+fn five_percent() -> f64 {
+    0.05
+}
+
+/// Which way a response is expected to change.
+#[derive(Copy, Clone, Debug, Deserialize, PartialEq, Eq)]
+#[serde(rename_all = "snake_case")]
+pub enum Change {
+    /// Smaller.
+    Down,
+    /// Larger.
+    Up,
+}
+
+/// A response quantity at an output point: its peak |·| over the run.
+#[derive(Copy, Clone, Debug, Deserialize, PartialEq, Eq)]
+#[serde(rename_all = "snake_case")]
+pub enum Quantity {
+    /// Displacement uz (m).
+    Uz,
+    /// Velocity vz (m/s).
+    Vz,
+    /// Acceleration az (m/s²).
+    Az,
+}
+
+/// Peaks and RMS of a case against a baseline: reduction = 1 − case / baseline.
+#[derive(Debug, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct CompareSpec {
+    /// The reference analysis.
+    pub baseline: String,
+    /// The compared analysis.
+    pub case: String,
+    /// Expected change of every peak and RMS of the case, if any.
+    pub expect: Option<Change>,
+    /// Where the expectation comes from (shown in the report).
+    pub source: Option<String>,
+}
+
+/// One expected change of a peak response along a trend.
+#[derive(Debug, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct Expectation {
+    /// Output point name.
+    pub point: String,
+    /// Quantity whose peak is followed.
+    pub quantity: Quantity,
+    /// Expected change from each analysis to the next.
+    pub change: Change,
+}
+
+/// Peak responses over analyses listed in increasing order of a parameter.
+#[derive(Debug, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct TrendSpec {
+    /// The parameter that increases along `analyses`, with its unit (text).
+    pub parameter: String,
+    /// At least two transient analyses, in increasing parameter order.
+    pub analyses: Vec<String>,
+    /// Expected changes.
+    pub expect: Vec<Expectation>,
+    /// Where the expectations come from.
+    pub source: Option<String>,
+}
+
+/// Reruns with Δt halved and every beam's elements doubled.
+#[derive(Debug, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct ConvergenceSpec {
+    /// Transient analyses to refine.
+    pub analyses: Vec<String>,
+    /// Output points whose peak |uz| and |az| are compared.
+    pub points: Vec<String>,
+    /// Largest acceptable relative change, default 0.02.
+    #[serde(default = "two_percent")]
+    pub limit: f64,
+}
+
+fn two_percent() -> f64 {
+    0.02
+}
+
+fn one_percent() -> f64 {
+    0.01
+}
+
+/// A train analysis run twice more: with every contact force held at its static value
+/// (the coupled solution carrying moving constant loads) and with the trains replaced by
+/// `moving` loads of those forces on the rail; the two must agree.
+#[derive(Debug, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct MovingLoadCheckSpec {
+    /// A transient analysis with trains.
+    pub analysis: String,
+    /// Output points whose peak |uz| and |az| are compared.
+    pub points: Vec<String>,
+    /// Largest acceptable relative difference, default 0.01.
+    #[serde(default = "one_percent")]
+    pub limit: f64,
 }

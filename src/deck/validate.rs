@@ -6,6 +6,7 @@ use meshes::LineMesh;
 use std::collections::{BTreeMap, HashSet};
 
 mod controllers;
+mod study;
 mod vehicles;
 pub(crate) use vehicles::{read_axles, read_profile, vehicle_length};
 
@@ -428,6 +429,7 @@ pub(super) fn validate(d: &Deck, loc: &Locator) -> Vec<Issue> {
     }
     vehicles::check(&mut c, d, &meshes);
     controllers::check(&mut c, d);
+    study::check(&mut c, d);
     if let Some(n) = d.output.as_ref().and_then(|o| o.vtk_every) {
         if n < 1 {
             c.fail(

@@ -33,6 +33,12 @@ pub enum ContactLaw {
     /// A rigid bilateral contact δ = 0 (the moving-mass simplification): the force is
     /// whatever keeps the wheel on the rail.
     Rigid,
+    /// A prescribed force P (N) whatever the compression: the wheel load of the
+    /// moving-force model (Frýba 1999, ch. 1), carried by the coupled solution.
+    Constant {
+        /// The force P (N, pressing the wheel on the rail).
+        force: f64,
+    },
 }
 
 impl ContactLaw {
@@ -48,6 +54,7 @@ impl ContactLaw {
             }),
             ContactLaw::Linear { k, offset } => Some((k * (delta - offset), k)),
             ContactLaw::Rigid => None,
+            ContactLaw::Constant { force } => Some((force, 0.0)),
         }
     }
 

@@ -523,6 +523,14 @@ impl Fleet {
         }
     }
 
+    /// Holds every contact force at its current (static) value: the moving-force model
+    /// run through the coupled solution, its consistency check against moving loads.
+    pub fn freeze_contact_forces(&mut self) {
+        for (c, &p) in self.contacts.iter_mut().zip(&self.p) {
+            c.law = ContactLaw::Constant { force: p };
+        }
+    }
+
     /// Makes every contact rigid (the moving-mass / moving-oscillator simplification).
     pub fn rigid_contacts(&mut self) {
         for c in &mut self.contacts {

@@ -174,6 +174,9 @@ impl PlanarVehicle {
                     (!(k > 0.0 && k.is_finite())).then_some(("contact stiffness (N/m)", k))
                 }
                 ContactLaw::Rigid => None,
+                ContactLaw::Constant { force } => {
+                    (!force.is_finite()).then_some(("constant force (N)", force))
+                }
             };
             if let Some((what, v)) = bad {
                 return Err(range(

@@ -114,6 +114,12 @@ pub(super) fn check(c: &mut Checker, d: &Deck) {
         if let Some(v) = s.delay {
             c.non_negative(k.key("delay"), v, "s");
         }
+        if let Some(v) = s.response_time {
+            c.non_negative(k.key("response_time"), v, "s");
+            if s.kind == ControllerKind::ActiveModalLqr {
+                c.fail(k.key("response_time"), "a response time applies to the current of a semi_active or on_off layer, not to an active actuator force".into());
+            }
+        }
         if let Some(v) = s.x_ref {
             c.finite(k.key("x_ref"), v, "m");
         }
