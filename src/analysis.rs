@@ -3,6 +3,7 @@
 use crate::deck::{self, Analysis, Built, Deck, IntegratorSpec, MethodSpec};
 use fe_core::{Assembler, Coeffs, DofMap, FeError};
 use solvers::eigen::{self, EigenMethod, EigenOptions, ModeRequest, Modes};
+use solvers::transient::TransientError;
 use solvers::SolveError;
 
 /// Size of an assembled model.
@@ -83,12 +84,32 @@ pub struct AnalysisResult {
     pub warnings: Vec<String>,
 }
 
+/// The class of a failed analysis; `vbi run` exits with a status per class.
+#[derive(Copy, Clone, Debug, PartialEq, Eq)]
+pub enum Failure {
+    /// The model cannot be solved as asked: the structure is singular or not positive
+    /// definite (a mechanism, a DOF without stiffness), or a request it cannot satisfy.
+    Model,
+    /// The solution stopped being finite (divergence).
+    Diverged,
+    /// Newton or wheel–rail contact iterations did not converge.
+    NotConverged,
+    /// The eigen solver did not converge.
+    Eigen,
+    /// Results could not be written.
+    Output,
+    /// Stopped by the user (Ctrl-C) at a step boundary.
+    Interrupted,
+}
+
 /// A failed analysis: which one, and why, in the user's terms.
 #[derive(Debug, thiserror::Error)]
 #[error("analysis \"{analysis}\" failed: {message}")]
 pub struct RunError {
     /// The analysis name.
     pub analysis: String,
+    /// The class of the failure.
+    pub kind: Failure,
     /// The cause, naming beams, positions and DOFs where possible.
     pub message: String,
 }
@@ -112,14 +133,40 @@ pub fn describe_equation(built: &Built, dofs: &DofMap, eq: usize) -> String {
     format!("{place}, DOF {}", d.dof.name())
 }
 
-fn solve_error(built: &Built, dofs: &DofMap, e: SolveError) -> String {
+/// The class and the user's description of a solver failure.
+fn solve_failure(built: &Built, dofs: &DofMap, e: SolveError) -> (Failure, String) {
     match e {
-        SolveError::Singular { equation } => format!(
-            "the structure is singular (a mechanism: missing supports or a DOF without stiffness) at {}",
-            describe_equation(built, dofs, equation)
+        SolveError::Singular { equation } => (
+            Failure::Model,
+            format!(
+                "the structure is singular (a mechanism: missing supports or a DOF without stiffness) at {}",
+                describe_equation(built, dofs, equation)
+            ),
         ),
-        e => e.to_string(),
+        SolveError::NoConvergence(_) => (Failure::Eigen, e.to_string()),
+        e => (Failure::Model, e.to_string()),
     }
+}
+
+/// The class of a time-integration failure.
+fn transient_failure(built: &Built, dofs: &DofMap, e: TransientError) -> (Failure, String) {
+    let kind = match &e {
+        TransientError::Setup(_) => {
+            let TransientError::Setup(e) = e else {
+                unreachable!()
+            };
+            return solve_failure(built, dofs, e);
+        }
+        TransientError::NotFinite { .. } => Failure::Diverged,
+        TransientError::NewtonFailed { .. } | TransientError::Coupling { .. } => {
+            Failure::NotConverged
+        }
+        TransientError::Output { message, .. } if message == crate::interrupt::MESSAGE => {
+            Failure::Interrupted
+        }
+        _ => Failure::Output,
+    };
+    (kind, e.to_string())
 }
 
 /// M and C = (element dashpots) + a₀M + a₁K, with the Rayleigh coefficients (a₀, a₁).
@@ -141,17 +188,41 @@ fn mass_and_damping(
     (m, c, (a0, a1))
 }
 
+/// How an analysis runs besides what the deck says: checkpoints and restarts.
+#[derive(Clone, Debug, Default)]
+pub struct RunOptions {
+    /// Write a checkpoint of a direct-integration transient analysis every this many
+    /// steps (`<out>/<analysis>.checkpoint`, removed when the analysis completes).
+    pub checkpoint_every: Option<usize>,
+    /// Resume a transient analysis from its checkpoint in `out`, when there is one.
+    pub restart: bool,
+    /// SHA-256 of the deck text (hex): checkpoints carry it and a restart checks it.
+    pub deck_hash: String,
+}
+
 /// Runs one analysis of a validated deck; transient histories are streamed into `out`.
 pub fn run_one(
     d: &Deck,
     a: &Analysis,
     out: Option<&std::path::Path>,
 ) -> Result<AnalysisResult, RunError> {
+    run_one_with(d, a, out, &RunOptions::default())
+}
+
+/// [`run_one`] with checkpoints and restarts.
+pub fn run_one_with(
+    d: &Deck,
+    a: &Analysis,
+    out: Option<&std::path::Path>,
+    opts: &RunOptions,
+) -> Result<AnalysisResult, RunError> {
     let name = a.name().to_string();
-    let fail = |message: String| RunError {
+    let failed = |(kind, message): (Failure, String)| RunError {
         analysis: a.name().to_string(),
+        kind,
         message,
     };
+    let fail = |message: String| failed((Failure::Model, message));
     let built = deck::build(d, a.layers());
     let fe = |e: FeError| fail(e.to_string());
     let dofs = DofMap::build(&built.model).map_err(fe)?;
@@ -173,7 +244,7 @@ pub fn run_one(
             let m = asm.assemble(&built.model, Coeffs::MASS);
             let c = asm.assemble(&built.model, Coeffs::DAMPING);
             let all = eigen::damped::damped_modes(&k, &m, &c)
-                .map_err(|e| fail(solve_error(&built, &dofs, e)))?;
+                .map_err(|e| failed(solve_failure(&built, &dofs, e)))?;
             let n = *n as usize;
             let last = all
                 .iter()
@@ -217,7 +288,7 @@ pub fn run_one(
                 opts.auto_shift = false;
             }
             let modes = eigen::solve(&k, &m, req, &opts)
-                .map_err(|e| fail(solve_error(&built, &dofs, e)))?;
+                .map_err(|e| failed(solve_failure(&built, &dofs, e)))?;
             if modes.is_empty() {
                 return Err(fail(
                     "no natural frequency lies in the requested band".into(),
@@ -244,9 +315,12 @@ pub fn run_one(
                     &shapes,
                 )
                 .map_err(|e| {
-                    fail(format!(
-                        "cannot write the mode shapes' VTK in {}: {e}",
-                        out.display()
+                    failed((
+                        Failure::Output,
+                        format!(
+                            "cannot write the mode shapes' VTK in {}: {e}",
+                            out.display()
+                        ),
                     ))
                 })?;
             }
@@ -281,6 +355,35 @@ pub fn run_one(
             use solvers::transient::{AlphaParams, LoadHistory, System, TimeGrid};
             let out =
                 out.ok_or_else(|| fail("a transient analysis needs an output folder".into()))?;
+            // a restart: the interrupted run's state, its files set aside for the writers
+            let ckpt = crate::checkpoint::path(out, &name);
+            let direct = *integrator != IntegratorSpec::Modal;
+            let resume = match opts.restart && direct {
+                true => crate::checkpoint::read(&ckpt, &opts.deck_hash, &name)
+                    .map_err(|e| failed((Failure::Output, e)))?,
+                false => None,
+            };
+            let streams = [
+                format!("{name}_history.csv"),
+                format!("{name}_vehicle.csv"),
+                format!("{name}_control.csv"),
+                format!("{name}.pvd"),
+            ];
+            if let Some((step, _)) = &resume {
+                // on the terminal only: the results equal an uninterrupted run's
+                eprintln!(
+                    "analysis \"{name}\": resumed from its checkpoint at step {step} (t = {} s)",
+                    *step as f64 * dt
+                );
+                for f in &streams {
+                    crate::stream::set_aside(&out.join(f)).map_err(|e| {
+                        failed((
+                            Failure::Output,
+                            format!("cannot restart in {}: {e}", out.display()),
+                        ))
+                    })?;
+                }
+            }
             let (m, c, (a0, a1)) = mass_and_damping(&asm, &built, rayleigh.as_ref());
             let params = match integrator {
                 IntegratorSpec::Newmark | IntegratorSpec::Modal => Ok(AlphaParams::newmark(
@@ -320,7 +423,10 @@ pub fn run_one(
                 .collect();
             let file = format!("{name}_history.csv");
             let io = |e: std::io::Error| {
-                fail(format!("cannot write {}: {e}", out.join(&file).display()))
+                failed((
+                    Failure::Output,
+                    format!("cannot write {}: {e}", out.join(&file).display()),
+                ))
             };
             let layer_probes = layer_points
                 .iter()
@@ -365,9 +471,9 @@ pub fn run_one(
                         every,
                     )
                     .map_err(|e| {
-                        fail(format!(
-                            "cannot write the VTK series in {}: {e}",
-                            out.display()
+                        failed((
+                            Failure::Output,
+                            format!("cannot write the VTK series in {}: {e}", out.display()),
                         ))
                     })?,
                 ),
@@ -382,8 +488,9 @@ pub fn run_one(
                 crate::vtk::VehicleFrames::new(s, z)
             });
             let mut progress = crate::transient::Progress::new(&name, steps);
+            let mut stop = crate::interrupt::Check;
             let mut list: Vec<&mut dyn solvers::transient::StepObserver> =
-                vec![&mut writer, &mut progress];
+                vec![&mut writer, &mut progress, &mut stop];
             if let Some(s) = series.as_mut() {
                 list.push(s);
             }
@@ -392,7 +499,7 @@ pub fn run_one(
                 (IntegratorSpec::Modal, Some(nm)) => {
                     let req = eigen::ModeRequest::Lowest((*nm as usize).min(dofs.n_eq()));
                     let md = eigen::solve(&k, &m, req, &EigenOptions::default())
-                        .map_err(|e| fail(solve_error(&built, &dofs, e)))?;
+                        .map_err(|e| failed(solve_failure(&built, &dofs, e)))?;
                     // ζ_j = ζ_modal + a₀/(2ω_j) + a₁ω_j/2 (Rayleigh, Chopra 2012, Eq. 11.4.6)
                     let zeta: Vec<f64> = md
                         .omega()
@@ -455,6 +562,9 @@ pub fn run_one(
                             )
                         }
                     };
+                    let mut sink = |step: usize, record: &[u8]| {
+                        crate::checkpoint::write(&ckpt, &opts.deck_hash, &name, step, record)
+                    };
                     let r = solvers::transient::integrate_coupled(
                         sys,
                         params,
@@ -470,6 +580,13 @@ pub fn run_one(
                             controller: ctl
                                 .as_mut()
                                 .map(|c| c as &mut dyn solvers::transient::Controller),
+                            checkpoints: opts.checkpoint_every.map(|every| {
+                                solvers::transient::Checkpoints {
+                                    every: every.max(1),
+                                    sink: &mut sink,
+                                }
+                            }),
+                            resume: resume.as_ref().map(|r| r.1.as_slice()),
                         },
                     );
                     if let Some(tc) = tc {
@@ -482,14 +599,14 @@ pub fn run_one(
                 }
             };
             drop(obs);
-            let res = res.map_err(|e| {
-                fail(match e {
-                    solvers::transient::TransientError::Setup(e) => solve_error(&built, &dofs, e),
-                    e => e.to_string(),
-                })
-            });
+            let res = res.map_err(|e| failed(transient_failure(&built, &dofs, e)));
             let (mut peaks, layer_peaks) = writer.finish().map_err(io)?;
             res?;
+            // complete: no restart needed, nothing left aside
+            let _ = std::fs::remove_file(&ckpt);
+            for f in &streams {
+                crate::stream::drop_aside(&out.join(f));
+            }
             let spectra = match spectra {
                 true => Some(crate::spectrum::write(out, &name, &out.join(&file)).map_err(fail)?),
                 false => None,
@@ -499,7 +616,7 @@ pub fn run_one(
                 let mut fac = solvers::SymmetricFactor::analyze(k.symbolic())
                     .map_err(|e| fail(e.to_string()))?;
                 fac.factor(k.as_ref())
-                    .map_err(|e| fail(solve_error(&built, &dofs, e)))?;
+                    .map_err(|e| failed(solve_failure(&built, &dofs, e)))?;
                 let probes: Vec<Probe> = points
                     .iter()
                     .map(|p| Probe::new(&built, &dofs, p))
@@ -603,8 +720,12 @@ pub fn run_one(
                 csv.push('\n');
             }
             let file = format!("{name}_frf.csv");
-            crate::output::write_atomic(&out.join(&file), &csv)
-                .map_err(|e| fail(format!("cannot write {}: {e}", out.join(&file).display())))?;
+            crate::output::write_atomic(&out.join(&file), &csv).map_err(|e| {
+                failed((
+                    Failure::Output,
+                    format!("cannot write {}: {e}", out.join(&file).display()),
+                ))
+            })?;
             Outcome::FrequencyResponse(FrequencyResult {
                 csv: file,
                 count: omegas.len(),
@@ -621,8 +742,8 @@ pub fn run_one(
                 warnings
                     .push("the deck has no load on a free DOF: the displacements are zero".into());
             }
-            let u =
-                solvers::statics::solve(&k, &f).map_err(|e| fail(solve_error(&built, &dofs, e)))?;
+            let u = solvers::statics::solve(&k, &f)
+                .map_err(|e| failed(solve_failure(&built, &dofs, e)))?;
             Outcome::Static(u)
         }
     };

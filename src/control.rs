@@ -11,12 +11,14 @@
 //! L(ΔK u + ΔC v), applied as a load at the predicted state.
 
 use crate::deck::{Built, ControllerKind, ControllerSpec, Deck, PointSpec};
+use crate::stream::CsvStream;
 use crate::transient::Probe;
 use elements::hermite;
 use fe_core::{Dof, DofMap, NodeDof, SpMat};
+use fe_core::{StateReader, StateWriter};
 use solvers::transient::Controller;
 use std::collections::VecDeque;
-use std::io::Write;
+use std::fmt::Write as _;
 
 /// One controlled mode.
 struct Mode {
@@ -87,7 +89,7 @@ pub struct LayerController {
     work: Vec<f64>,
     /// (T_n, Ṫ_n) of the controlled modes at the last sensor reading.
     coords: Vec<(f64, f64)>,
-    out: std::io::BufWriter<std::fs::File>,
+    out: CsvStream,
     every: usize,
     result: ControlResult,
 }
@@ -218,10 +220,8 @@ impl LayerController {
                 .map_or(1.0, |tau| 1.0 - (-dt / tau).exp()),
             work: vec![0.0; n],
             coords: vec![(0.0, 0.0); wanted.len()],
-            out: std::io::BufWriter::new(
-                std::fs::File::create(csv)
-                    .map_err(|e| format!("cannot write {}: {e}", csv.display()))?,
-            ),
+            out: CsvStream::empty(csv)
+                .map_err(|e| format!("cannot write {}: {e}", csv.display()))?,
             every: every.max(1),
             result: ControlResult {
                 csv: file,
@@ -273,11 +273,13 @@ impl LayerController {
             });
         }
 
-        let mut header = String::from("t_s,layer_k_N_m2,layer_c_N_s_m2,current_A,actuator_q_N_m");
+        mk.out
+            .row
+            .push_str("t_s,layer_k_N_m2,layer_c_N_s_m2,current_A,actuator_q_N_m");
         for (j, ..) in &mk.result.modes {
-            header += &format!(",T{j},dT{j}");
+            let _ = write!(mk.out.row, ",T{j},dT{j}");
         }
-        writeln!(mk.out, "{header}").map_err(|e| e.to_string())?;
+        mk.out.end_row().map_err(|e| e.to_string())?;
         Ok(mk)
     }
 
@@ -428,12 +430,78 @@ impl Controller for LayerController {
         r.q_abs_max = r.q_abs_max.max(q.abs());
         if step % self.every == 0 {
             let io = |e: std::io::Error| format!("cannot write the control history: {e}");
-            write!(self.out, "{t:e},{k:e},{c:e},{i:e},{q:e}").map_err(io)?;
+            let _ = write!(self.out.row, "{t:e},{k:e},{c:e},{i:e},{q:e}");
             for (t, dt) in &self.coords {
-                write!(self.out, ",{t:e},{dt:e}").map_err(io)?;
+                let _ = write!(self.out.row, ",{t:e},{dt:e}");
             }
-            writeln!(self.out).map_err(io)?;
+            self.out.end_row().map_err(io)?;
         }
+        Ok(())
+    }
+
+    fn save_state(&mut self, w: &mut StateWriter) -> Result<(), String> {
+        self.out.save_state(w)?;
+        w.usize(self.queue.len());
+        for c in self.queue.iter().chain(std::iter::once(&self.current)) {
+            match c {
+                Command::Active(f) => {
+                    w.bool(true);
+                    w.f64s(f);
+                }
+                Command::Layer(i) => {
+                    w.bool(false);
+                    w.f64s(&[*i]);
+                }
+            }
+        }
+        w.f64(self.coil);
+        for (t, dt) in &self.coords {
+            w.f64s(&[*t, *dt]);
+        }
+        let r = &self.result;
+        w.f64s(&[
+            r.k_range.0,
+            r.k_range.1,
+            r.c_range.0,
+            r.c_range.1,
+            r.current_range.0,
+            r.current_range.1,
+            r.q_abs_max,
+        ]);
+        Ok(())
+    }
+
+    fn restore_state(&mut self, r: &mut StateReader<'_>) -> Result<(), String> {
+        self.out.restore_state(r)?;
+        let queued = r.usize()?;
+        let command = |r: &mut StateReader<'_>| -> Result<Command, String> {
+            let active = r.bool()?;
+            let x = r.f64s()?;
+            Ok(match (active, x.len()) {
+                (true, 8) => Command::Active(x.try_into().expect("8 values")),
+                (false, 1) => Command::Layer(x[0]),
+                _ => return Err("the checkpoint's controller is not this deck's".into()),
+            })
+        };
+        self.queue.clear();
+        for _ in 0..queued {
+            let c = command(r)?;
+            self.queue.push_back(c);
+        }
+        self.current = command(r)?;
+        self.coil = r.f64()?;
+        for c in &mut self.coords {
+            let mut x = [0.0; 2];
+            r.f64s_into(&mut x)?;
+            *c = (x[0], x[1]);
+        }
+        let mut x = [0.0; 7];
+        r.f64s_into(&mut x)?;
+        let res = &mut self.result;
+        res.k_range = (x[0], x[1]);
+        res.c_range = (x[2], x[3]);
+        res.current_range = (x[4], x[5]);
+        res.q_abs_max = x[6];
         Ok(())
     }
 }

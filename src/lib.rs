@@ -6,12 +6,15 @@
 //! (`src/main.rs`) is the command-line front end.
 
 pub mod analysis;
+pub mod checkpoint;
 pub mod control;
 pub mod deck;
+pub mod interrupt;
 pub mod output;
 pub mod plot;
 pub mod report;
 pub mod spectrum;
+pub mod stream;
 pub mod study;
 pub mod sweep;
 pub mod train;

@@ -5,8 +5,11 @@
 //! * `vbi plot DIR`: PNG and SVG plots of a results folder into DIR/plots.
 //! * `vbi check DECK`: validate the deck only.
 //!
-//! Exit status: 0 success, 2 invalid deck or usage, 3 an analysis failed (numerical cause
-//! named), 4 output could not be written, 5 `verify` found an error above the tolerance.
+//! Exit status: 0 success, 2 invalid deck or usage, 3 the model cannot be solved as asked
+//! (a singular structure or mechanism, named by its DOFs), 4 output could not be written,
+//! 5 `verify` found an error above the tolerance, 6 the solution diverged (not finite), 7
+//! Newton or contact iterations did not converge, 8 the eigen solver did not converge,
+//! 130 stopped by Ctrl-C (outputs so far kept valid).
 
 use clap::{Parser, Subcommand};
 use std::io::Write;
@@ -34,6 +37,14 @@ enum Cmd {
         /// Output folder (created if missing).
         #[arg(long, short)]
         out: PathBuf,
+        /// Write a checkpoint of each direct-integration transient analysis every N steps
+        /// (OUT/<analysis>.checkpoint; removed when the analysis completes).
+        #[arg(long, value_name = "N", value_parser = clap::value_parser!(u64).range(1..))]
+        checkpoint_every: Option<u64>,
+        /// Resume transient analyses from their checkpoints in OUT (a run that was killed
+        /// or stopped); the results equal those of an uninterrupted run bit for bit.
+        #[arg(long)]
+        restart: bool,
     },
     /// Solve a double-beam deck by FE and exactly and compare the frequencies.
     Verify {
@@ -60,6 +71,18 @@ const EXIT_SOLVE: u8 = 3;
 const EXIT_IO: u8 = 4;
 const EXIT_VERIFY: u8 = 5;
 
+/// The exit status of a failed analysis, by class.
+fn exit_status(kind: analysis::Failure) -> u8 {
+    match kind {
+        analysis::Failure::Model => EXIT_SOLVE,
+        analysis::Failure::Output => EXIT_IO,
+        analysis::Failure::Diverged => 6,
+        analysis::Failure::NotConverged => 7,
+        analysis::Failure::Eigen => 8,
+        analysis::Failure::Interrupted => 130,
+    }
+}
+
 fn main() -> ExitCode {
     let cli = Cli::parse();
     match cli.cmd {
@@ -77,7 +100,20 @@ fn main() -> ExitCode {
             }
             Err(code) => code,
         },
-        Cmd::Run { deck, out } => run(&deck, &out),
+        Cmd::Run {
+            deck,
+            out,
+            checkpoint_every,
+            restart,
+        } => run(
+            &deck,
+            &out,
+            analysis::RunOptions {
+                checkpoint_every: checkpoint_every.map(|n| n as usize),
+                restart,
+                deck_hash: String::new(),
+            },
+        ),
         Cmd::Verify { deck, out } => verify(&deck, &out),
         Cmd::Plot { dir } => match vbi::plot::plot_folder(&dir) {
             Ok(files) => {
@@ -212,11 +248,18 @@ fn verify(deck_path: &std::path::Path, out: &std::path::Path) -> ExitCode {
     }
 }
 
-fn run(deck_path: &std::path::Path, out: &std::path::Path) -> ExitCode {
+fn run(
+    deck_path: &std::path::Path,
+    out: &std::path::Path,
+    mut opts: analysis::RunOptions,
+) -> ExitCode {
+    vbi::interrupt::install();
     let d = match load(deck_path) {
         Ok(d) => d,
         Err(code) => return code,
     };
+    let deck_text = std::fs::read_to_string(deck_path).unwrap_or_default();
+    opts.deck_hash = vbi::checkpoint::deck_hash(&deck_text);
     if let Err(e) = std::fs::create_dir_all(out) {
         eprintln!(
             "error: cannot create the output folder {}: {e}",
@@ -250,12 +293,15 @@ fn run(deck_path: &std::path::Path, out: &std::path::Path) -> ExitCode {
                         a.name().to_string(),
                         serde_json::json!({"error": e.message}),
                     );
-                    code = ExitCode::from(EXIT_SOLVE);
+                    code = ExitCode::from(exit_status(e.kind));
+                    if e.kind == analysis::Failure::Interrupted {
+                        break;
+                    }
                 }
             }
             continue;
         }
-        let result = analysis::run_one(&d, a, Some(out));
+        let result = analysis::run_one_with(&d, a, Some(out), &opts);
         let mut table = String::new();
         if let Ok(r) = &result {
             table = output::table(r);
@@ -292,20 +338,24 @@ fn run(deck_path: &std::path::Path, out: &std::path::Path) -> ExitCode {
                     a.name().to_string(),
                     serde_json::json!({"error": e.message}),
                 );
-                code = ExitCode::from(EXIT_SOLVE);
+                code = ExitCode::from(exit_status(e.kind));
+                if e.kind == analysis::Failure::Interrupted {
+                    break;
+                }
             }
         }
     }
-    let deck_text = std::fs::read_to_string(deck_path).unwrap_or_default();
     let mut study_text = String::new();
     let mut summary = serde_json::json!({
         "vbi_version": env!("CARGO_PKG_VERSION"),
         "deck": deck_path.display().to_string(),
+        "deck_sha256": opts.deck_hash,
+        "seeds": output::seeds(&d),
         "title": d.title,
         "units": "SI (N, m, kg, s); omega in rad/s, freq in Hz",
         "analyses": analyses,
     });
-    if let Some(spec) = &d.study {
+    if let Some(spec) = d.study.as_ref().filter(|_| !vbi::interrupt::requested()) {
         let clock = std::time::Instant::now();
         match vbi::study::run(&d, spec, deck_path, &deck_text, &analyses, out) {
             Ok(s) => {

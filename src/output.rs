@@ -16,6 +16,17 @@ pub fn write_atomic(path: &Path, text: &str) -> std::io::Result<()> {
     std::fs::rename(&tmp, path)
 }
 
+/// The random seeds a deck's results depend on, by the key that sets them.
+pub fn seeds(d: &crate::deck::Deck) -> Value {
+    let mut m = Map::new();
+    if let Some(crate::deck::IrregularitySpec::Fra { seed, .. }) =
+        d.track.as_ref().and_then(|t| t.irregularity.as_ref())
+    {
+        m.insert("track.irregularity.seed".into(), json!(seed));
+    }
+    Value::Object(m)
+}
+
 /// A finite number as JSON, or null (never a silent NaN).
 fn num(v: f64) -> Value {
     if v.is_finite() {

@@ -2,7 +2,7 @@
 //! (rayon; the cases are independent, so the results do not depend on the thread
 //! count), each in its own folder, with the envelopes of the peaks against speed.
 
-use crate::analysis::{run_one, Outcome, RunError};
+use crate::analysis::{run_one, Failure, Outcome, RunError};
 use crate::deck::{Analysis, Deck};
 use rayon::prelude::*;
 use serde_json::{json, Map, Value};
@@ -24,13 +24,19 @@ pub fn run(
     out: &Path,
 ) -> Result<(Value, String), RunError> {
     let name = a.name().to_string();
-    let fail = |message: String| RunError {
+    let failed = |kind: Failure, message: String| RunError {
         analysis: name.clone(),
+        kind,
         message,
     };
+    let fail = |message: String| failed(Failure::Model, message);
     let dir = out.join(format!("{name}_sweep"));
-    std::fs::create_dir_all(&dir)
-        .map_err(|e| fail(format!("cannot create {}: {e}", dir.display())))?;
+    std::fs::create_dir_all(&dir).map_err(|e| {
+        failed(
+            Failure::Output,
+            format!("cannot create {}: {e}", dir.display()),
+        )
+    })?;
     let kmh = speeds(range);
     let Analysis::Transient {
         checks,
@@ -122,7 +128,7 @@ pub fn run(
     }
     let file = format!("{name}_envelope.csv");
     crate::output::write_atomic(&out.join(&file), &csv)
-        .map_err(|e| fail(format!("cannot write {file}: {e}")))?;
+        .map_err(|e| failed(Failure::Output, format!("cannot write {file}: {e}")))?;
     let mut pts = Map::new();
     let mut table = format!(
         "analysis \"{name}\": speed sweep, {} speeds {}..{} km/h\n",

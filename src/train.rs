@@ -6,12 +6,14 @@ use crate::deck::{
     element_dofs, read_profile, vehicle_length, Built, ContactOverride, Deck, IrregularitySpec,
     LawSpec, VehicleSpec,
 };
+use crate::stream::CsvStream;
 use elements::hermite;
 use faer::MatRef;
 use fe_core::{AlphaParams, DofMap};
+use fe_core::{StateReader, StateWriter};
 use meshes::LineMesh;
 use solvers::coupled::{PointCoupling, Site};
-use std::io::Write;
+use std::fmt::Write as _;
 use vehicle::irregularity::{Component, FraClass, Profile, Sample, Spectrum};
 use vehicle::{
     hertz_constant, Body, Contact, ContactLaw, CouplingStats, Fleet, PlanarVehicle, Suspension,
@@ -166,8 +168,7 @@ pub struct TrackCoupling {
     mesh: LineMesh,
     eqs: Vec<[Option<usize>; 4]>,
     mode: Option<ContactOverride>,
-    out: std::io::BufWriter<std::fs::File>,
-    csv: std::path::PathBuf,
+    out: CsvStream,
     every: usize,
     dt: f64,
     frames: Option<crate::vtk::VehicleFrames>,
@@ -219,7 +220,6 @@ impl TrackCoupling {
         let to = xs1.iter().copied().fold(f64::NEG_INFINITY, f64::max);
         fleet.set_profile(profile(d, from, to)?);
         let io = |e: std::io::Error| format!("cannot write {}: {e}", csv.display());
-        let mut out = std::io::BufWriter::new(std::fs::File::create(csv).map_err(io)?);
         let mut header = String::from("t_s");
         for n in fleet.contact_names() {
             header += &format!(",{n}_P_N");
@@ -230,7 +230,7 @@ impl TrackCoupling {
         for n in fleet.suspension_names() {
             header += &format!(",{n}_F_N");
         }
-        writeln!(out, "{header}").map_err(io)?;
+        let out = CsvStream::create(csv, &header).map_err(io)?;
         let nb = fleet.body_names().count();
         let ns = fleet.suspension_names().count();
         let result = VehicleResult {
@@ -254,7 +254,6 @@ impl TrackCoupling {
             eqs,
             mode,
             out,
-            csv: csv.to_path_buf(),
             every: every.max(1),
             dt: 0.0,
             frames,
@@ -314,17 +313,18 @@ impl TrackCoupling {
         if step % self.every != 0 {
             return Ok(());
         }
-        write!(self.out, "{t:e}")?;
+        let row = &mut self.out.row;
+        let _ = write!(row, "{t:e}");
         for p in self.fleet.forces() {
-            write!(self.out, ",{p:e}")?;
+            let _ = write!(row, ",{p:e}");
         }
         for (z, a) in self.z.iter().zip(&self.az) {
-            write!(self.out, ",{z:e},{a:e}")?;
+            let _ = write!(row, ",{z:e},{a:e}");
         }
         for f in &self.fs {
-            write!(self.out, ",{f:e}")?;
+            let _ = write!(row, ",{f:e}");
         }
-        writeln!(self.out)
+        self.out.end_row()
     }
 
     /// Flushes the CSV; the peaks, the contact statistics and the car bodies' Sperling
@@ -332,7 +332,7 @@ impl TrackCoupling {
     pub fn finish(mut self) -> std::io::Result<VehicleResult> {
         self.out.flush()?;
         self.result.stats = self.fleet.stats().clone();
-        let (h, c) = crate::plot::read_csv(&self.csv).map_err(std::io::Error::other)?;
+        let (h, c) = crate::plot::read_csv(self.out.path()).map_err(std::io::Error::other)?;
         for (name, col) in h.iter().zip(&c) {
             if let Some(body) = name
                 .strip_suffix("_az_m_s2")
@@ -404,5 +404,37 @@ impl PointCoupling for TrackCoupling {
         );
         self.record(step, step as f64 * self.dt)
             .map_err(|e| format!("cannot write the vehicle history: {e}"))
+    }
+
+    fn save_state(&mut self, w: &mut StateWriter) -> Result<(), String> {
+        self.out.save_state(w)?;
+        self.fleet.save_state(w);
+        for c in &self.result.contacts {
+            w.f64s(&[c.1, c.2, c.3]);
+        }
+        for b in &self.result.bodies {
+            w.f64(b.1);
+        }
+        for x in &self.result.suspensions {
+            w.f64(x.1);
+        }
+        Ok(())
+    }
+
+    fn restore_state(&mut self, r: &mut StateReader<'_>) -> Result<(), String> {
+        self.out.restore_state(r)?;
+        self.fleet.restore_state(r)?;
+        for c in &mut self.result.contacts {
+            let mut x = [0.0; 3];
+            r.f64s_into(&mut x)?;
+            (c.1, c.2, c.3) = (x[0], x[1], x[2]);
+        }
+        for b in &mut self.result.bodies {
+            b.1 = r.f64()?;
+        }
+        for x in &mut self.result.suspensions {
+            x.1 = r.f64()?;
+        }
+        Ok(())
     }
 }

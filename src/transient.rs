@@ -3,11 +3,13 @@
 //! and peak values.
 
 use crate::deck::{element_dofs, Built, Deck, LayerPointSpec, Load, PointSpec, TimeFunction};
+use crate::stream::CsvStream;
 use elements::hermite;
 use fe_core::DofMap;
+use fe_core::{StateReader, StateWriter};
 use meshes::LineMesh;
 use solvers::transient::{LoadHistory, StepObserver};
-use std::io::Write;
+use std::fmt::Write as _;
 
 /// Equation numbers of the four DOFs of element `e` of beam `b`.
 fn element_eqs(built: &Built, dofs: &DofMap, b: usize, e: usize) -> [Option<usize>; 4] {
@@ -285,7 +287,7 @@ impl Peaks {
 /// step. The file is flushed when the writer is dropped, so a run that stops early
 /// leaves a valid CSV up to its last step.
 pub struct HistoryWriter {
-    out: std::io::BufWriter<std::fs::File>,
+    out: CsvStream,
     probes: Vec<Probe>,
     layer_probes: Vec<LayerProbe>,
     /// Largest |q| (N/m) per layer probe.
@@ -308,15 +310,14 @@ impl HistoryWriter {
         every: usize,
         filter: Option<LowPass>,
     ) -> std::io::Result<Self> {
-        let mut out = std::io::BufWriter::new(std::fs::File::create(path)?);
-        write!(out, "t_s")?;
+        let mut header = String::from("t_s");
         for p in &probes {
-            write!(out, ",{0}_uz_m,{0}_vz_m_s,{0}_az_m_s2,{0}_my_Nm", p.name)?;
+            let _ = write!(header, ",{0}_uz_m,{0}_vz_m_s,{0}_az_m_s2,{0}_my_Nm", p.name);
         }
         for p in &layer_probes {
-            write!(out, ",{}_q_N_m", p.name)?;
+            let _ = write!(header, ",{}_q_N_m", p.name);
         }
-        writeln!(out)?;
+        let out = CsvStream::create(path, &header)?;
         let peaks = probes
             .iter()
             .map(|p| Peaks {
@@ -374,7 +375,7 @@ impl StepObserver for HistoryWriter {
     ) -> Result<(), String> {
         let write = step % self.every == 0;
         if write {
-            write!(self.out, "{t:e}").map_err(|e| e.to_string())?;
+            let _ = write!(self.out.row, "{t:e}");
         }
         self.squares.1 += 1;
         for ((p, pk), sq) in self
@@ -398,7 +399,7 @@ impl StepObserver for HistoryWriter {
             pk.az_abs_max = pk.az_abs_max.max(az.abs());
             pk.my_abs_max = pk.my_abs_max.max(my.abs());
             if write {
-                write!(self.out, ",{w:e},{vz:e},{az:e},{my:e}").map_err(|e| e.to_string())?;
+                let _ = write!(self.out.row, ",{w:e},{vz:e},{az:e},{my:e}");
             }
         }
         for ((p, pk), f) in self
@@ -414,11 +415,55 @@ impl StepObserver for HistoryWriter {
             let q = p.force(u, v);
             *pk = pk.max(q.abs());
             if write {
-                write!(self.out, ",{q:e}").map_err(|e| e.to_string())?;
+                let _ = write!(self.out.row, ",{q:e}");
             }
         }
         if write {
-            writeln!(self.out).map_err(|e| e.to_string())?;
+            self.out.end_row().map_err(|e| e.to_string())?;
+        }
+        Ok(())
+    }
+
+    fn save_state(&mut self, w: &mut StateWriter) -> Result<(), String> {
+        self.out.save_state(w)?;
+        for p in &self.peaks {
+            for x in [p.uz_max.0, p.uz_max.1, p.uz_min.0, p.uz_min.1] {
+                w.f64(x);
+            }
+            for x in [p.vz_abs_max, p.az_abs_max, p.my_abs_max] {
+                w.f64(x);
+            }
+            w.f64(p.az_filtered_abs_max.unwrap_or(f64::NAN));
+        }
+        for s in &self.squares.0 {
+            w.f64s(s);
+        }
+        w.usize(self.squares.1);
+        w.f64s(&self.layer_peaks);
+        for f in &self.filters {
+            f.save_state(w);
+        }
+        Ok(())
+    }
+
+    fn restore_state(&mut self, r: &mut StateReader<'_>) -> Result<(), String> {
+        self.out.restore_state(r)?;
+        for p in &mut self.peaks {
+            p.uz_max = (r.f64()?, r.f64()?);
+            p.uz_min = (r.f64()?, r.f64()?);
+            p.vz_abs_max = r.f64()?;
+            p.az_abs_max = r.f64()?;
+            p.my_abs_max = r.f64()?;
+            let f = r.f64()?;
+            p.az_filtered_abs_max = p.az_filtered_abs_max.map(|_| f);
+        }
+        for s in &mut self.squares.0 {
+            r.f64s_into(s)?;
+        }
+        self.squares.1 = r.usize()?;
+        r.f64s_into(&mut self.layer_peaks)?;
+        for f in &mut self.filters {
+            f.restore_state(r)?;
         }
         Ok(())
     }
@@ -440,6 +485,14 @@ impl StepObserver for Observers<'_> {
             o.observe(step, t, u, v, a)?;
         }
         Ok(())
+    }
+
+    fn save_state(&mut self, w: &mut StateWriter) -> Result<(), String> {
+        self.0.iter_mut().try_for_each(|o| o.save_state(w))
+    }
+
+    fn restore_state(&mut self, r: &mut StateReader<'_>) -> Result<(), String> {
+        self.0.iter_mut().try_for_each(|o| o.restore_state(r))
     }
 }
 
@@ -482,6 +535,15 @@ impl StepObserver for Progress {
         if step % self.every == 0 {
             self.bar.set_position(step as u64);
         }
+        Ok(())
+    }
+
+    // a bar has nothing to carry over a restart
+    fn save_state(&mut self, _: &mut StateWriter) -> Result<(), String> {
+        Ok(())
+    }
+
+    fn restore_state(&mut self, _: &mut StateReader<'_>) -> Result<(), String> {
         Ok(())
     }
 }
@@ -528,6 +590,21 @@ impl LowPass {
         Some(Self {
             sections: [section(0.5 / pi8.cos()), section(0.5 / (3.0 * pi8).cos())],
         })
+    }
+
+    /// Appends the filter's state (its delay lines) to a checkpoint.
+    pub fn save_state(&self, w: &mut StateWriter) {
+        for (_, st) in &self.sections {
+            w.f64s(st);
+        }
+    }
+
+    /// Restores the state of [`LowPass::save_state`].
+    pub fn restore_state(&mut self, r: &mut StateReader<'_>) -> Result<(), String> {
+        for (_, st) in self.sections.iter_mut() {
+            r.f64s_into(st)?;
+        }
+        Ok(())
     }
 
     /// Filters one sample.

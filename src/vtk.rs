@@ -247,6 +247,7 @@ pub fn write_vtu(vtk: Vtk, path: &Path, field: &[(&str, f64)]) -> std::io::Resul
 /// the closing tags, which are written again after it.
 pub struct Pvd {
     file: std::fs::File,
+    path: PathBuf,
 }
 
 const PVD_CLOSE: &str = "  </Collection>\n</VTKFile>\n";
@@ -259,7 +260,10 @@ impl Pvd {
             file,
             "<?xml version=\"1.0\"?>\n<VTKFile type=\"Collection\" version=\"0.1\" byte_order=\"LittleEndian\">\n  <Collection>\n{PVD_CLOSE}"
         )?;
-        Ok(Self { file })
+        Ok(Self {
+            file,
+            path: path.to_path_buf(),
+        })
     }
 
     /// Adds a dataset file (relative to the .pvd) at time `t` (s) as part `part`.
@@ -498,5 +502,26 @@ impl solvers::transient::StepObserver for Series {
     ) -> Result<(), String> {
         self.frame(step, t, u, v, a)
             .map_err(|e| format!("cannot write a VTK frame in {}: {e}", self.dir.display()))
+    }
+
+    /// The frame count and the collection's length (frames already written stay).
+    fn save_state(&mut self, w: &mut fe_core::StateWriter) -> Result<(), String> {
+        let pvd = self.pvd.borrow();
+        let len = pvd
+            .file
+            .metadata()
+            .map_err(|e| format!("cannot read {}: {e}", pvd.path.display()))?
+            .len();
+        w.usize(self.frames);
+        w.usize(len as usize);
+        Ok(())
+    }
+
+    fn restore_state(&mut self, r: &mut fe_core::StateReader<'_>) -> Result<(), String> {
+        self.frames = r.usize()?;
+        let len = r.usize()?;
+        let mut pvd = self.pvd.borrow_mut();
+        let path = pvd.path.clone();
+        crate::stream::take_back(&mut pvd.file, &path, len)
     }
 }

@@ -103,7 +103,7 @@ fn a_divergent_run_names_step_and_time_and_keeps_its_history() {
         .to_string()
         + "[[analysis]]\nname = \"bad\"\ntype = \"transient\"\ndt = 1e-3\nduration = 1.0\nbeta = 1e-6\npoints = [{ name = \"mid\", beam = \"beam\", x = 5.0 }]\n";
     let (code, err, summary) = run_text("diverge", &text);
-    assert_eq!(code, 3, "{err}");
+    assert_eq!(code, 6, "divergence has its own exit status: {err}");
     assert!(
         err.contains("not finite at step") && err.contains("t = "),
         "{err}"

@@ -15,6 +15,7 @@ mod dof_map;
 mod element;
 mod error;
 mod model;
+mod state;
 
 pub use alpha::AlphaParams;
 pub use assembly::{Assembler, Coeffs, SpMat};
@@ -23,3 +24,4 @@ pub use dof_map::DofMap;
 pub use element::{linear_internal_force, Element, ElementState, MAX_LOCAL_DOFS};
 pub use error::FeError;
 pub use model::{Model, NodalLoad, Node};
+pub use state::{Snapshot, StateReader, StateWriter};

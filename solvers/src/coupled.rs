@@ -57,6 +57,16 @@ pub trait PointCoupling {
         s: MatRef<'_, f64>,
         p: &mut [f64],
     ) -> Result<(), String>;
+
+    /// Appends the subsystem's state to a checkpoint; by default it cannot be.
+    fn save_state(&mut self, _: &mut fe_core::StateWriter) -> Result<(), String> {
+        Err(crate::transient::NO_CHECKPOINT.into())
+    }
+
+    /// Restores the state of [`PointCoupling::save_state`] (instead of `equilibrate`).
+    fn restore_state(&mut self, _: &mut fe_core::StateReader<'_>) -> Result<(), String> {
+        Err(crate::transient::NO_CHECKPOINT.into())
+    }
 }
 
 /// Columns A⁻¹ e_d of a factored matrix, computed on demand, least recently used

@@ -16,7 +16,7 @@ use crate::coupled::{static_state, Influence, PointCoupling, Site};
 use crate::{SolveError, SymmetricFactor};
 use faer::sparse::linalg::matmul::sparse_dense_matmul;
 use faer::{Accum, MatMut, MatRef, Par};
-use fe_core::SpMat;
+use fe_core::{SpMat, StateReader, StateWriter};
 
 pub use fe_core::AlphaParams;
 
@@ -37,7 +37,21 @@ pub trait StepObserver {
         v: &[f64],
         a: &[f64],
     ) -> Result<(), String>;
+
+    /// Appends the observer's state to a checkpoint (flushing its files); by default an
+    /// observer cannot be checkpointed.
+    fn save_state(&mut self, _: &mut StateWriter) -> Result<(), String> {
+        Err(NO_CHECKPOINT.into())
+    }
+
+    /// Restores the state of [`StepObserver::save_state`] (its files cut back to it).
+    fn restore_state(&mut self, _: &mut StateReader<'_>) -> Result<(), String> {
+        Err(NO_CHECKPOINT.into())
+    }
 }
+
+/// The error of a part of a run that cannot be checkpointed.
+pub const NO_CHECKPOINT: &str = "a part of this analysis cannot be checkpointed";
 
 /// Why a transient run stopped.
 #[derive(Debug, thiserror::Error)]
@@ -171,6 +185,28 @@ pub trait Controller {
     fn needs_predictors(&self) -> bool {
         true
     }
+
+    /// Appends the controller's state to a checkpoint; by default it cannot be.
+    fn save_state(&mut self, _: &mut StateWriter) -> Result<(), String> {
+        Err(NO_CHECKPOINT.into())
+    }
+
+    /// Restores the state of [`Controller::save_state`].
+    fn restore_state(&mut self, _: &mut StateReader<'_>) -> Result<(), String> {
+        Err(NO_CHECKPOINT.into())
+    }
+}
+
+/// Receives a checkpoint: the step and the state record; an error stops the run.
+pub type CheckpointSink<'a> = dyn FnMut(usize, &[u8]) -> Result<(), String> + 'a;
+
+/// Checkpoints of a run: every `every` steps the loop's state (step, u, v, a, f) and the
+/// states of the coupling, the controller and the observers, in that order, go to `sink`.
+pub struct Checkpoints<'a> {
+    /// Steps between checkpoints (> 0).
+    pub every: usize,
+    /// Receives (step, record).
+    pub sink: &'a mut CheckpointSink<'a>,
 }
 
 /// Optional parts of a run besides the structure: a subsystem on moving contacts and a
@@ -181,6 +217,58 @@ pub struct Hooks<'a> {
     pub coupling: Option<&'a mut dyn PointCoupling>,
     /// A controller.
     pub controller: Option<&'a mut dyn Controller>,
+    /// Checkpoints to write.
+    pub checkpoints: Option<Checkpoints<'a>>,
+    /// A checkpoint record to resume from (written by [`Checkpoints`] of the same model):
+    /// the run continues after its step, bit for bit as if never stopped.
+    pub resume: Option<&'a [u8]>,
+}
+
+/// The state at t = 0: f(0) into `f0`; with a coupling, u replaced by the static
+/// equilibrium of the structure and the subsystem under f(0) (the subsystem prepared for
+/// Δt); a0 = M⁻¹ (f0 − C v0 − f_int(u0)) into `a`.
+fn initial_state(
+    sys: System,
+    p: AlphaParams,
+    dt: f64,
+    (u, v, a): (&mut Vec<f64>, &[f64], &mut [f64]),
+    f0: &mut [f64],
+    loads: &mut dyn LoadHistory,
+    coupling: Option<&mut (dyn PointCoupling + '_)>,
+) -> Result<(), TransientError> {
+    let n = u.len();
+    loads.load_into(0.0, f0);
+    let rhs = a;
+    rhs.copy_from_slice(f0);
+    if let Some(cp) = coupling {
+        if sys.nonlinear.is_some_and(|nl| nl.asm.has_nonlinear()) {
+            return Err(SolveError::BadRequest(
+                "moving contacts need a linear structure (the model has nonlinear elements)".into(),
+            )
+            .into());
+        }
+        let (us, p0) = static_state(sys.k, f0, cp)?;
+        *u = us;
+        for (j, pj) in p0.iter().enumerate() {
+            for (e, w) in cp.site(j, 0.0).entries() {
+                rhs[e] -= w * pj;
+            }
+        }
+        cp.prepare(p, dt).map_err(SolveError::BadRequest)?;
+    }
+    axpy(rhs, sys.c, v, -1.0);
+    axpy(rhs, sys.k, u, -1.0);
+    if let Some(nl) = sys.nonlinear {
+        // a0 balances the full internal force, nonlinear part included
+        let mut tmp = vec![0.0; n];
+        nl.asm
+            .add_nonlinear_force_change(nl.model, 0.0, u, v, &mut tmp);
+        rhs.iter_mut().zip(&tmp).for_each(|(r, d)| *r -= d);
+    }
+    let mut mfac = SymmetricFactor::analyze(sys.m.symbolic())?;
+    mfac.factor(sys.m.as_ref())?;
+    mfac.solve_in_place(MatMut::from_column_major_slice_mut(rhs, n, 1));
+    Ok(())
 }
 
 /// [`integrate`] with a subsystem riding on the (linear) structure through moving
@@ -201,6 +289,8 @@ pub fn integrate_coupled(
     let Hooks {
         mut coupling,
         mut controller,
+        mut checkpoints,
+        resume,
     } = hooks;
     let (n, dt, steps) = (u0.len(), grid.dt, grid.steps);
     if !(dt.is_finite() && dt > 0.0) {
@@ -213,38 +303,47 @@ pub fn integrate_coupled(
     let mut f_new = vec![0.0; n];
     let mut rhs = vec![0.0; n];
     let mut tmp = vec![0.0; n];
-    // a0 = M⁻¹ (f0 − C v0 − f_int(u0))
-    loads.load_into(0.0, &mut f_old);
-    rhs.copy_from_slice(&f_old);
-    if let Some(cp) = coupling.as_deref_mut() {
-        if sys.nonlinear.is_some_and(|nl| nl.asm.has_nonlinear()) {
-            return Err(SolveError::BadRequest(
-                "moving contacts need a linear structure (the model has nonlinear elements)".into(),
-            )
-            .into());
-        }
-        let (us, p0) = static_state(sys.k, &f_old, cp)?;
-        u = us;
-        for (j, pj) in p0.iter().enumerate() {
-            for (e, w) in cp.site(j, 0.0).entries() {
-                rhs[e] -= w * pj;
+    let mut a = vec![0.0; n];
+    let setup = |e: String| TransientError::Output {
+        step: 0,
+        time: 0.0,
+        message: e,
+    };
+    let first = match resume {
+        Some(record) => {
+            let mut r = StateReader::new(record);
+            let step = r.usize().map_err(setup)?;
+            for x in [&mut u, &mut v, &mut a, &mut f_old] {
+                r.f64s_into(x).map_err(setup)?;
             }
+            if let Some(cp) = coupling.as_deref_mut() {
+                cp.restore_state(&mut r).map_err(setup)?;
+                cp.prepare(p, dt).map_err(SolveError::BadRequest)?;
+            }
+            if let Some(ctl) = controller.as_deref_mut() {
+                ctl.restore_state(&mut r).map_err(setup)?;
+            }
+            obs.restore_state(&mut r).map_err(setup)?;
+            if !r.is_empty() {
+                return Err(setup(
+                    "the checkpoint holds more than this model reads: not from this deck".into(),
+                ));
+            }
+            step + 1
         }
-        cp.prepare(p, dt).map_err(SolveError::BadRequest)?;
-    }
-    axpy(&mut rhs, sys.c, &v, -1.0);
-    axpy(&mut rhs, sys.k, &u, -1.0);
-    if let Some(nl) = sys.nonlinear {
-        // a0 balances the full internal force, nonlinear part included
-        nl.asm
-            .add_nonlinear_force_change(nl.model, 0.0, &u, &v, &mut tmp);
-        rhs.iter_mut().zip(&tmp).for_each(|(r, d)| *r -= d);
-    }
-    let mut mfac = SymmetricFactor::analyze(sys.m.symbolic())?;
-    mfac.factor(sys.m.as_ref())?;
-    mfac.solve_in_place(MatMut::from_column_major_slice_mut(&mut rhs, n, 1));
-    let mut a = rhs.clone();
-    drop(mfac);
+        None => {
+            initial_state(
+                sys,
+                p,
+                dt,
+                (&mut u, &v, &mut a),
+                &mut f_old,
+                loads,
+                coupling.as_deref_mut(),
+            )?;
+            1
+        }
+    };
     // H = (1 − αm) M + (1 − αf) γΔt C + (1 − αf) βΔt² K on the shared pattern
     let (cm, cc, ck) = (
         1.0 - p.alpha_m,
@@ -277,19 +376,22 @@ pub fn integrate_coupled(
         faer::Mat::<f64>::zeros(nc, nc),
         vec![0.0; nc],
     );
-    obs.observe(0, 0.0, &u, &v, &a)
-        .map_err(|message| TransientError::Output {
-            step: 0,
-            time: 0.0,
-            message,
-        })?;
+    if first == 1 {
+        obs.observe(0, 0.0, &u, &v, &a)
+            .map_err(|message| TransientError::Output {
+                step: 0,
+                time: 0.0,
+                message,
+            })?;
+    }
+    let mut record = StateWriter::default();
     let af = p.alpha_f;
     let (mut u_pred, mut v_pred) = if controller.is_some() {
         (vec![0.0; n], vec![0.0; n])
     } else {
         (Vec::new(), Vec::new())
     };
-    for step in 1..=steps {
+    for step in first..=steps {
         let t = step as f64 * dt;
         loads.load_into(t, &mut f_new);
         if let Some(ctl) = controller.as_deref_mut() {
@@ -380,6 +482,29 @@ pub fn integrate_coupled(
                 time: t,
                 message,
             })?;
+        if let Some(ck) = checkpoints
+            .as_mut()
+            .filter(|c| step % c.every == 0 && step < steps)
+        {
+            let out = |message: String| TransientError::Output {
+                step,
+                time: t,
+                message,
+            };
+            record.clear();
+            record.usize(step);
+            for x in [&u, &v, &a, &f_old] {
+                record.f64s(x);
+            }
+            if let Some(cp) = coupling.as_deref_mut() {
+                cp.save_state(&mut record).map_err(out)?;
+            }
+            if let Some(ctl) = controller.as_deref_mut() {
+                ctl.save_state(&mut record).map_err(out)?;
+            }
+            obs.save_state(&mut record).map_err(out)?;
+            (ck.sink)(step, &record.bytes).map_err(out)?;
+        }
     }
     Ok(steps)
 }

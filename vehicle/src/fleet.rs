@@ -15,7 +15,7 @@ use crate::irregularity::Profile;
 use crate::planar::{PlanarVehicle, VehicleError, GRAVITY};
 use faer::linalg::solvers::{DenseSolveCore, Solve};
 use faer::{Mat, MatRef};
-use fe_core::AlphaParams;
+use fe_core::{AlphaParams, StateReader, StateWriter};
 
 /// A train: identical or different cars in a row at constant speed.
 #[derive(Clone, Debug)]
@@ -529,6 +529,84 @@ impl Fleet {
         for (c, &p) in self.contacts.iter_mut().zip(&self.p) {
             c.law = ContactLaw::Constant { force: p };
         }
+    }
+
+    /// Appends the vehicles' state (motion, contact forces and compressions, contact
+    /// laws, iteration statistics) to a checkpoint.
+    pub fn save_state(&self, w: &mut StateWriter) {
+        for x in [&self.u, &self.v, &self.a, &self.p, &self.delta] {
+            w.f64s(x);
+        }
+        for c in &self.contacts {
+            match c.law {
+                ContactLaw::Hertz { g, wheels } => {
+                    w.usize(0);
+                    w.f64s(&[g, wheels]);
+                }
+                ContactLaw::Linear { k, offset } => {
+                    w.usize(1);
+                    w.f64s(&[k, offset]);
+                }
+                ContactLaw::Rigid => {
+                    w.usize(2);
+                    w.f64s(&[]);
+                }
+                ContactLaw::Constant { force } => {
+                    w.usize(3);
+                    w.f64s(&[force]);
+                }
+            }
+        }
+        let st = &self.stats;
+        w.usize(st.iterations_max);
+        w.f64(st.last_correction_max);
+        w.usize(st.separated);
+        for event in [&st.first_lift_off, &st.first_tension] {
+            w.bool(event.is_some());
+            if let Some((step, t, name)) = event {
+                w.usize(*step);
+                w.f64(*t);
+                w.str(name);
+            }
+        }
+    }
+
+    /// Restores the state of [`Fleet::save_state`] (instead of [`Fleet::equilibrate`]).
+    pub fn restore_state(&mut self, r: &mut StateReader<'_>) -> Result<(), String> {
+        for x in [
+            &mut self.u,
+            &mut self.v,
+            &mut self.a,
+            &mut self.p,
+            &mut self.delta,
+        ] {
+            r.f64s_into(x)?;
+        }
+        for c in &mut self.contacts {
+            let kind = r.usize()?;
+            let x = r.f64s()?;
+            c.law = match (kind, x.as_slice()) {
+                (0, &[g, wheels]) => ContactLaw::Hertz { g, wheels },
+                (1, &[k, offset]) => ContactLaw::Linear { k, offset },
+                (2, &[]) => ContactLaw::Rigid,
+                (3, &[force]) => ContactLaw::Constant { force },
+                _ => return Err("the checkpoint's contact laws are not this fleet's".into()),
+            };
+        }
+        let event = |r: &mut StateReader<'_>| -> Result<Option<(usize, f64, String)>, String> {
+            Ok(match r.bool()? {
+                true => Some((r.usize()?, r.f64()?, r.str()?)),
+                false => None,
+            })
+        };
+        self.stats = CouplingStats {
+            iterations_max: r.usize()?,
+            last_correction_max: r.f64()?,
+            separated: r.usize()?,
+            first_lift_off: event(r)?,
+            first_tension: event(r)?,
+        };
+        Ok(())
     }
 
     /// Makes every contact rigid (the moving-mass / moving-oscillator simplification).

@@ -1,0 +1,119 @@
+//! Output files written while an analysis runs, made to survive a kill and a restart:
+//! CSV rows reach the file whole (a killed run leaves complete rows only), and each
+//! stream's length is part of a checkpoint. Before a restart the interrupted run's files
+//! are set aside (`<file>.resume`); the fresh writers then take back the part written up
+//! to the checkpoint and append from there.
+
+use fe_core::{StateReader, StateWriter};
+use std::io::{Seek, SeekFrom, Write};
+use std::path::{Path, PathBuf};
+
+/// Where an interrupted run's file waits during a restart.
+fn aside(path: &Path) -> PathBuf {
+    let mut name = path.as_os_str().to_owned();
+    name.push(".resume");
+    PathBuf::from(name)
+}
+
+/// Sets an interrupted run's output file aside for a restart (nothing when it is missing).
+pub fn set_aside(path: &Path) -> std::io::Result<()> {
+    match std::fs::rename(path, aside(path)) {
+        Err(e) if e.kind() == std::io::ErrorKind::NotFound => Ok(()),
+        r => r,
+    }
+}
+
+/// Removes what [`set_aside`] left that no writer took back.
+pub fn drop_aside(path: &Path) {
+    let _ = std::fs::remove_file(aside(path));
+}
+
+/// Replaces the content of `file` (at `path`) by the first `len` bytes of its set-aside
+/// copy, leaving the position at the end.
+pub fn take_back(file: &mut std::fs::File, path: &Path, len: usize) -> Result<(), String> {
+    let old = aside(path);
+    let bytes = std::fs::read(&old).map_err(|e| {
+        format!(
+            "cannot restart: the interrupted run's {} is missing ({e})",
+            path.display()
+        )
+    })?;
+    if bytes.len() < len {
+        return Err(format!(
+            "cannot restart: {} holds {} bytes, fewer than the {len} written at the checkpoint",
+            path.display(),
+            bytes.len()
+        ));
+    }
+    let io = |e: std::io::Error| format!("cannot write {}: {e}", path.display());
+    file.set_len(0).map_err(io)?;
+    file.seek(SeekFrom::Start(0)).map_err(io)?;
+    file.write_all(&bytes[..len]).map_err(io)?;
+    file.flush().map_err(io)?;
+    let _ = std::fs::remove_file(old);
+    Ok(())
+}
+
+/// A CSV file written row by row: each row is formatted in [`CsvStream::row`] and handed
+/// to the file whole by [`CsvStream::end_row`].
+pub struct CsvStream {
+    out: std::io::BufWriter<std::fs::File>,
+    path: PathBuf,
+    /// The row being formatted.
+    pub row: String,
+}
+
+impl CsvStream {
+    /// Creates the file with its header line.
+    pub fn create(path: &Path, header: &str) -> std::io::Result<Self> {
+        let mut s = Self::empty(path)?;
+        s.row.push_str(header);
+        s.end_row()?;
+        Ok(s)
+    }
+
+    /// Creates the file empty (the header is its first row).
+    pub fn empty(path: &Path) -> std::io::Result<Self> {
+        Ok(Self {
+            out: std::io::BufWriter::new(std::fs::File::create(path)?),
+            path: path.to_path_buf(),
+            row: String::new(),
+        })
+    }
+
+    /// Ends the row being formatted and queues it for the file.
+    pub fn end_row(&mut self) -> std::io::Result<()> {
+        self.row.push('\n');
+        let r = self.out.write_all(self.row.as_bytes());
+        self.row.clear();
+        r
+    }
+
+    /// Writes everything queued.
+    pub fn flush(&mut self) -> std::io::Result<()> {
+        self.out.flush()
+    }
+
+    /// The file's path.
+    pub fn path(&self) -> &Path {
+        &self.path
+    }
+
+    /// Flushes and appends the file's length to a checkpoint.
+    pub fn save_state(&mut self, w: &mut StateWriter) -> Result<(), String> {
+        let io = |e: std::io::Error| format!("cannot write {}: {e}", self.path.display());
+        self.out.flush().map_err(io)?;
+        let len = self.out.get_ref().metadata().map_err(io)?.len();
+        w.usize(len as usize);
+        Ok(())
+    }
+
+    /// Takes back the interrupted run's rows up to the checkpoint.
+    pub fn restore_state(&mut self, r: &mut StateReader<'_>) -> Result<(), String> {
+        let len = r.usize()?;
+        self.out
+            .flush()
+            .map_err(|e| format!("cannot write {}: {e}", self.path.display()))?;
+        take_back(self.out.get_mut(), &self.path, len)
+    }
+}
