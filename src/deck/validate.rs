@@ -537,6 +537,99 @@ pub(super) fn validate(d: &Deck, loc: &Locator) -> Vec<Issue> {
                 &meshes,
             );
         }
+        // output points: on existing beams (layers), within them, each name once
+        let (points, layer_points): (&[PointSpec], &[LayerPointSpec]) = match a {
+            Analysis::Transient {
+                points,
+                layer_points,
+                ..
+            } => (points, layer_points),
+            Analysis::FrequencyResponse { points, .. } => (points, &[]),
+            _ => (&[], &[]),
+        };
+        let mut seen = HashSet::new();
+        for (j, p) in points.iter().enumerate() {
+            let kp = k.key("points").index(j);
+            if !seen.insert(p.name.as_str()) {
+                c.fail(
+                    kp.key("name"),
+                    format!("duplicate point name \"{}\"", p.name),
+                );
+            }
+            if let Some(m) = beam_ref(&mut c, kp.key("beam"), &p.beam) {
+                if !p.x.is_finite() || m.locate(p.x).is_none() {
+                    c.fail(
+                        kp.key("x"),
+                        format!(
+                            "expected x (m) on beam \"{}\" ({}..{}), found {}",
+                            p.beam,
+                            m.x[0],
+                            m.x[m.x.len() - 1],
+                            p.x
+                        ),
+                    );
+                }
+            }
+        }
+        for (j, p) in layer_points.iter().enumerate() {
+            let kp = k.key("layer_points").index(j);
+            if !seen.insert(p.name.as_str()) {
+                c.fail(
+                    kp.key("name"),
+                    format!("duplicate point name \"{}\"", p.name),
+                );
+            }
+            match d.layer.iter().find(|l| l.name == p.layer) {
+                None => c.fail(
+                    kp.key("layer"),
+                    format!("expected the name of a [[layer]], found \"{}\"", p.layer),
+                ),
+                Some(l) => {
+                    if let Some(m) = meshes.get(l.upper.as_str()) {
+                        if !p.x.is_finite() || m.locate(p.x).is_none() {
+                            c.fail(
+                                kp.key("x"),
+                                format!(
+                                    "expected x (m) along layer \"{}\" ({}..{}), found {}",
+                                    p.layer,
+                                    m.x[0],
+                                    m.x[m.x.len() - 1],
+                                    p.x
+                                ),
+                            );
+                        }
+                    }
+                }
+            }
+        }
+        if let Analysis::Transient { output_every, .. } = a {
+            if *output_every < 1 {
+                c.fail(
+                    k.key("output_every"),
+                    format!("expected a whole number of steps ≥ 1, found {output_every}"),
+                );
+            }
+        }
+        if let Analysis::FrequencyResponse {
+            omega_rad_s,
+            omega_range_rad_s,
+            ..
+        } = a
+        {
+            match (omega_rad_s, omega_range_rad_s) {
+                (Some(list), None) => {
+                    if list.is_empty() || list.iter().any(|w| !(w.is_finite() && *w >= 0.0)) {
+                        c.fail(k.key("omega_rad_s"), format!("expected a non-empty list of frequencies Ω ≥ 0 (rad/s), found {list:?}"));
+                    }
+                }
+                (None, Some([from, to, count])) => {
+                    if !(from.is_finite() && to.is_finite() && *from >= 0.0 && to >= from && *count >= 1.0 && count.fract() == 0.0 && *count <= 1e6) {
+                        c.fail(k.key("omega_range_rad_s"), format!("expected [from, to, count] with 0 ≤ from ≤ to (rad/s) and a whole count from 1 to 1e6, found [{from}, {to}, {count}]"));
+                    }
+                }
+                _ => c.fail(k.clone(), "expected exactly one of `omega_rad_s` (a list, rad/s) or `omega_range_rad_s` ([from, to, count])".into()),
+            }
+        }
         if let Analysis::Modal {
             modes,
             band_hz,
