@@ -217,3 +217,25 @@ fn a_checkpoint_of_another_deck_is_refused() {
     assert_eq!(code, 4, "{err}");
     assert!(err.contains("another version of the deck"), "{err}");
 }
+
+#[test]
+fn results_record_version_deck_hash_and_seeds_and_repeat_bit_for_bit() {
+    // the same deck and seed give the same files, run after run; summary.json names the
+    // vbi version, the SHA-256 of the deck (as `sha256sum` computes it) and the seeds
+    let dir = scratch("reproducible");
+    let deck = deck(&dir);
+    let d = deck.to_str().unwrap();
+    let (a, b) = (dir.join("a"), dir.join("b"));
+    for out in [&a, &b] {
+        let (code, _, err) = vbi(&["run", d, "--out", out.to_str().unwrap()]);
+        assert_eq!(code, 0, "{err}");
+    }
+    assert!(same_files(&a, &b) > 40);
+    let s: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(a.join("summary.json")).unwrap()).unwrap();
+    assert_eq!(s["vbi_version"], env!("CARGO_PKG_VERSION"));
+    let sum = Command::new("sha256sum").arg(&deck).output().unwrap();
+    let hex = String::from_utf8_lossy(&sum.stdout);
+    assert_eq!(s["deck_sha256"], hex.split_whitespace().next().unwrap());
+    assert_eq!(s["seeds"]["track.irregularity.seed"], 2015);
+}
