@@ -3,7 +3,8 @@
 //! Multibody vehicles in the vertical plane ([`planar`]), the CRH5 car of the seed
 //! ([`presets`]), wheel–rail normal contact laws ([`contact`]), track irregularity
 //! ([`irregularity`]) and trains that advance together with the structure through
-//! their contacts ([`fleet`]). Depends on fe-core only: the structure is seen through
+//! their contacts ([`fleet`]); for the spatial wheelset, wheel and rail profiles
+//! ([`profile`]) and their contact geometry ([`wheel_rail`]). Depends on fe-core only: the structure is seen through
 //! the free rail displacement under each contact and its flexibility, supplied by the
 //! caller each step.
 
@@ -14,6 +15,8 @@ pub mod fleet;
 pub mod irregularity;
 pub mod planar;
 pub mod presets;
+pub mod profile;
+pub mod wheel_rail;
 
 pub use contact::{hertz_constant, ContactLaw};
 pub use fleet::{CouplingStats, Fleet, FleetError, Train};
