@@ -11,6 +11,7 @@
 pub mod axles;
 pub mod comfort;
 pub mod contact;
+pub mod creep;
 pub mod fleet;
 pub mod irregularity;
 pub mod planar;

@@ -192,14 +192,14 @@ impl TransverseProfile {
         if n < 3 {
             return Err(format!("a profile needs at least 3 points, found {n}"));
         }
-        if let Some(w) = points.windows(2).find(|w| !(w[1].0 > w[0].0)) {
+        if points.iter().any(|p| !(p.0.is_finite() && p.1.is_finite())) {
+            return Err("profile points must be finite".into());
+        }
+        if let Some(w) = points.windows(2).find(|w| w[1].0 <= w[0].0) {
             return Err(format!(
                 "profile points must have increasing s: {} after {}",
                 w[1].0, w[0].0
             ));
-        }
-        if points.iter().any(|p| !(p.0.is_finite() && p.1.is_finite())) {
-            return Err("profile points must be finite".into());
         }
         // second derivatives M_i of the natural spline (M_0 = M_{n−1} = 0), Thomas
         let h: Vec<f64> = points.windows(2).map(|w| w[1].0 - w[0].0).collect();
