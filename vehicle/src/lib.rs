@@ -14,6 +14,7 @@ pub mod contact;
 pub mod creep;
 pub mod fleet;
 pub mod irregularity;
+pub mod lateral;
 pub mod planar;
 pub mod presets;
 pub mod profile;
