@@ -236,6 +236,11 @@ pub fn run_one_with(
     let k = asm.assemble(&built.model, Coeffs::STIFFNESS);
     let mut warnings = Vec::new();
     let outcome = match a {
+        Analysis::WheelsetOscillation { .. } | Analysis::Hunting { .. } => {
+            return Err(fail(
+                "wheelset analyses have no structure: `vbi run` runs them (vbi::lateral)".into(),
+            ))
+        }
         Analysis::Modal {
             modes: Some(n),
             damped: true,

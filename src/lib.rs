@@ -10,6 +10,7 @@ pub mod checkpoint;
 pub mod control;
 pub mod deck;
 pub mod interrupt;
+pub mod lateral;
 pub mod output;
 pub mod plot;
 pub mod report;

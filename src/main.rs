@@ -272,12 +272,18 @@ fn run(
     let mut ran = Vec::new();
     for a in &d.analysis {
         let clock = std::time::Instant::now();
-        if let deck::Analysis::Transient {
-            speeds_kmh: Some(range),
-            ..
-        } = a
-        {
-            match vbi::sweep::run(&d, a, *range, out) {
+        let special = match a {
+            deck::Analysis::Transient {
+                speeds_kmh: Some(range),
+                ..
+            } => Some(vbi::sweep::run(&d, a, *range, out)),
+            deck::Analysis::WheelsetOscillation { .. } | deck::Analysis::Hunting { .. } => {
+                Some(vbi::lateral::run(&d, a, out))
+            }
+            _ => None,
+        };
+        if let Some(result) = special {
+            match result {
                 Ok((entry, table)) => {
                     let _ = std::io::stdout().write_all(table.as_bytes());
                     analyses.insert(a.name().to_string(), entry);

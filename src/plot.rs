@@ -334,6 +334,68 @@ pub fn plot_folder(dir: &Path) -> Result<Vec<(String, PathBuf)>, String> {
                     }
                 }
             }
+            Some("wheelset_oscillation") | Some("hunting") => {
+                if let Some(p) = csv("contact_geometry_csv") {
+                    // the rolling-radius difference and the contact angles over y (mm)
+                    let (h, c) = read_csv(&p)?;
+                    let y: Vec<f64> = column(&h, &c, "y_m")
+                        .unwrap_or(&[])
+                        .iter()
+                        .map(|v| v * 1e3)
+                        .collect();
+                    let line = |col: &str, label: &str| {
+                        let v = column(&h, &c, col).unwrap_or(&[]);
+                        (
+                            label.to_string(),
+                            y.iter().copied().zip(v.iter().copied()).collect(),
+                        )
+                    };
+                    for (file, title, y_label, series) in [
+                        (
+                            "radius_difference",
+                            "rolling-radius difference",
+                            "r_L − r_R (m)",
+                            vec![line("radius_difference_m", "r_L − r_R")],
+                        ),
+                        (
+                            "contact_angles",
+                            "contact angles",
+                            "contact angle δ (deg)",
+                            vec![
+                                line("left_angle_deg", "left"),
+                                line("right_angle_deg", "right"),
+                            ],
+                        ),
+                    ] {
+                        put(
+                            name,
+                            format!("{name}_{file}"),
+                            Chart {
+                                title: format!("{name}: {title}"),
+                                x_label: "wheelset lateral displacement y (mm)".into(),
+                                y_label: y_label.into(),
+                                series,
+                                log_y: false,
+                            },
+                        )?;
+                    }
+                }
+                if let Some(p) = csv("history_csv") {
+                    let (h, c) = read_csv(&p)?;
+                    let x = column(&h, &c, "x_m").unwrap_or(&[]).to_vec();
+                    put(
+                        name,
+                        format!("{name}_lateral"),
+                        Chart {
+                            title: format!("{name}: lateral displacement along the track"),
+                            x_label: "distance x (m)".into(),
+                            y_label: "lateral displacement y (m)".into(),
+                            series: columns_ending(&h, &c, &x, "y_m", 1),
+                            log_y: false,
+                        },
+                    )?;
+                }
+            }
             Some("frequency_response") => {
                 if let Some(p) = csv("frf_csv") {
                     let (h, c) = read_csv(&p)?;

@@ -52,6 +52,8 @@ pub struct Deck {
     pub output: Option<OutputSpec>,
     /// Findings over the analyses (comparisons, trends, convergence, consistency checks).
     pub study: Option<StudySpec>,
+    /// Wheel and rail profiles and the track and wheelset geometry of spatial contact.
+    pub wheel_rail: Option<WheelRailSpec>,
     /// The folder of the deck file (relative paths in the deck start here).
     #[serde(skip)]
     pub dir: std::path::PathBuf,
@@ -369,6 +371,30 @@ pub enum Load {
     },
 }
 
+fn one_millimetre() -> f64 {
+    0.001
+}
+
+fn three_millimetres() -> f64 {
+    0.003
+}
+
+fn sixty() -> f64 {
+    60.0
+}
+
+fn two_seconds() -> f64 {
+    2.0
+}
+
+fn rk_step() -> f64 {
+    2e-5
+}
+
+fn rk_fine_step() -> f64 {
+    1e-5
+}
+
 fn single_axle() -> Vec<f64> {
     vec![0.0]
 }
@@ -639,6 +665,48 @@ pub enum Analysis {
         #[serde(default)]
         layers: BTreeMap<String, LayerOverride>,
     },
+    /// Klingel's kinematic oscillation of a free wheelset on the `[wheel_rail]` geometry:
+    /// released at lateral offset y0, run over `distance`; the simulated wavelength
+    /// against Klingel's 2π √(r₀ b / γ_e).
+    WheelsetOscillation {
+        /// Unique name.
+        name: String,
+        /// Speed V (m/s).
+        speed: f64,
+        /// Initial lateral offset (m), default 0.001.
+        #[serde(default = "one_millimetre")]
+        y0: f64,
+        /// Distance run (m), default 60.
+        #[serde(default = "sixty")]
+        distance: f64,
+        /// Runge–Kutta step (s), default 2e-5.
+        #[serde(default = "rk_step")]
+        dt: f64,
+        /// (no layer overrides: no structure)
+        #[serde(skip)]
+        layers: BTreeMap<String, LayerOverride>,
+    },
+    /// Hunting stability of the CRH5 bogie (seed Table 6-4) on the `[wheel_rail]`
+    /// geometry: the linear critical speed, and nonlinear runs from an offset y0 at each
+    /// speed of the sweep (decaying or not).
+    Hunting {
+        /// Unique name.
+        name: String,
+        /// Speeds [from, to, step] (m/s).
+        speeds: [f64; 3],
+        /// Initial lateral offset of wheelsets and frame (m), default 0.003.
+        #[serde(default = "three_millimetres")]
+        y0: f64,
+        /// Duration of each run (s), default 2.
+        #[serde(default = "two_seconds")]
+        duration: f64,
+        /// Runge–Kutta step (s), default 1e-5.
+        #[serde(default = "rk_fine_step")]
+        dt: f64,
+        /// (no layer overrides: no structure)
+        #[serde(skip)]
+        layers: BTreeMap<String, LayerOverride>,
+    },
     /// Linear statics K u = f under the deck's loads.
     Static {
         /// Unique name.
@@ -656,6 +724,8 @@ impl Analysis {
             Analysis::Modal { name, .. }
             | Analysis::Static { name, .. }
             | Analysis::Transient { name, .. }
+            | Analysis::WheelsetOscillation { name, .. }
+            | Analysis::Hunting { name, .. }
             | Analysis::FrequencyResponse { name, .. } => name,
         }
     }
@@ -666,6 +736,8 @@ impl Analysis {
             Analysis::Modal { layers, .. }
             | Analysis::Static { layers, .. }
             | Analysis::Transient { layers, .. }
+            | Analysis::WheelsetOscillation { layers, .. }
+            | Analysis::Hunting { layers, .. }
             | Analysis::FrequencyResponse { layers, .. } => layers,
         }
     }
@@ -1083,4 +1155,53 @@ pub struct MovingLoadCheckSpec {
     /// Largest acceptable relative difference, default 0.01.
     #[serde(default = "one_percent")]
     pub limit: f64,
+}
+
+/// A transverse profile: a built-in one by name, or measured points.
+#[derive(Clone, Debug, Deserialize, PartialEq)]
+#[serde(untagged)]
+pub enum ProfileSpec {
+    /// "lm" (the LM wheel tread, seed Eq. 6-14) or "seed_rail" (seed Eq. 6-15).
+    Named(String),
+    /// A CSV (relative to the deck) with a header line and rows "s_m, z_m".
+    Csv {
+        /// The file.
+        csv: String,
+    },
+}
+
+fn lm() -> ProfileSpec {
+    ProfileSpec::Named("lm".into())
+}
+
+fn seed_rail() -> ProfileSpec {
+    ProfileSpec::Named("seed_rail".into())
+}
+
+/// Wheel–rail geometry (defaults: the seed's, vehicle::wheel_rail::TrackGeometry::seed).
+#[derive(Debug, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct WheelRailSpec {
+    /// Wheel tread profile: s outward from the inner face (m), z the radius increment (m).
+    #[serde(default = "lm")]
+    pub wheel: ProfileSpec,
+    /// Rail head profile: s across the head from the crown outward (m), z up (m).
+    #[serde(default = "seed_rail")]
+    pub rail: ProfileSpec,
+    /// Nominal rolling radius r₀ (m), default 0.445 (seed Table 6-4).
+    pub wheel_radius: Option<f64>,
+    /// s of the nominal rolling circle on the wheel profile (m), default 0.070.
+    pub nominal_s: Option<f64>,
+    /// Wheelset back-to-back distance (m), default 1.353.
+    pub back_to_back: Option<f64>,
+    /// Track gauge (m) 16 mm below the crowns, default 1.435.
+    pub gauge: Option<f64>,
+    /// Rail cant toward the track centre as a slope, default 1/40.
+    pub rail_inclination: Option<f64>,
+    /// Friction coefficient μ, default 0.25 (seed Eq. 6-29).
+    pub friction: Option<f64>,
+    /// Range ±y of the contact table (m), default 0.012.
+    pub table_range: Option<f64>,
+    /// Step of the contact table (m), default 1e-4.
+    pub table_step: Option<f64>,
 }

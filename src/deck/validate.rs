@@ -41,6 +41,13 @@ impl Checker<'_> {
         }
     }
 
+    /// A Runge–Kutta step of the wheelset equations: the creep forces make them stiff.
+    fn rk_step(&mut self, key: KeyPath, dt: f64) {
+        if !(dt.is_finite() && dt > 0.0 && dt <= 1e-4) {
+            self.fail(key, format!("expected a time step 0 < dt ≤ 1e-4 s (the creep forces make the wheelset equations stiff), found {dt}"));
+        }
+    }
+
     fn finite(&mut self, key: KeyPath, v: f64, unit: &str) {
         if !v.is_finite() {
             self.fail(key, format!("expected a finite number ({unit}), found {v}"));
@@ -153,8 +160,119 @@ pub(super) fn validate(d: &Deck, loc: &Locator) -> Vec<Issue> {
     }
 
     let mut meshes: BTreeMap<&str, LineMesh> = BTreeMap::new();
-    if d.beam.is_empty() {
+    let wheelset_only = !d.analysis.is_empty()
+        && d.analysis.iter().all(|a| {
+            matches!(
+                a,
+                Analysis::WheelsetOscillation { .. } | Analysis::Hunting { .. }
+            )
+        });
+    if d.beam.is_empty() && !wheelset_only {
         c.fail(root.key("beam"), "expected at least one [[beam]]".into());
+    }
+    if let Some(w) = &d.wheel_rail {
+        let k = root.key("wheel_rail");
+        for (key, v, unit) in [
+            ("wheel_radius", w.wheel_radius, "m"),
+            ("back_to_back", w.back_to_back, "m"),
+            ("gauge", w.gauge, "m"),
+            ("friction", w.friction, "coefficient"),
+            ("table_range", w.table_range, "m"),
+            ("table_step", w.table_step, "m"),
+        ] {
+            if let Some(v) = v {
+                c.positive(k.key(key), v, unit);
+            }
+        }
+        for (key, v) in [
+            ("nominal_s", w.nominal_s),
+            ("rail_inclination", w.rail_inclination),
+        ] {
+            if let Some(v) = v {
+                c.finite(
+                    k.key(key),
+                    v,
+                    if key == "nominal_s" { "m" } else { "slope" },
+                );
+            }
+        }
+        if let (Some(r), Some(s)) = (w.table_range, w.table_step) {
+            if s > 0.0 && r / s > 1e5 {
+                c.fail(
+                    k.key("table_step"),
+                    format!(
+                        "expected at most 1e5 table rows, found a range of {r} m in steps of {s} m"
+                    ),
+                );
+            }
+        }
+        for (key, p) in [("wheel", &w.wheel), ("rail", &w.rail)] {
+            match p {
+                ProfileSpec::Named(n) if n != "lm" && n != "seed_rail" => c.fail(
+                    k.key(key),
+                    format!(
+                        "expected \"lm\", \"seed_rail\" or {{ csv = \"file\" }}, found \"{n}\""
+                    ),
+                ),
+                ProfileSpec::Csv { csv } if !d.dir.join(csv).is_file() => c.fail(
+                    k.key(key).key("csv"),
+                    format!(
+                        "expected a profile file (rows \"s_m, z_m\"), cannot find {}",
+                        d.dir.join(csv).display()
+                    ),
+                ),
+                _ => {}
+            }
+        }
+    }
+    for (i, a) in d.analysis.iter().enumerate() {
+        let k = root.key("analysis").index(i);
+        match a {
+            Analysis::WheelsetOscillation {
+                speed,
+                y0,
+                distance,
+                dt,
+                ..
+            } => {
+                c.positive(k.key("speed"), *speed, "m/s");
+                c.finite(k.key("y0"), *y0, "m");
+                c.positive(k.key("distance"), *distance, "m");
+                c.rk_step(k.key("dt"), *dt);
+                if *distance / (speed * dt) > 1e8 {
+                    c.fail(
+                        k.key("distance"),
+                        "expected at most 1e8 steps (distance / (speed dt))".into(),
+                    );
+                }
+            }
+            Analysis::Hunting {
+                speeds: [from, to, step],
+                y0,
+                duration,
+                dt,
+                ..
+            } => {
+                if !(from.is_finite()
+                    && *from > 0.0
+                    && to >= from
+                    && *step > 0.0
+                    && (to - from) / step <= 1000.0)
+                {
+                    c.fail(k.key("speeds"), format!("expected [from, to, step] in m/s with 0 < from ≤ to, step > 0 and at most 1000 speeds, found [{from}, {to}, {step}]"));
+                }
+                c.finite(k.key("y0"), *y0, "m");
+                c.positive(k.key("duration"), *duration, "s");
+                c.rk_step(k.key("dt"), *dt);
+                if *duration / dt > 1e8 {
+                    c.fail(
+                        k.key("duration"),
+                        "expected at most 1e8 steps (duration / dt)".into(),
+                    );
+                }
+            }
+            _ => {}
+        }
     }
     for (i, b) in d.beam.iter().enumerate() {
         let k = root.key("beam").index(i);

@@ -10,24 +10,23 @@ pub const STEEL_E: f64 = 2.0e11;
 /// The seed's friction coefficient (Eq. 6-29).
 pub const FRICTION: f64 = 0.25;
 
-/// Seed Table 6-1: β (deg) and the Hertz coefficients m, n.
-const HERTZ_MN: [(f64, f64, f64); 16] = [
-    (10.0, 6.612, 0.319),
-    (20.0, 3.778, 0.408),
-    (30.0, 2.731, 0.493),
-    (35.0, 2.397, 0.530),
-    (40.0, 2.130, 0.567),
-    (45.0, 1.926, 0.604),
-    (50.0, 1.754, 0.641),
-    (55.0, 1.611, 0.678),
-    (60.0, 1.486, 0.717),
-    (65.0, 1.378, 0.759),
-    (70.0, 1.284, 0.802),
-    (75.0, 1.202, 0.846),
-    (80.0, 1.128, 0.893),
-    (85.0, 1.061, 0.944),
-    (90.0, 1.000, 1.000),
-    (f64::INFINITY, 1.000, 1.000),
+/// Seed Table 6-1: β (deg) and the Hertz coefficients [m, n].
+const HERTZ_MN: [(f64, [f64; 2]); 15] = [
+    (10.0, [6.612, 0.319]),
+    (20.0, [3.778, 0.408]),
+    (30.0, [2.731, 0.493]),
+    (35.0, [2.397, 0.530]),
+    (40.0, [2.130, 0.567]),
+    (45.0, [1.926, 0.604]),
+    (50.0, [1.754, 0.641]),
+    (55.0, [1.611, 0.678]),
+    (60.0, [1.486, 0.717]),
+    (65.0, [1.378, 0.759]),
+    (70.0, [1.284, 0.802]),
+    (75.0, [1.202, 0.846]),
+    (80.0, [1.128, 0.893]),
+    (85.0, [1.061, 0.944]),
+    (90.0, [1.000, 1.000]),
 ];
 
 /// Seed Table 6-2, first block: a/b and C11, C22, C23, C33 (E-normalised, ν = 0.3).
@@ -44,18 +43,19 @@ const KALKER_A_OVER_B: [(f64, [f64; 4]); 10] = [
     (1.0, [1.60, 1.43, 0.579, 0.458]),
 ];
 
-/// Seed Table 6-2, second block, its first column read as b/a (digest §10): b/a and C11,
-/// C22, C23, C33, for a/b > 1.
-const KALKER_B_OVER_A: [(f64, [f64; 4]); 9] = [
-    (0.9, [1.70, 1.49, 0.628, 0.425]),
-    (0.8, [1.75, 1.56, 0.689, 0.396]),
-    (0.7, [1.81, 1.65, 0.768, 0.366]),
-    (0.6, [1.90, 1.76, 0.875, 0.336]),
-    (0.5, [2.03, 1.93, 1.04, 0.304]),
-    (0.4, [2.21, 2.15, 1.27, 0.275]),
-    (0.3, [2.51, 2.54, 1.71, 0.246]),
-    (0.2, [3.08, 3.26, 2.64, 0.215]),
+/// Seed Table 6-2, second block, its first column read as b/a (digest §10), ascending,
+/// closed by the first block's a/b = b/a = 1 row: b/a and C11, C22, C23, C33 for a/b ≥ 1.
+const KALKER_B_OVER_A: [(f64, [f64; 4]); 10] = [
     (0.1, [4.60, 5.15, 5.81, 0.183]),
+    (0.2, [3.08, 3.26, 2.64, 0.215]),
+    (0.3, [2.51, 2.54, 1.71, 0.246]),
+    (0.4, [2.21, 2.15, 1.27, 0.275]),
+    (0.5, [2.03, 1.93, 1.04, 0.304]),
+    (0.6, [1.90, 1.76, 0.875, 0.336]),
+    (0.7, [1.81, 1.65, 0.768, 0.366]),
+    (0.8, [1.75, 1.56, 0.689, 0.396]),
+    (0.9, [1.70, 1.49, 0.628, 0.425]),
+    (1.0, [1.60, 1.43, 0.579, 0.458]),
 ];
 
 /// Linear interpolation in a table sorted by its first column, clamped at the ends.
@@ -98,8 +98,7 @@ pub fn hertz_ellipse(n: f64, r: f64, kw: f64, kt: f64) -> Option<Ellipse> {
         .acos()
         .to_degrees()
         .max(HERTZ_MN[0].0);
-    let rows: Vec<(f64, [f64; 2])> = HERTZ_MN.iter().map(|&(b, m, n)| (b, [m, n])).collect();
-    let [m, nn] = interpolate(&rows, beta);
+    let [m, nn] = interpolate(&HERTZ_MN, beta);
     let scale = 0.1506e-3 * (rho * n).cbrt();
     Some(if rho / r <= 2.0 {
         Ellipse {
@@ -134,11 +133,7 @@ pub fn creep_coefficients(e: Ellipse) -> CreepCoefficients {
     let c = if g <= 1.0 {
         interpolate(&KALKER_A_OVER_B, g)
     } else {
-        // the b/a block, from a/b = 1 (b/a = 1) down to b/a = 0.1
-        let mut rows: Vec<(f64, [f64; 4])> = KALKER_B_OVER_A.to_vec();
-        rows.push((1.0, KALKER_A_OVER_B[9].1));
-        rows.sort_by(|x, y| x.0.total_cmp(&y.0));
-        interpolate(&rows, 1.0 / g)
+        interpolate(&KALKER_B_OVER_A, 1.0 / g)
     };
     let ab = e.a * e.b;
     CreepCoefficients {
