@@ -45,6 +45,22 @@ enum Cmd {
         /// or stopped); the results equal those of an uninterrupted run bit for bit.
         #[arg(long)]
         restart: bool,
+        /// Run shard I of N (1-based) of every speed sweep: its every N-th speed; the other
+        /// analyses run in shard 1 only. `vbi merge` combines the shards' folders.
+        #[arg(long, value_name = "I/N", value_parser = parse_shard)]
+        shard: Option<(usize, usize)>,
+    },
+    /// Combine the output folders of `vbi run --shard I/N` (one per shard) into the
+    /// folder of the unsharded run: the same summary.json and envelope CSVs.
+    Merge {
+        /// The model deck the shards ran (as given to `vbi run`).
+        deck: PathBuf,
+        /// The merged output folder.
+        #[arg(long, short)]
+        out: PathBuf,
+        /// The shards' output folders.
+        #[arg(required = true)]
+        shards: Vec<PathBuf>,
     },
     /// Solve a double-beam deck by FE and exactly and compare the frequencies.
     Verify {
@@ -105,6 +121,7 @@ fn main() -> ExitCode {
             out,
             checkpoint_every,
             restart,
+            shard,
         } => run(
             &deck,
             &out,
@@ -113,7 +130,9 @@ fn main() -> ExitCode {
                 restart,
                 deck_hash: String::new(),
             },
+            shard,
         ),
+        Cmd::Merge { deck, out, shards } => merge(&deck, &out, &shards),
         Cmd::Verify { deck, out } => verify(&deck, &out),
         Cmd::Plot { dir } => match vbi::plot::plot_folder(&dir) {
             Ok(files) => {
@@ -252,6 +271,7 @@ fn run(
     deck_path: &std::path::Path,
     out: &std::path::Path,
     mut opts: analysis::RunOptions,
+    shard: Option<(usize, usize)>,
 ) -> ExitCode {
     vbi::interrupt::install();
     let d = match load(deck_path) {
@@ -276,7 +296,9 @@ fn run(
             deck::Analysis::Transient {
                 speeds_kmh: Some(range),
                 ..
-            } => Some(vbi::sweep::run(&d, a, *range, out)),
+            } => Some(vbi::sweep::run(&d, a, *range, out, shard)),
+            // a shard other than the first runs its share of the sweeps only
+            _ if shard.is_some_and(|(i, _)| i != 1) => continue,
             deck::Analysis::WheelsetOscillation { .. } | deck::Analysis::Hunting { .. } => {
                 Some(vbi::lateral::run(&d, a, out))
             }
@@ -361,7 +383,11 @@ fn run(
         "units": "SI (N, m, kg, s); omega in rad/s, freq in Hz",
         "analyses": analyses,
     });
-    if let Some(spec) = d.study.as_ref().filter(|_| !vbi::interrupt::requested()) {
+    if let Some(spec) = d
+        .study
+        .as_ref()
+        .filter(|_| !vbi::interrupt::requested() && shard.is_none())
+    {
         let clock = std::time::Instant::now();
         match vbi::study::run(&d, spec, deck_path, &deck_text, &analyses, out) {
             Ok(s) => {
@@ -415,4 +441,143 @@ fn run(
         return ExitCode::from(EXIT_IO);
     }
     code
+}
+
+/// "I/N" with 1 ≤ I ≤ N.
+fn parse_shard(s: &str) -> Result<(usize, usize), String> {
+    let (i, n) = s
+        .split_once('/')
+        .ok_or_else(|| format!("expected I/N (shard I of N), found \"{s}\""))?;
+    let (i, n): (usize, usize) = (
+        i.trim()
+            .parse()
+            .map_err(|_| format!("expected a shard number, found \"{i}\""))?,
+        n.trim()
+            .parse()
+            .map_err(|_| format!("expected a shard count, found \"{n}\""))?,
+    );
+    if i < 1 || i > n {
+        return Err(format!("expected 1 ≤ I ≤ N, found {i}/{n}"));
+    }
+    Ok((i, n))
+}
+
+/// Copies the regular files of `from` (not its summary and report) into `to`, and the
+/// files of its sub-folders named in `folders`.
+fn copy_outputs(
+    from: &std::path::Path,
+    to: &std::path::Path,
+    folders: &[String],
+) -> std::io::Result<()> {
+    std::fs::create_dir_all(to)?;
+    for e in std::fs::read_dir(from)? {
+        let p = e?.path();
+        let name = p
+            .file_name()
+            .unwrap_or_default()
+            .to_string_lossy()
+            .to_string();
+        if p.is_file() && name != "summary.json" && name != "report.md" {
+            std::fs::copy(&p, to.join(&name))?;
+        } else if p.is_dir() && folders.contains(&name) {
+            copy_outputs(&p, &to.join(&name), &[])?;
+        }
+    }
+    Ok(())
+}
+
+fn merge(deck_path: &std::path::Path, out: &std::path::Path, shards: &[PathBuf]) -> ExitCode {
+    let d = match load(deck_path) {
+        Ok(d) => d,
+        Err(code) => return code,
+    };
+    let mut summaries = Vec::new();
+    for dir in shards {
+        let path = dir.join("summary.json");
+        match std::fs::read_to_string(&path)
+            .map_err(|e| e.to_string())
+            .and_then(|t| serde_json::from_str::<serde_json::Value>(&t).map_err(|e| e.to_string()))
+        {
+            Ok(s) => summaries.push(s),
+            Err(e) => {
+                eprintln!(
+                    "error: cannot read the shard summary {}: {e}",
+                    path.display()
+                );
+                return ExitCode::from(EXIT_IO);
+            }
+        }
+    }
+    // shard 1 ran everything that is not a sweep
+    let first = summaries
+        .iter()
+        .position(|s| {
+            s["analyses"]
+                .as_object()
+                .is_some_and(|a| a.values().any(|e| e["shard"][0] == 1))
+        })
+        .unwrap_or(0);
+    let sweeps: Vec<String> = d
+        .analysis
+        .iter()
+        .filter(|a| {
+            matches!(
+                a,
+                deck::Analysis::Transient {
+                    speeds_kmh: Some(_),
+                    ..
+                }
+            )
+        })
+        .map(|a| format!("{}_sweep", a.name()))
+        .collect();
+    for dir in shards {
+        if let Err(e) = copy_outputs(dir, out, &sweeps) {
+            eprintln!(
+                "error: cannot copy {} into {}: {e}",
+                dir.display(),
+                out.display()
+            );
+            return ExitCode::from(EXIT_IO);
+        }
+    }
+    let mut analyses = serde_json::Map::new();
+    for a in &d.analysis {
+        let name = a.name();
+        let entry = match a {
+            deck::Analysis::Transient {
+                speeds_kmh: Some(range),
+                ..
+            } => {
+                let parts: Vec<&serde_json::Value> =
+                    summaries.iter().map(|s| &s["analyses"][name]).collect();
+                match vbi::sweep::merge(&d, a, *range, out, &parts) {
+                    Ok((e, _)) => e,
+                    Err(e) => {
+                        eprintln!("error: {}: {e}", deck_path.display());
+                        return ExitCode::from(EXIT_DECK);
+                    }
+                }
+            }
+            _ => summaries[first]["analyses"][name].clone(),
+        };
+        analyses.insert(name.to_string(), entry);
+    }
+    let mut summary = summaries[first].clone();
+    summary["analyses"] = serde_json::Value::Object(analyses);
+    let text = serde_json::to_string_pretty(&summary).expect("JSON of plain values");
+    if let Err(e) = output::write_atomic(&out.join("summary.json"), &text) {
+        eprintln!(
+            "error: cannot write {}: {e}",
+            out.join("summary.json").display()
+        );
+        return ExitCode::from(EXIT_IO);
+    }
+    let _ = writeln!(
+        std::io::stdout(),
+        "merged {} shards into {}",
+        shards.len(),
+        out.display()
+    );
+    ExitCode::SUCCESS
 }

@@ -16,13 +16,145 @@ pub fn speeds(range: [f64; 3]) -> Vec<f64> {
     (0..=n).map(|i| from + step * i as f64).collect()
 }
 
-/// Runs a sweep; returns the summary entry and the printed table.
+/// One case of a sweep: its speed (km/h) and the peaks at the output points.
+pub type Case = (f64, Vec<crate::transient::Peaks>);
+
+/// The peaks of a case as a shard summary stores them (what the envelopes read).
+fn case_json((v, peaks): &Case) -> Value {
+    json!({
+        "speed_kmh": v,
+        "points": peaks.iter().map(|p| json!({
+            "name": p.name,
+            "uz_max_m": p.uz_max.0,
+            "uz_min_m": p.uz_min.0,
+            "az_abs_max_m_s2": p.az_abs_max,
+            "az_filtered_abs_max_m_s2": p.az_filtered_abs_max,
+            "static_abs_max_m": p.static_abs_max,
+        })).collect::<Vec<_>>(),
+    })
+}
+
+/// A case back from a shard summary.
+fn case_from_json(c: &Value) -> Option<Case> {
+    let points = c["points"]
+        .as_array()?
+        .iter()
+        .map(|p| {
+            Some(crate::transient::Peaks {
+                name: p["name"].as_str()?.to_string(),
+                uz_max: (p["uz_max_m"].as_f64()?, 0.0),
+                uz_min: (p["uz_min_m"].as_f64()?, 0.0),
+                vz_abs_max: 0.0,
+                az_abs_max: p["az_abs_max_m_s2"].as_f64()?,
+                my_abs_max: 0.0,
+                static_abs_max: p["static_abs_max_m"].as_f64(),
+                rms: (0.0, 0.0, 0.0),
+                az_filtered_abs_max: p["az_filtered_abs_max_m_s2"].as_f64(),
+            })
+        })
+        .collect::<Option<Vec<_>>>()?;
+    Some((c["speed_kmh"].as_f64()?, points))
+}
+
+/// The cases of a sweep that shard `i` of `n` runs (1-based): every n-th speed.
+pub fn in_shard(index: usize, shard: Option<(usize, usize)>) -> bool {
+    shard.is_none_or(|(i, n)| index % n == i - 1)
+}
+
+/// Runs a sweep (or the shard's part of it); returns the summary entry and the printed
+/// table. A shard's entry holds its cases for [`merge`].
 pub fn run(
     d: &Deck,
     a: &Analysis,
     range: [f64; 3],
     out: &Path,
+    shard: Option<(usize, usize)>,
 ) -> Result<(Value, String), RunError> {
+    let (cases, model) = run_cases(d, a, range, out, shard)?;
+    match shard {
+        Some((i, n)) => Ok((
+            json!({
+                "type": "speed_sweep_shard",
+                "shard": [i, n],
+                "cases": cases.iter().map(case_json).collect::<Vec<_>>(),
+            }),
+            format!(
+                "analysis \"{}\": shard {i}/{n} of a speed sweep, {} speeds\n",
+                a.name(),
+                cases.len()
+            ),
+        )),
+        None => envelope(d, a, range, out, cases, model),
+    }
+}
+
+/// The unsharded sweep from the cases of its shards' summary entries (every speed of the
+/// range exactly once): the same envelope and entry as one run.
+pub fn merge(
+    d: &Deck,
+    a: &Analysis,
+    range: [f64; 3],
+    out: &Path,
+    shards: &[&Value],
+) -> Result<(Value, String), RunError> {
+    let bad = |message: String| RunError {
+        analysis: a.name().to_string(),
+        kind: Failure::Model,
+        message,
+    };
+    let mut cases = Vec::new();
+    for e in shards {
+        for c in e["cases"].as_array().into_iter().flatten() {
+            cases.push(
+                case_from_json(c)
+                    .ok_or_else(|| bad(format!("a shard summary's case is unreadable: {c}")))?,
+            );
+        }
+    }
+    cases.sort_by(|x, y| x.0.total_cmp(&y.0));
+    let want = speeds(range);
+    if cases.len() != want.len() || cases.iter().zip(&want).any(|(c, v)| c.0 != *v) {
+        return Err(bad(format!(
+            "the shards hold {} of the {} speeds of the sweep (a shard missing or given twice?)",
+            cases.len(),
+            want.len()
+        )));
+    }
+    let model = model_frequencies(d, a)?;
+    envelope(d, a, range, out, cases, model)
+}
+
+/// The model's f₁ and f₃ (Hz): the EN 1990 A2.4.4.2.1 cut-off and the resonance speeds.
+fn model_frequencies(d: &Deck, a: &Analysis) -> Result<(f64, f64), RunError> {
+    let fail = |message: String| RunError {
+        analysis: a.name().to_string(),
+        kind: Failure::Model,
+        message,
+    };
+    let built = crate::deck::build(d, a.layers());
+    let dofs = fe_core::DofMap::build(&built.model).map_err(|e| fail(e.to_string()))?;
+    let asm = fe_core::Assembler::new(&built.model, &dofs).map_err(|e| fail(e.to_string()))?;
+    let k = asm.assemble(&built.model, fe_core::Coeffs::STIFFNESS);
+    let m = asm.assemble(&built.model, fe_core::Coeffs::MASS);
+    let f = solvers::eigen::solve(
+        &k,
+        &m,
+        solvers::eigen::ModeRequest::Lowest(3.min(dofs.n_eq())),
+        &Default::default(),
+    )
+    .map_err(|e| fail(format!("the model's frequencies: {e}")))?
+    .freq_hz();
+    Ok((f[0], f[f.len() - 1]))
+}
+
+/// Runs the cases of a sweep in parallel (those of the shard); with f₁, f₃ (Hz).
+fn run_cases(
+    d: &Deck,
+    a: &Analysis,
+    range: [f64; 3],
+    out: &Path,
+    shard: Option<(usize, usize)>,
+) -> Result<(Vec<Case>, (f64, f64)), RunError> {
     let name = a.name().to_string();
     let failed = |kind: Failure, message: String| RunError {
         analysis: name.clone(),
@@ -37,34 +169,26 @@ pub fn run(
             format!("cannot create {}: {e}", dir.display()),
         )
     })?;
-    let kmh = speeds(range);
+    let kmh: Vec<f64> = speeds(range)
+        .into_iter()
+        .enumerate()
+        .filter(|(i, _)| in_shard(*i, shard))
+        .map(|(_, v)| v)
+        .collect();
     let Analysis::Transient {
         checks,
         acceleration_cutoff_hz,
-        determinant_length,
         moving_train,
         ..
     } = a
     else {
         unreachable!("validated: sweeps are transient")
     };
-    // the model's f₁ and f₃ (Hz): the EN 1990 A2.4.4.2.1 cut-off and the resonance speeds
+    let (f1, f3) = model_frequencies(d, a)?;
     let built = crate::deck::build(d, a.layers());
     let dofs = fe_core::DofMap::build(&built.model).map_err(|e| fail(e.to_string()))?;
-    let asm = fe_core::Assembler::new(&built.model, &dofs).map_err(|e| fail(e.to_string()))?;
-    let k = asm.assemble(&built.model, fe_core::Coeffs::STIFFNESS);
-    let m = asm.assemble(&built.model, fe_core::Coeffs::MASS);
-    let f = solvers::eigen::solve(
-        &k,
-        &m,
-        solvers::eigen::ModeRequest::Lowest(3.min(dofs.n_eq())),
-        &Default::default(),
-    )
-    .map_err(|e| fail(format!("the model's frequencies: {e}")))?
-    .freq_hz();
-    let (f1, f3) = (f[0], f[f.len() - 1]);
     let cutoff = acceleration_cutoff_hz.or(checks.map(|_| 30f64.max(1.5 * f1).max(f3)));
-    let results: Vec<Result<(f64, Vec<crate::transient::Peaks>), RunError>> = kmh
+    let results: Vec<Result<Case, RunError>> = kmh
         .par_iter()
         .map(|&v| {
             let mut case = a.clone();
@@ -103,6 +227,37 @@ pub fn run(
     for r in results {
         rows.push(r?);
     }
+    Ok((rows, (f1, f3)))
+}
+
+/// The envelopes of a sweep's cases (CSV) and its summary entry.
+fn envelope(
+    d: &Deck,
+    a: &Analysis,
+    range: [f64; 3],
+    out: &Path,
+    rows: Vec<Case>,
+    (f1, f3): (f64, f64),
+) -> Result<(Value, String), RunError> {
+    let name = a.name().to_string();
+    let Analysis::Transient {
+        checks,
+        acceleration_cutoff_hz,
+        determinant_length,
+        moving_train,
+        ..
+    } = a
+    else {
+        unreachable!("validated: sweeps are transient")
+    };
+    let kmh = speeds(range);
+    let cutoff = acceleration_cutoff_hz.or(checks.map(|_| 30f64.max(1.5 * f1).max(f3)));
+    let built = crate::deck::build(d, a.layers());
+    let failed = |kind: Failure, message: String| RunError {
+        analysis: name.clone(),
+        kind,
+        message,
+    };
     let points: Vec<String> = rows[0].1.iter().map(|p| p.name.clone()).collect();
     let mut csv = String::from("speed_kmh,speed_m_s");
     for p in &points {

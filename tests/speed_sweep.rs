@@ -240,3 +240,57 @@ fn a_sweep_gives_identical_files_on_one_and_on_two_threads() {
         assert_eq!(read(&one, &f), read(&two, &f), "{f}");
     }
 }
+
+#[test]
+fn three_shards_merge_into_the_unsharded_run_exactly() {
+    // `vbi run --shard i/3` runs every third speed; `vbi merge` must give the summary,
+    // the envelope and every case's history of the unsharded run, byte for byte (issue 11)
+    let dir = scratch("shards");
+    let deck = dir.join("deck.toml");
+    // a static analysis besides the sweep: shard 1 runs it, the merge carries it over
+    let text = regular_train(250.0, 290.0, 5.0)
+        + "\n[[analysis]]\ntype = \"modal\"\nname = \"modes\"\nmodes = 3\n";
+    std::fs::write(&deck, text).unwrap();
+    let d = deck.to_str().unwrap();
+    let out = |name: &str| dir.join(name).to_str().unwrap().to_string();
+    let (code, _, err) = vbi(&["run", d, "--out", &out("full")]);
+    assert_eq!(code, 0, "{err}");
+    for i in 1..=3 {
+        let (code, _, err) = vbi(&[
+            "run",
+            d,
+            "--out",
+            &out(&format!("s{i}")),
+            "--shard",
+            &format!("{i}/3"),
+        ]);
+        assert_eq!(code, 0, "{err}");
+    }
+    let (code, _, err) = vbi(&[
+        "merge",
+        d,
+        "--out",
+        &out("merged"),
+        &out("s1"),
+        &out("s2"),
+        &out("s3"),
+    ]);
+    assert_eq!(code, 0, "{err}");
+    let read = |d: &str, f: &str| {
+        std::fs::read(dir.join(d).join(f)).unwrap_or_else(|e| panic!("{d}/{f}: {e}"))
+    };
+    for f in ["summary.json", "sweep_envelope.csv", "modes_modes.csv"] {
+        assert!(read("full", f) == read("merged", f), "{f} differs");
+    }
+    for v in [250, 255, 260, 265, 270, 275, 280, 285, 290] {
+        let f = format!("sweep_sweep/sweep_v{v}_history.csv");
+        assert!(read("full", &f) == read("merged", &f), "{f} differs");
+    }
+    // a missing shard is an error, not a partial envelope
+    let (code, _, err) = vbi(&["merge", d, "--out", &out("partial"), &out("s1"), &out("s3")]);
+    assert_ne!(code, 0);
+    assert!(err.contains("6 of the 9 speeds"), "{err}");
+    let (code, _, err) = vbi(&["run", d, "--out", &out("bad"), "--shard", "4/3"]);
+    assert_eq!(code, 2, "{err}");
+    assert!(err.contains("1 ≤ I ≤ N"), "{err}");
+}
