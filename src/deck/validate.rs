@@ -41,6 +41,18 @@ impl Checker<'_> {
         }
     }
 
+    /// An initial wheelset offset inside the contact table's range.
+    fn within_table(&mut self, d: &Deck, key: KeyPath, y0: f64) {
+        let range = d
+            .wheel_rail
+            .as_ref()
+            .and_then(|w| w.table_range)
+            .unwrap_or(0.012);
+        if !(y0.is_finite() && y0.abs() < range) {
+            self.fail(key, format!("expected an offset (m) inside the contact table, |y0| < table_range = {range}, found {y0}"));
+        }
+    }
+
     /// A Runge–Kutta step of the wheelset equations: the creep forces make them stiff.
     fn rk_step(&mut self, key: KeyPath, dt: f64) {
         if !(dt.is_finite() && dt > 0.0 && dt <= 1e-4) {
@@ -236,7 +248,7 @@ pub(super) fn validate(d: &Deck, loc: &Locator) -> Vec<Issue> {
                 ..
             } => {
                 c.positive(k.key("speed"), *speed, "m/s");
-                c.finite(k.key("y0"), *y0, "m");
+                c.within_table(d, k.key("y0"), *y0);
                 c.positive(k.key("distance"), *distance, "m");
                 c.rk_step(k.key("dt"), *dt);
                 if *distance / (speed * dt) > 1e8 {
@@ -261,7 +273,7 @@ pub(super) fn validate(d: &Deck, loc: &Locator) -> Vec<Issue> {
                 {
                     c.fail(k.key("speeds"), format!("expected [from, to, step] in m/s with 0 < from ≤ to, step > 0 and at most 1000 speeds, found [{from}, {to}, {step}]"));
                 }
-                c.finite(k.key("y0"), *y0, "m");
+                c.within_table(d, k.key("y0"), *y0);
                 c.positive(k.key("duration"), *duration, "s");
                 c.rk_step(k.key("dt"), *dt);
                 if *duration / dt > 1e8 {
