@@ -679,6 +679,131 @@ mod tests {
         assert!(drift < 1e-10, "energy drift {drift:e}");
     }
 
+    /// Records every state; its only state for a checkpoint is the count of steps seen.
+    struct States(Vec<Vec<f64>>);
+    impl StepObserver for States {
+        fn observe(
+            &mut self,
+            _s: usize,
+            _t: f64,
+            u: &[f64],
+            v: &[f64],
+            a: &[f64],
+        ) -> Result<(), String> {
+            self.0.push([u, v, a].concat());
+            Ok(())
+        }
+        fn save_state(&mut self, w: &mut StateWriter) -> Result<(), String> {
+            w.usize(self.0.len());
+            Ok(())
+        }
+        fn restore_state(&mut self, r: &mut StateReader<'_>) -> Result<(), String> {
+            let n = r.usize()?;
+            self.0.truncate(n);
+            Ok(())
+        }
+    }
+
+    /// A harmonic load on one DOF (the loop's f_old must come back from the checkpoint).
+    struct Shake;
+    impl LoadHistory for Shake {
+        fn load_into(&mut self, t: f64, f: &mut [f64]) {
+            f.fill(0.0);
+            f[3] = (7.0 * t).sin();
+        }
+    }
+
+    #[test]
+    fn a_run_resumed_from_a_checkpoint_continues_bit_for_bit() {
+        // HHT (αf ≠ 0 needs the previous load), 400 steps with checkpoints every 100:
+        // resuming from the step-200 record gives the states of steps 201..400 of the
+        // uninterrupted run exactly
+        let (k, m, _) = bar(12);
+        let c = m.clone() * faer::Scale(0.3);
+        let sys = System {
+            k: &k,
+            m: &m,
+            c: &c,
+            nonlinear: None,
+        };
+        let p = AlphaParams::hht(-0.1).unwrap();
+        let grid = TimeGrid {
+            dt: 2e-3,
+            steps: 400,
+        };
+        let zeros = vec![0.0; 12];
+        let mut records: Vec<(usize, Vec<u8>)> = Vec::new();
+        let mut sink = |step: usize, r: &[u8]| {
+            records.push((step, r.to_vec()));
+            Ok(())
+        };
+        let mut full = States(Vec::new());
+        integrate_coupled(
+            sys,
+            p,
+            grid,
+            &zeros,
+            &zeros,
+            &mut Shake,
+            &mut full,
+            Hooks {
+                checkpoints: Some(Checkpoints {
+                    every: 100,
+                    sink: &mut sink,
+                }),
+                ..Default::default()
+            },
+        )
+        .unwrap();
+        assert_eq!(
+            records.iter().map(|r| r.0).collect::<Vec<_>>(),
+            [100, 200, 300],
+            "no checkpoint at the last step"
+        );
+        let mut resumed = States(full.0.clone());
+        integrate_coupled(
+            sys,
+            p,
+            grid,
+            &zeros,
+            &zeros,
+            &mut Shake,
+            &mut resumed,
+            Hooks {
+                resume: Some(&records[1].1),
+                ..Default::default()
+            },
+        )
+        .unwrap();
+        assert_eq!(resumed.0.len(), full.0.len());
+        for (a, b) in resumed.0.iter().zip(&full.0) {
+            assert!(a.iter().zip(b).all(|(x, y)| x.to_bits() == y.to_bits()));
+        }
+        // a record of another model is refused
+        let (k2, m2, _) = bar(10);
+        let c2 = m2.clone() * faer::Scale(0.3);
+        let err = integrate_coupled(
+            System {
+                k: &k2,
+                m: &m2,
+                c: &c2,
+                nonlinear: None,
+            },
+            p,
+            grid,
+            &zeros[..10],
+            &zeros[..10],
+            &mut NoLoad,
+            &mut States(Vec::new()),
+            Hooks {
+                resume: Some(&records[1].1),
+                ..Default::default()
+            },
+        )
+        .unwrap_err();
+        assert!(err.to_string().contains("not from this deck"), "{err}");
+    }
+
     struct Tip(Vec<f64>, usize);
     impl StepObserver for Tip {
         fn observe(
