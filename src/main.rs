@@ -290,6 +290,16 @@ fn run(
     let mut analyses = serde_json::Map::new();
     let mut code = ExitCode::SUCCESS;
     let mut ran = Vec::new();
+    // a failed analysis: reported, recorded in the summary, its status kept; true when
+    // the run must stop (Ctrl-C)
+    let failed = |analyses: &mut serde_json::Map<String, serde_json::Value>,
+                  code: &mut ExitCode,
+                  e: analysis::RunError| {
+        eprintln!("error: {}: {e}", deck_path.display());
+        analyses.insert(e.analysis.clone(), serde_json::json!({"error": e.message}));
+        *code = ExitCode::from(exit_status(e.kind));
+        e.kind == analysis::Failure::Interrupted
+    };
     for a in &d.analysis {
         let clock = std::time::Instant::now();
         let special = match a {
@@ -316,13 +326,7 @@ fn run(
                     });
                 }
                 Err(e) => {
-                    eprintln!("error: {}: {e}", deck_path.display());
-                    analyses.insert(
-                        a.name().to_string(),
-                        serde_json::json!({"error": e.message}),
-                    );
-                    code = ExitCode::from(exit_status(e.kind));
-                    if e.kind == analysis::Failure::Interrupted {
+                    if failed(&mut analyses, &mut code, e) {
                         break;
                     }
                 }
@@ -361,13 +365,7 @@ fn run(
                 }
             }
             Err(e) => {
-                eprintln!("error: {}: {e}", deck_path.display());
-                analyses.insert(
-                    a.name().to_string(),
-                    serde_json::json!({"error": e.message}),
-                );
-                code = ExitCode::from(exit_status(e.kind));
-                if e.kind == analysis::Failure::Interrupted {
+                if failed(&mut analyses, &mut code, e) {
                     break;
                 }
             }

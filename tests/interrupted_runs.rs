@@ -52,6 +52,21 @@ fn wait_for(path: &Path, child: &mut Child) {
     }
 }
 
+/// Starts `vbi run` on `deck` into `out` with a checkpoint every 500 steps and waits for
+/// the first one (the run is then under way).
+fn start_checkpointed(deck: &Path, out: &Path) -> Child {
+    let mut child = spawn(&[
+        "run",
+        deck.to_str().unwrap(),
+        "--out",
+        out.to_str().unwrap(),
+        "--checkpoint-every",
+        "500",
+    ]);
+    wait_for(&out.join("semi_active.checkpoint"), &mut child);
+    child
+}
+
 /// Every line of a CSV has the header's field count and numbers only.
 fn csv_parses(path: &Path) -> usize {
     let text = std::fs::read_to_string(path).unwrap();
@@ -110,15 +125,7 @@ fn a_killed_run_restarts_from_its_checkpoint_bit_for_bit() {
     let (code, _, err) = vbi(&["run", d, "--out", full.to_str().unwrap()]);
     assert_eq!(code, 0, "{err}");
     let ckpt = killed.join("semi_active.checkpoint");
-    let mut child = spawn(&[
-        "run",
-        d,
-        "--out",
-        killed.to_str().unwrap(),
-        "--checkpoint-every",
-        "500",
-    ]);
-    wait_for(&ckpt, &mut child);
+    let mut child = start_checkpointed(&deck, &killed);
     std::thread::sleep(Duration::from_millis(30));
     assert!(child.try_wait().unwrap().is_none(), "killed mid-way");
     child.kill().unwrap(); // SIGKILL
@@ -148,15 +155,7 @@ fn ctrl_c_stops_at_a_step_boundary_with_outputs_written() {
     let dir = scratch("ctrl_c");
     let deck = deck(&dir);
     let out = dir.join("out");
-    let mut child = spawn(&[
-        "run",
-        deck.to_str().unwrap(),
-        "--out",
-        out.to_str().unwrap(),
-        "--checkpoint-every",
-        "500",
-    ]);
-    wait_for(&out.join("semi_active.checkpoint"), &mut child);
+    let child = start_checkpointed(&deck, &out);
     let pid = child.id().to_string();
     assert!(Command::new("kill")
         .args(["-INT", &pid])
@@ -194,15 +193,7 @@ fn a_checkpoint_of_another_deck_is_refused() {
     let dir = scratch("foreign_checkpoint");
     let deck = deck(&dir);
     let out = dir.join("out");
-    let mut child = spawn(&[
-        "run",
-        deck.to_str().unwrap(),
-        "--out",
-        out.to_str().unwrap(),
-        "--checkpoint-every",
-        "500",
-    ]);
-    wait_for(&out.join("semi_active.checkpoint"), &mut child);
+    let mut child = start_checkpointed(&deck, &out);
     child.kill().unwrap();
     child.wait().unwrap();
     let text = std::fs::read_to_string(&deck).unwrap();
