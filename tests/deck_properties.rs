@@ -148,27 +148,40 @@ impl DeckGen {
     }
 }
 
-/// K and M of a parsed deck, dense.
-fn k_and_m(d: &deck::Deck) -> (faer::Mat<f64>, faer::Mat<f64>) {
+/// K and M of a parsed deck, dense; `None` when the supports fix every DOF (a valid
+/// deck whose analyses then fail with "no free DOF", an error and not a panic).
+fn k_and_m(d: &deck::Deck) -> Option<(faer::Mat<f64>, faer::Mat<f64>)> {
     let b = deck::build(d, &Default::default());
-    let dofs = fe_core::DofMap::build(&b.model).unwrap();
+    let dofs = match fe_core::DofMap::build(&b.model) {
+        Err(fe_core::FeError::NoFreeDof) => return None,
+        r => r.unwrap(),
+    };
     let asm = fe_core::Assembler::new(&b.model, &dofs).unwrap();
-    (
+    Some((
         asm.assemble(&b.model, fe_core::Coeffs::STIFFNESS)
             .to_dense(),
         asm.assemble(&b.model, fe_core::Coeffs::MASS).to_dense(),
-    )
+    ))
 }
 
 proptest! {
-    #![proptest_config(ProptestConfig { cases: 200, ..ProptestConfig::default() })]
+    // a fixed seed: the same 200 cases on every run (a new failure is found by changing
+    // it, never by chance in CI)
+    #![proptest_config(ProptestConfig {
+        cases: 200,
+        rng_seed: proptest::test_runner::RngSeed::Fixed(2026),
+        failure_persistence: None,
+        ..ProptestConfig::default()
+    })]
 
     #[test]
     fn valid_decks_assemble_symmetric_semidefinite_k_and_definite_m(g in deck_gen()) {
         let text = g.text();
         let d = deck::parse(&text, "generated.toml");
         prop_assert!(d.is_ok(), "{}\n{}", d.err().map(|e| e.to_string()).unwrap_or_default(), text);
-        let (k, m) = k_and_m(&d.unwrap());
+        let Some((k, m)) = k_and_m(&d.unwrap()) else {
+            return Ok(());
+        };
         let n = k.nrows();
         let kmax = (0..n).flat_map(|i| (0..n).map(move |j| (i, j)))
             .map(|(i, j)| k[(i, j)].abs()).fold(0.0f64, f64::max);
