@@ -69,43 +69,55 @@ impl Element for BeamEB2d {
     }
 
     fn stiffness(&self, mut out: MatMut<'_, f64>) {
-        let l = self.length;
-        let f = self.ei / (l * l * l);
-        let k = [
-            [12.0, 6.0 * l, -12.0, 6.0 * l],
-            [6.0 * l, 4.0 * l * l, -6.0 * l, 2.0 * l * l],
-            [-12.0, -6.0 * l, 12.0, -6.0 * l],
-            [6.0 * l, 2.0 * l * l, -6.0 * l, 4.0 * l * l],
-        ];
+        let k = bending_stiffness(self.ei, self.length);
         for i in 0..4 {
             for j in 0..4 {
-                out[(i, j)] = f * k[i][j];
+                out[(i, j)] = k[i][j];
             }
         }
     }
 
     fn mass(&self, mut out: MatMut<'_, f64>) {
-        let (l, m) = (self.length, self.mass_per_length);
-        match self.mass_kind {
-            MassKind::Consistent => {
-                let s = hermite::overlap(l);
-                for i in 0..4 {
-                    for j in 0..4 {
-                        out[(i, j)] = m * s[i][j];
-                    }
-                }
+        let m = bending_mass(self.mass_per_length, self.length, self.mass_kind);
+        for i in 0..4 {
+            for j in 0..4 {
+                out[(i, j)] = m[i][j];
             }
-            MassKind::Lumped => {
-                let diag = [
-                    m * l / 2.0,
-                    m * l * l * l / 78.0,
-                    m * l / 2.0,
-                    m * l * l * l / 78.0,
-                ];
-                for (i, d) in diag.into_iter().enumerate() {
-                    out[(i, i)] = d;
-                }
+        }
+    }
+}
+
+/// Bending stiffness of one plane, DOF order [w_a, θ_a, w_b, θ_b] with θ the slope:
+/// EI/L³ [[12, 6L, −12, 6L], [6L, 4L², −6L, 2L²], [−12, −6L, 12, −6L], [6L, 2L², −6L, 4L²]]
+/// (Przemieniecki 1968, Eq. 5.110).
+pub fn bending_stiffness(ei: f64, l: f64) -> [[f64; 4]; 4] {
+    let f = ei / (l * l * l);
+    [
+        [12.0, 6.0 * l, -12.0, 6.0 * l],
+        [6.0 * l, 4.0 * l * l, -6.0 * l, 2.0 * l * l],
+        [-12.0, -6.0 * l, 12.0, -6.0 * l],
+        [6.0 * l, 2.0 * l * l, -6.0 * l, 4.0 * l * l],
+    ]
+    .map(|r| r.map(|v| f * v))
+}
+
+/// Bending mass of one plane for mass per length m (kg/m), same DOF order: m·S
+/// (consistent, [`hermite::overlap`]) or the HRZ diagonal diag(mL/2, mL³/78, mL/2, mL³/78).
+pub fn bending_mass(m: f64, l: f64, kind: MassKind) -> [[f64; 4]; 4] {
+    match kind {
+        MassKind::Consistent => hermite::overlap(l).map(|r| r.map(|v| m * v)),
+        MassKind::Lumped => {
+            let d = [
+                m * l / 2.0,
+                m * l * l * l / 78.0,
+                m * l / 2.0,
+                m * l * l * l / 78.0,
+            ];
+            let mut out = [[0.0; 4]; 4];
+            for (i, v) in d.into_iter().enumerate() {
+                out[i][i] = v;
             }
+            out
         }
     }
 }

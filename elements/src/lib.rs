@@ -2,6 +2,8 @@
 //!
 //! * [`BeamEB2d`]: 2-node Euler–Bernoulli beam in bending (cubic Hermite), consistent or
 //!   lumped (HRZ) mass.
+//! * [`BeamEB3d`]: 2-node spatial Euler–Bernoulli beam (axial, torsion, bending in both
+//!   planes) along x.
 //! * [`ElasticLayer`]: a distributed Winkler/Kelvin–Voigt layer (k, c per unit length)
 //!   joining a segment of one beam to the facing segment of another, integrated with the
 //!   beams' Hermite shape functions.
@@ -9,16 +11,19 @@
 //!   (translational or rotational).
 //! * [`PointMass`]: a concentrated mass with optional rotary inertia.
 //!
-//! All elements work in the x–z plane with DOFs `Uz` (m, up) and `Ry` (rad, θ = dw/dx).
+//! The plane elements use `Uz` (m, up) and `Ry` (rad, θ = dw/dx); the spatial beam and
+//! the lateral and rocking layers add `Ux`, `Uy`, `Rx` and `Rz` (see [`fe_core::Dof`]).
 
 pub mod beam_eb2d;
+pub mod beam_eb3d;
 pub mod hermite;
 pub mod layer;
 pub mod point_mass;
 pub mod spring_damper;
 
 pub use beam_eb2d::{BeamEB2d, MassKind};
-pub use layer::ElasticLayer;
+pub use beam_eb3d::{BeamEB3d, Section3d};
+pub use layer::{ElasticLayer, LayerAction};
 pub use point_mass::PointMass;
 pub use spring_damper::SpringDamper;
 

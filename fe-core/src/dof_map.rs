@@ -1,18 +1,18 @@
 //! DOF numbering: which nodal DOFs are unknowns, and their equation numbers.
 
-use crate::{Dof, FeError, Model, NodeDof, NodeId};
+use crate::dof::ALL_DOFS;
+use crate::{FeError, Model, NodeDof, NodeId};
 
-const DOFS_PER_NODE: usize = 3;
-const ALL_DOFS: [Dof; DOFS_PER_NODE] = [Dof::Ux, Dof::Uz, Dof::Ry];
+const DOFS_PER_NODE: usize = ALL_DOFS.len();
 
 /// Equation numbers of the free DOFs.
 ///
 /// A DOF exists only if some element uses it; a fixed DOF is eliminated (homogeneous
 /// Dirichlet condition). Equations are numbered node by node in model order, and within a
-/// node in the order Ux, Uz, Ry, so a mesh numbered along the track gives a banded matrix.
+/// node in the order Ux, Uy, Uz, Rx, Ry, Rz, so a mesh numbered along the track gives a banded matrix.
 #[derive(Clone, Debug)]
 pub struct DofMap {
-    /// eq[node * 3 + dof.index()] = equation number, or usize::MAX when absent/fixed.
+    /// eq[node * 6 + dof.index()] = equation number, or usize::MAX when absent/fixed.
     eq: Vec<usize>,
     /// Which DOFs are used by elements (before elimination).
     used: Vec<bool>,

@@ -4,8 +4,9 @@
 //! element implements, sparse assembly into faer matrices with a pattern built once
 //! ([`Assembler`]), boundary conditions (fixed DOFs eliminated) and nodal loads.
 //!
-//! Conventions (whole project): 2D structures in the x–z plane, x along the track, z up.
-//! DOFs per node: `Ux` (m), `Uz` (m), `Ry` (rad, positive from z towards x, i.e. θ = dw/dx).
+//! Conventions (whole project): x along the track, y lateral (left), z up. Plane models
+//! live in the x–z plane with DOFs `Ux`, `Uz` (m) and `Ry` (rad, θ = dw/dx); spatial
+//! beams add `Uy` (m), `Rx` (twist, rad) and `Rz` (rad, dv/dx).
 //! SI units throughout: N, m, kg, s.
 
 mod alpha;
@@ -19,7 +20,7 @@ mod state;
 
 pub use alpha::AlphaParams;
 pub use assembly::{Assembler, Coeffs, SpMat};
-pub use dof::{Dof, NodeDof, NodeId};
+pub use dof::{Dof, NodeDof, NodeId, ALL_DOFS};
 pub use dof_map::DofMap;
 pub use element::{linear_internal_force, Element, ElementState, MAX_LOCAL_DOFS};
 pub use error::FeError;

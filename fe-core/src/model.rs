@@ -2,16 +2,18 @@
 
 use crate::{Element, FeError, NodeDof};
 
-/// A node in the x–z plane (m).
+/// A node (m).
 #[derive(Copy, Clone, Debug, PartialEq)]
 pub struct Node {
     /// Position along the track (m).
     pub x: f64,
+    /// Lateral position (m), 0 in plane models.
+    pub y: f64,
     /// Elevation (m), used for output geometry.
     pub z: f64,
 }
 
-/// A concentrated nodal load (N for `Ux`/`Uz`, N·m for `Ry`).
+/// A concentrated nodal load (N on a displacement DOF, N·m on a rotation).
 #[derive(Copy, Clone, Debug, PartialEq)]
 pub struct NodalLoad {
     /// Where it acts.
@@ -36,7 +38,12 @@ pub struct Model {
 impl Model {
     /// Adds a node and returns its id.
     pub fn add_node(&mut self, x: f64, z: f64) -> crate::NodeId {
-        self.nodes.push(Node { x, z });
+        self.add_node_at(x, 0.0, z)
+    }
+
+    /// Adds a node at (x, y, z) and returns its id.
+    pub fn add_node_at(&mut self, x: f64, y: f64, z: f64) -> crate::NodeId {
+        self.nodes.push(Node { x, y, z });
         crate::NodeId(self.nodes.len() - 1)
     }
 
