@@ -98,7 +98,7 @@ pub fn trains(d: &Deck, names: &[String], speed: Option<f64>) -> Vec<Train> {
                 .expect("validated vehicle");
             Train {
                 name: t.name.clone(),
-                cars: vec![planar_vehicle(v); t.cars as usize],
+                cars: vec![planar_vehicle(v).into(); t.cars as usize],
                 car_spacing: t.car_spacing.or(vehicle_length(v)).unwrap_or(0.0),
                 speed: speed.unwrap_or(t.speed),
                 start: t.start,

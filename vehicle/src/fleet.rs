@@ -10,9 +10,12 @@
 //! caller supplies, and the vehicles' own flexibility S_v = (1 − α_f)βΔt² B H_v⁻¹ Bᵀ is
 //! constant. The result is the monolithic solution of the coupled step.
 
+use crate::car::Car;
 use crate::contact::ContactLaw;
 use crate::irregularity::Profile;
-use crate::planar::{PlanarVehicle, VehicleError, GRAVITY};
+use crate::lateral::wheelset_forces;
+use crate::planar::{VehicleError, GRAVITY};
+use crate::wheel_rail::ContactTable;
 use faer::linalg::solvers::{DenseSolveCore, Solve};
 use faer::{Mat, MatRef};
 use fe_core::{AlphaParams, StateReader, StateWriter};
@@ -23,7 +26,7 @@ pub struct Train {
     /// Name (in outputs and messages).
     pub name: String,
     /// Cars, front first.
-    pub cars: Vec<PlanarVehicle>,
+    pub cars: Vec<Car>,
     /// Distance between the reference points of consecutive cars (m).
     pub car_spacing: f64,
     /// Speed (m/s), > 0, in +x.
@@ -39,6 +42,7 @@ struct FleetContact {
     x0: f64,
     speed: f64,
     law: ContactLaw,
+    side: f64,
 }
 
 #[derive(Clone, Debug)]
@@ -46,9 +50,35 @@ struct FleetBody {
     name: String,
     dof: usize,
     pitch: Option<usize>,
+    lateral: Option<usize>,
     x0: f64,
     speed: f64,
     level: usize,
+}
+
+#[derive(Clone, Debug)]
+struct FleetWheelset {
+    name: String,
+    dofs: [usize; 4],
+    wheels: [usize; 2],
+    radius: f64,
+    half_spacing: f64,
+}
+
+/// The spatial contact: geometry, friction and the lateral track irregularities, and
+/// the lateral forces of the current step.
+#[derive(Clone, Debug)]
+pub struct SpatialContact {
+    /// Contact geometry over the wheelset's lateral displacement.
+    pub table: ContactTable,
+    /// Nominal rolling radius r₀ (m).
+    pub r0: f64,
+    /// Friction coefficient μ.
+    pub mu: f64,
+    /// Lateral alignment irregularity y_a(x) (m, to the left).
+    pub alignment: Option<Profile>,
+    /// Cross-level irregularity c(x) (m): the left rail c/2 up, the right c/2 down.
+    pub cross_level: Option<Profile>,
 }
 
 #[derive(Clone, Debug)]
@@ -111,6 +141,21 @@ pub enum FleetError {
     /// `advance` before `prepare`.
     #[error("the vehicles' time stepping was not prepared")]
     NotPrepared,
+    /// A wheelset beyond the contact table: flange climbing or derailment.
+    #[error("wheelset {wheelset} left the wheel–rail contact table at t = {time} s (lateral displacement {y:.4} m, table up to ±{limit:.4} m): flange climbing or derailment")]
+    Derailment {
+        /// Wheelset name.
+        wheelset: String,
+        /// Balance-point time (s).
+        time: f64,
+        /// Its lateral displacement relative to the track (m).
+        y: f64,
+        /// The table's range (m).
+        limit: f64,
+    },
+    /// Spatial cars without a wheel–rail contact geometry.
+    #[error("spatial cars need the wheel–rail contact geometry")]
+    NoGeometry,
 }
 
 /// Relative tolerance of the contact iterations on ‖ΔP‖∞.
@@ -124,6 +169,14 @@ pub struct Fleet {
     contacts: Vec<FleetContact>,
     suspensions: Vec<FleetSuspension>,
     bodies: Vec<FleetBody>,
+    wheelsets: Vec<FleetWheelset>,
+    spatial: Option<SpatialContact>,
+    /// Lateral force on each wheel of this step (N, on the wheel), zero for planar ones.
+    h: Vec<f64>,
+    /// Lift of each wheel's rigid contact at the wheelset's lateral displacement (m).
+    geo: Vec<f64>,
+    /// Generalized lateral contact forces of this step.
+    qlat: Vec<f64>,
     n: usize,
     m: Mat<f64>,
     c: Mat<f64>,
@@ -203,8 +256,10 @@ impl Fleet {
         let mut contacts = Vec::new();
         let mut suspensions = Vec::new();
         let mut bodies = Vec::new();
+        let mut wheelsets = Vec::new();
         let mut placed = Vec::new();
         let mut n = 0;
+        let mut weight = 0.0;
         for t in trains {
             let bad = |what: &str, expected, found| {
                 FleetError::Vehicle(VehicleError::Range {
@@ -239,52 +294,76 @@ impl Fleet {
                 }
                 let x_ref0 = t.start - front - ci as f64 * t.car_spacing;
                 let tag = format!("{}.{}", t.name, ci + 1);
-                let (first, nd) = car.dof_layout();
-                let level = car.levels();
-                for (b, body) in car.bodies.iter().enumerate() {
+                let parts = car.parts();
+                let shift = |row: &[(usize, f64)]| row.iter().map(|&(d, w)| (n + d, w)).collect();
+                for b in &parts.bodies {
                     bodies.push(FleetBody {
-                        name: format!("{tag}.{}", body.name),
-                        dof: n + first[b],
-                        pitch: body.pitch_inertia.map(|_| n + first[b] + 1),
-                        x0: x_ref0 + body.x,
+                        name: format!("{tag}.{}", b.name),
+                        dof: n + b.z,
+                        pitch: b.pitch.map(|d| n + d),
+                        lateral: b.y.map(|d| n + d),
+                        x0: x_ref0 + b.x,
                         speed: t.speed,
-                        level: level[b],
+                        level: b.level,
                     });
                 }
-                for s in &car.suspensions {
-                    let mut row = car.point(s.upper, s.x, n);
-                    row.extend(car.point(s.lower, s.x, n).into_iter().map(|(d, w)| (d, -w)));
+                for s in &parts.suspensions {
                     suspensions.push(FleetSuspension {
                         name: format!("{tag}.{}", s.name),
-                        row,
+                        row: shift(&s.row),
                         k: s.k,
                         c: s.c,
                     });
                 }
-                for c in &car.contacts {
+                let c0 = contacts.len();
+                for w in &parts.wheelsets {
+                    wheelsets.push(FleetWheelset {
+                        name: format!("{tag}.{}", w.name),
+                        dofs: w.dofs.map(|d| n + d),
+                        wheels: w.wheels.map(|j| c0 + j),
+                        radius: w.radius,
+                        half_spacing: w.half_spacing,
+                    });
+                }
+                for c in &parts.contacts {
                     contacts.push(FleetContact {
                         name: format!("{tag}.{}", c.name),
-                        row: car.point(c.body, c.x, n),
+                        row: shift(&c.row),
                         x0: x_ref0 + c.x,
                         speed: t.speed,
                         law: c.law,
+                        side: c.side,
                     });
                 }
-                placed.push((car.clone(), n));
-                n += nd;
+                weight += car.total_mass() * GRAVITY;
+                n += parts.n;
+                placed.push(parts);
             }
         }
         let (mut m, mut c, mut k) = (Mat::zeros(n, n), Mat::zeros(n, n), Mat::zeros(n, n));
         let mut fg = vec![0.0; n];
-        for (car, dof0) in &placed {
-            car.add_matrices(*dof0, &mut m, &mut c, &mut k, &mut fg);
+        let mut at = 0;
+        for p in &placed {
+            for i in 0..p.n {
+                fg[at + i] = p.fg[i];
+                for j in 0..p.n {
+                    m[(at + i, at + j)] = p.m[(i, j)];
+                    c[(at + i, at + j)] = p.c[(i, j)];
+                    k[(at + i, at + j)] = p.k[(i, j)];
+                }
+            }
+            at += p.n;
         }
         let nc = contacts.len();
-        let weight: f64 = placed.iter().map(|(c, _)| c.total_mass() * GRAVITY).sum();
         Ok(Self {
             contacts,
             suspensions,
             bodies,
+            wheelsets,
+            spatial: None,
+            h: vec![0.0; nc],
+            geo: vec![0.0; nc],
+            qlat: vec![0.0; n],
             n,
             m,
             c,
@@ -310,6 +389,125 @@ impl Fleet {
             trial: vec![0.0; nc],
             cand: vec![0.0; nc],
         })
+    }
+
+    /// Whether the fleet has wheelsets with lateral dynamics (spatial cars).
+    pub fn is_spatial(&self) -> bool {
+        !self.wheelsets.is_empty()
+    }
+
+    /// The contact geometry, friction and lateral irregularities of spatial cars.
+    pub fn set_spatial_contact(&mut self, s: SpatialContact) {
+        self.spatial = Some(s);
+    }
+
+    /// Moves every wheelset laterally by y (m): the initial disturbance of a stability
+    /// run.
+    /// Each wheelset takes the lift and roll of its rigid contact there (so its wheels
+    /// keep their static compressions).
+    pub fn offset_wheelsets(&mut self, y: f64) -> Result<(), FleetError> {
+        let sp = self.spatial.as_ref().ok_or(FleetError::NoGeometry)?;
+        let (c0, c) = (sp.table.at(0.0), sp.table.at(y));
+        for w in &self.wheelsets {
+            let [dy, dz, droll, _] = w.dofs;
+            self.u[dy] += y;
+            self.u[dz] += c.z - c0.z;
+            self.u[droll] += c.roll;
+        }
+        Ok(())
+    }
+
+    /// +1 for a contact on the left rail, −1 on the right, 0 for a planar contact.
+    pub fn contact_side(&self, j: usize) -> f64 {
+        self.contacts[j].side
+    }
+
+    /// Lateral force on each wheel in this step (N, on the wheel; the rail takes the
+    /// opposite), as computed by [`Fleet::lateral_forces`].
+    pub fn lateral(&self) -> &[f64] {
+        &self.h
+    }
+
+    /// Lateral displacement (m) and acceleration (m/s²) of each body with a lateral DOF
+    /// (0 for planar bodies), in `body_names` order.
+    pub fn body_lateral(&self, y: &mut [f64], ay: &mut [f64]) {
+        for (i, b) in self.bodies.iter().enumerate() {
+            y[i] = b.lateral.map_or(0.0, |d| self.u[d]);
+            ay[i] = b.lateral.map_or(0.0, |d| self.a[d]);
+        }
+    }
+
+    /// The predicted displacements and velocities at the balance point of the next step
+    /// (the generalized-α predictors ũ_f, ṽ_f) into `uf`, `vf`.
+    fn predict(&mut self, st: &Stepping) {
+        let (p, dt) = (st.p, st.dt);
+        let af = p.alpha_f;
+        for i in 0..self.n {
+            self.uf[i] =
+                self.u[i] + (1.0 - af) * (dt * self.v[i] + (0.5 - p.beta) * dt * dt * self.a[i]);
+            self.vf[i] = self.v[i] + (1.0 - af) * (1.0 - p.gamma) * dt * self.a[i];
+        }
+    }
+
+    /// The lateral contact forces of the next step at its balance point t_f (s), from the
+    /// predicted wheelset motion relative to the rails — the rails' lateral displacement
+    /// `rail_y` (m) and velocity `rail_vy` (m/s) under each contact plus the alignment
+    /// irregularity — with last step's vertical wheel loads: creep forces, the normal
+    /// forces' lateral components ([`wheelset_forces`]) and the lift of the rigid contact
+    /// at that displacement, which enters the wheels' compressions. Explicit in the
+    /// step (the creep forces' time scales, m V / f₂₂ ≈ 10⁻² s, are far above Δt);
+    /// returns the lateral force on each wheel. Allocation-free.
+    pub fn lateral_forces(
+        &mut self,
+        t_f: f64,
+        rail_y: &[f64],
+        rail_vy: &[f64],
+    ) -> Result<&[f64], FleetError> {
+        let st = self.stepping.take().ok_or(FleetError::NotPrepared)?;
+        self.predict(&st);
+        self.stepping = Some(st);
+        let sp = self.spatial.as_ref().ok_or(FleetError::NoGeometry)?;
+        self.qlat.fill(0.0);
+        let z_centred = sp.table.at(0.0).z;
+        for w in &self.wheelsets {
+            let [jl, jr] = w.wheels;
+            let cl = &self.contacts[jl];
+            let (x, speed) = (cl.x0 + cl.speed * t_f, cl.speed);
+            let (ya, va) = sp.alignment.as_ref().map_or((0.0, 0.0), |a| {
+                let h = 0.01;
+                (a.at(x), speed * (a.at(x + h) - a.at(x - h)) / (2.0 * h))
+            });
+            let [dy, _, droll, dpsi] = w.dofs;
+            let y = self.uf[dy] - 0.5 * (rail_y[jl] + rail_y[jr]) - ya;
+            let limit = sp.table.range().1.min(-sp.table.range().0);
+            if !(y.abs() <= limit) {
+                return Err(FleetError::Derailment {
+                    wheelset: w.name.clone(),
+                    time: t_f,
+                    y,
+                    limit,
+                });
+            }
+            let vy = self.vf[dy] - 0.5 * (rail_vy[jl] + rail_vy[jr]) - va;
+            let f = wheelset_forces(
+                &sp.table,
+                sp.r0,
+                sp.mu,
+                (y, self.uf[dpsi], vy, self.vf[dpsi]),
+                speed,
+                [self.p[jl], self.p[jr]],
+            );
+            let fy = f.fy[0] + f.fy[1];
+            self.qlat[dy] += fy;
+            self.qlat[droll] += w.radius * fy;
+            self.qlat[dpsi] += f.mz;
+            self.h[jl] = f.fy[0];
+            self.h[jr] = f.fy[1];
+            let g = sp.table.at(y);
+            self.geo[jl] = g.z - z_centred + w.half_spacing * g.roll;
+            self.geo[jr] = g.z - z_centred - w.half_spacing * g.roll;
+        }
+        Ok(&self.h)
     }
 
     /// The track's vertical irregularity r(x) (m, up) under every contact.
@@ -399,10 +597,16 @@ impl Fleet {
         &self.stats
     }
 
+    /// The vertical irregularity under contact j: the profile, and on one rail of a
+    /// spatial car half the cross-level (left up, right down).
     fn irregularity(&self, j: usize, t: f64) -> f64 {
-        self.profile
+        let x = self.contact_x(j, t);
+        let cross = self
+            .spatial
             .as_ref()
-            .map_or(0.0, |p| p.at(self.contact_x(j, t)))
+            .and_then(|s| s.cross_level.as_ref())
+            .map_or(0.0, |c| 0.5 * self.contacts[j].side * c.at(x));
+        self.profile.as_ref().map_or(0.0, |p| p.at(x)) + cross
     }
 
     /// Static equilibrium under gravity at t = 0 with the rail at w = w₀ − S P under the
@@ -426,6 +630,7 @@ impl Fleet {
         let laws: Vec<ContactLaw> = self.contacts.iter().map(|c| c.law).collect();
         let mut x = vec![0.0; n + nc];
         let mut delta = vec![0.0; nc];
+        let pin = (0..n).map(|i| self.k[(i, i)]).fold(1.0, f64::max);
         for (pass, laws) in [(0, &nominal), (1, &laws)] {
             let iterations = if pass == 0 { 1 } else { 100 };
             let mut converged = pass == 0;
@@ -437,6 +642,14 @@ impl Fleet {
                     res[(i, 0)] = (0..n).map(|j| self.k[(i, j)] * q[j]).sum::<f64>() - self.fg[i];
                     for j in 0..n {
                         jac[(i, j)] = self.k[(i, j)];
+                    }
+                }
+                // spatial wheelsets stand centred on the track: their lateral and yaw
+                // motions, held by the contact alone, are pinned in the static solve
+                for w in &self.wheelsets {
+                    for d in [w.dofs[0], w.dofs[3]] {
+                        jac[(d, d)] += pin;
+                        res[(d, 0)] += pin * q[d];
                     }
                 }
                 for (jc, c) in self.contacts.iter().enumerate() {
@@ -686,14 +899,10 @@ impl Fleet {
         let (p, dt) = (st.p, st.dt);
         let (af, am) = (p.alpha_f, p.alpha_m);
         let ck = (1.0 - af) * p.beta * dt * dt;
-        // predictors at the balance point and rhs = f_g − αm M a − C ṽ_f − K ũ_f
+        // predictors at the balance point and rhs = f_g + Q_lat − αm M a − C ṽ_f − K ũ_f
+        self.predict(st);
         for i in 0..n {
-            self.uf[i] =
-                self.u[i] + (1.0 - af) * (dt * self.v[i] + (0.5 - p.beta) * dt * dt * self.a[i]);
-            self.vf[i] = self.v[i] + (1.0 - af) * (1.0 - p.gamma) * dt * self.a[i];
-        }
-        for i in 0..n {
-            let mut r = self.fg[i];
+            let mut r = self.fg[i] + self.qlat[i];
             for j in 0..n {
                 r -= am * self.m[(i, j)] * self.a[j]
                     + self.c[(i, j)] * self.vf[j]
@@ -708,7 +917,7 @@ impl Fleet {
                 .iter()
                 .map(|&(d, w)| w * (self.uf[d] + ck * self.alin[d]))
                 .sum::<f64>();
-            self.d0[j] = w0[j] + self.irregularity(j, t_f) - z0;
+            self.d0[j] = w0[j] + self.irregularity(j, t_f) + self.geo[j] - z0;
             for k in 0..nc {
                 self.amat[k * nc + j] = s[(j, k)] + st.sv[(j, k)];
             }
@@ -832,7 +1041,7 @@ mod tests {
     fn car_on_rigid_track() -> Fleet {
         let mut f = Fleet::new(&[Train {
             name: "t".into(),
-            cars: vec![crate::presets::crh5(); 2],
+            cars: vec![crate::presets::crh5().into(); 2],
             car_spacing: 10.0,
             speed: 50.0,
             start: 0.0,
@@ -870,7 +1079,7 @@ mod tests {
     fn cars_closer_than_their_wheelbase_are_rejected() {
         let e = Fleet::new(&[Train {
             name: "t".into(),
-            cars: vec![crate::presets::crh5(); 2],
+            cars: vec![crate::presets::crh5().into(); 2],
             car_spacing: 8.0,
             speed: 50.0,
             start: 0.0,
@@ -891,7 +1100,7 @@ mod tests {
         });
         let mut f = Fleet::new(&[Train {
             name: "t".into(),
-            cars: vec![v],
+            cars: vec![v.into()],
             car_spacing: 10.0,
             speed: 50.0,
             start: 0.0,

@@ -80,28 +80,56 @@ pub struct LateralModel {
     pub mu: f64,
 }
 
-/// Lateral force (N) and yaw moment (N·m) of the rails on a wheelset.
-fn contact_forces(m: &LateralModel, y: f64, psi: f64, vy: f64, vpsi: f64, v: f64) -> (f64, f64) {
-    let c = m.table.at(y);
-    let (mut fy, mut mz) = (0.0, 0.0);
-    for (side, p) in [(1.0, &c.left), (-1.0, &c.right)] {
+/// The rails' forces on one wheelset, in track axes.
+#[derive(Copy, Clone, Debug, Default, PartialEq)]
+pub struct WheelsetForces {
+    /// Lateral force on the left and right wheel (N): the creep force's lateral part
+    /// and the normal force's lateral component.
+    pub fy: [f64; 2],
+    /// Yaw moment of the longitudinal creep forces and the spin moments (N·m).
+    pub mz: f64,
+}
+
+/// The contact forces on a wheelset at lateral displacement y (m, relative to the
+/// track), yaw ψ (rad), their rates ẏ (m/s), ψ̇ (rad/s), speed v (m/s), carrying the
+/// vertical wheel loads `load` (N, left and right) on the contact table: Kalker's linear
+/// creep forces saturated by Shen–Hedrick–Elkins with friction μ (module docs).
+#[allow(clippy::too_many_arguments)]
+pub fn wheelset_forces(
+    table: &ContactTable,
+    r0: f64,
+    mu: f64,
+    (y, psi, vy, vpsi): (f64, f64, f64, f64),
+    v: f64,
+    load: [f64; 2],
+) -> WheelsetForces {
+    let c = table.at(y);
+    let mut out = WheelsetForces::default();
+    for (i, (side, p)) in [(1.0, &c.left), (-1.0, &c.right)].into_iter().enumerate() {
         let (sd, cd) = p.angle.sin_cos();
-        let n = m.wheelset.axle_load / 2.0 / cd;
+        let n = load[i].max(0.0) / cd;
         let lever = p.y - y;
         let creep = Creepage {
-            x: 1.0 - p.radius / m.r0 - lever * vpsi / v,
+            x: 1.0 - p.radius / r0 - lever * vpsi / v,
             y: vy / (v * cd) - psi * cd,
             spin: vpsi * cd / v - side * sd / p.radius,
         };
         let f = match hertz_ellipse(n, p.radius, p.wheel_curvature, p.rail_curvature) {
-            Some(e) => shen_hedrick_elkins(kalker_linear(&creep_coefficients(e), creep), m.mu, n),
+            Some(e) => shen_hedrick_elkins(kalker_linear(&creep_coefficients(e), creep), mu, n),
             None => Default::default(),
         };
         // the normal force leans toward the track centre on both rails
-        fy += f.fy * cd - side * n * sd;
-        mz += -lever * f.fx + f.mz;
+        out.fy[i] = f.fy * cd - side * n * sd;
+        out.mz += -lever * f.fx + f.mz;
     }
-    (fy, mz)
+    out
+}
+
+/// Lateral force (N) and yaw moment (N·m) of the rails on a wheelset of the model.
+fn contact_forces(m: &LateralModel, y: f64, psi: f64, vy: f64, vpsi: f64, v: f64) -> (f64, f64) {
+    let half = m.wheelset.axle_load / 2.0;
+    let f = wheelset_forces(&m.table, m.r0, m.mu, (y, psi, vy, vpsi), v, [half, half]);
+    (f.fy[0] + f.fy[1], f.mz)
 }
 
 impl LateralModel {

@@ -4,11 +4,14 @@
 //! ([`presets`]), wheel–rail normal contact laws ([`contact`]), track irregularity
 //! ([`irregularity`]) and trains that advance together with the structure through
 //! their contacts ([`fleet`]); for the spatial wheelset, wheel and rail profiles
-//! ([`profile`]) and their contact geometry ([`wheel_rail`]). Depends on fe-core only: the structure is seen through
+//! ([`profile`]) and their contact geometry ([`wheel_rail`]), creep ([`creep`]),
+//! lateral stability ([`lateral`]) and spatial cars ([`spatial`]) whose wheelsets steer
+//! by their creep forces in the same fleet. Depends on fe-core only: the structure is seen through
 //! the free rail displacement under each contact and its flexibility, supplied by the
 //! caller each step.
 
 pub mod axles;
+pub mod car;
 pub mod comfort;
 pub mod contact;
 pub mod creep;
@@ -18,8 +21,11 @@ pub mod lateral;
 pub mod planar;
 pub mod presets;
 pub mod profile;
+pub mod spatial;
 pub mod wheel_rail;
 
+pub use car::Car;
 pub use contact::{hertz_constant, ContactLaw};
-pub use fleet::{CouplingStats, Fleet, FleetError, Train};
+pub use fleet::{CouplingStats, Fleet, FleetError, SpatialContact, Train};
 pub use planar::{Body, Contact, PlanarVehicle, Suspension, VehicleError, GRAVITY};
+pub use spatial::{SpatialBody, SpatialCar, Spring3d};

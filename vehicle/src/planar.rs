@@ -5,8 +5,8 @@
 //! car centre). A body has the bounce DOF z (m, up) and, when it has a pitch inertia,
 //! the pitch θ (rad, nose up), so that a point at x moves by z + (x − x_body) θ.
 
+use crate::car::{CarParts, PartBody, PartContact, PartRow};
 use crate::contact::ContactLaw;
-use faer::Mat;
 
 /// Standard gravity (m/s²).
 pub const GRAVITY: f64 = 9.81;
@@ -213,40 +213,52 @@ impl PlanarVehicle {
         r
     }
 
-    /// Adds M, C, K and the gravity load of this vehicle into the blocks of a larger
-    /// system at DOF offset `dof0` (matrices n×n, load length n).
-    pub fn add_matrices(
-        &self,
-        dof0: usize,
-        m: &mut Mat<f64>,
-        c: &mut Mat<f64>,
-        k: &mut Mat<f64>,
-        f: &mut [f64],
-    ) {
-        let (first, _) = self.dof_layout();
+    /// The fleet's view: M, C, K, gravity, and the rows of suspensions and contacts.
+    pub fn parts(&self) -> CarParts {
+        let (first, n) = self.dof_layout();
+        let mut p = CarParts::new(n);
+        let level = self.levels();
         for (b, body) in self.bodies.iter().enumerate() {
-            let d = dof0 + first[b];
-            m[(d, d)] += body.mass;
-            f[d] -= body.mass * GRAVITY;
+            let d = first[b];
+            p.m[(d, d)] += body.mass;
+            p.fg[d] -= body.mass * GRAVITY;
             if let Some(j) = body.pitch_inertia {
-                m[(d + 1, d + 1)] += j;
+                p.m[(d + 1, d + 1)] += j;
             }
+            p.bodies.push(PartBody {
+                name: body.name.clone(),
+                x: body.x,
+                z: d,
+                pitch: body.pitch_inertia.map(|_| d + 1),
+                y: None,
+                level: level[b],
+            });
         }
         for s in &self.suspensions {
-            // Δz = aᵀ q with a = (upper point) − (lower point); K += k a aᵀ, C += c a aᵀ
-            let mut a = self.point(s.upper, s.x, dof0);
-            a.extend(
-                self.point(s.lower, s.x, dof0)
+            // Δz = aᵀ q with a = (upper point) − (lower point)
+            let mut row = self.point(s.upper, s.x, 0);
+            row.extend(
+                self.point(s.lower, s.x, 0)
                     .into_iter()
                     .map(|(d, w)| (d, -w)),
             );
-            for &(i, wi) in &a {
-                for &(j, wj) in &a {
-                    k[(i, j)] += s.k * wi * wj;
-                    c[(i, j)] += s.c * wi * wj;
-                }
-            }
+            p.add_spring(PartRow {
+                name: s.name.clone(),
+                row,
+                k: s.k,
+                c: s.c,
+            });
         }
+        for c in &self.contacts {
+            p.contacts.push(PartContact {
+                name: c.name.clone(),
+                row: self.point(c.body, c.x, 0),
+                x: c.x,
+                law: c.law,
+                side: 0.0,
+            });
+        }
+        p
     }
 
     /// Suspension level of each body: 0 when it carries a contact (or hangs on nothing),

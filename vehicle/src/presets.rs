@@ -2,6 +2,7 @@
 
 use crate::contact::{hertz_constant, ContactLaw};
 use crate::planar::{Body, Contact, PlanarVehicle, Suspension};
+use crate::spatial::{SpatialBody, SpatialCar, Spring3d};
 
 /// The CRH5 car of seed Table 6-4 (= Table 7-1) as a 10-DOF vertical-plane model: car
 /// body and two bogie frames (bounce, pitch), four wheelsets (bounce).
@@ -81,3 +82,94 @@ pub fn crh5() -> PlanarVehicle {
 
 /// The full length of the CRH5 car of seed Table 6-4 (m), the default car spacing.
 pub const CRH5_LENGTH: f64 = 10.0;
+
+/// The CRH5 car of seed Table 6-4 as a spatial model (31 DOFs): car body and bogie
+/// frames with [y, z, φ, θ, ψ], four wheelsets with [y, z, φ, ψ], primary and secondary
+/// suspensions per side at d₁ = d₂ = 1.10 m with the table's stiffness and damping
+/// along x, y, z (the labels read as in the digest: the second K₂x/"C₂z" pair is the
+/// secondary longitudinal one), one Hertz wheel (R_w = 0.445 m) on each rail at
+/// ±`half_spacing` (m, from the contact geometry).
+///
+/// Heights above the rail top, as printed: wheelset centres at R_w, bogie centres
+/// h₃ = 0.645 m above them, the secondary suspension h₂ = 0.20 m above the bogie
+/// centre and the car-body centre h₁ = 1.80 m above it (3.09 m above the rail — high
+/// for a real car, used unchanged). The primary suspension acts at the axle-box
+/// (wheelset-centre) height. In symmetric (vertical) motion the model reduces exactly
+/// to [`crh5`].
+pub fn crh5_spatial(half_spacing: f64) -> SpatialCar {
+    let r_w = 0.445;
+    let (h1, h2, h3) = (1.80, 0.20, 0.645);
+    let (d_b, d_w, d1, d2) = (4.0, 0.5, 1.10, 1.10);
+    let (z_b, z_s) = (r_w + h3, r_w + h3 + h2);
+    let body = |name: String, mass, inertia, x, z, wheelset| SpatialBody {
+        name,
+        mass,
+        inertia,
+        x,
+        z,
+        wheelset,
+    };
+    let mut bodies = vec![body(
+        "car_body".into(),
+        6.2904e4,
+        [7.55e4, 3.1598e6, 3.1598e6],
+        0.0,
+        z_s + h1,
+        false,
+    )];
+    let mut springs = Vec::new();
+    let sides = [("left", 1.0), ("right", -1.0)];
+    for (bi, xb) in [d_b, -d_b].into_iter().enumerate() {
+        let bogie = bodies.len();
+        bodies.push(body(
+            format!("bogie{}", bi + 1),
+            2.929e3,
+            [2.247e3, 5.045e3, 2.806e3],
+            xb,
+            z_b,
+            false,
+        ));
+        for (s, side) in sides {
+            springs.push(Spring3d {
+                name: format!("secondary{}_{s}", bi + 1),
+                upper: 0,
+                lower: bogie,
+                at: [xb, side * d2, z_s],
+                k: [7.0e6, 7.0e6, 1.86e6],
+                c: [1.0e4, 1.0e4, 1.0e4],
+            });
+        }
+        for (wi, xw) in [xb + d_w, xb - d_w].into_iter().enumerate() {
+            let n = 2 * bi + wi + 1;
+            let ws = bodies.len();
+            bodies.push(body(
+                format!("wheelset{n}"),
+                1.95e3,
+                [900.0, 96.0, 900.0],
+                xw,
+                r_w,
+                true,
+            ));
+            for (s, side) in sides {
+                springs.push(Spring3d {
+                    name: format!("primary{n}_{s}"),
+                    upper: bogie,
+                    lower: ws,
+                    at: [xw, side * d1, r_w],
+                    k: [1.2944e6, 1.2944e6, 2.1216e6],
+                    c: [1.77e4, 1.77e4, 1.77e4],
+                });
+            }
+        }
+    }
+    SpatialCar::new(
+        "crh5",
+        bodies,
+        springs,
+        half_spacing,
+        ContactLaw::Hertz {
+            g: hertz_constant(r_w),
+            wheels: 1.0,
+        },
+    )
+}
