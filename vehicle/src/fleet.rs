@@ -480,7 +480,7 @@ impl Fleet {
             let [dy, _, droll, dpsi] = w.dofs;
             let y = self.uf[dy] - 0.5 * (rail_y[jl] + rail_y[jr]) - ya;
             let limit = sp.table.range().1.min(-sp.table.range().0);
-            if !(y.abs() <= limit) {
+            if y.is_nan() || y.abs() > limit {
                 return Err(FleetError::Derailment {
                     wheelset: w.name.clone(),
                     time: t_f,
