@@ -2,7 +2,10 @@
 
 use super::schema::*;
 use super::validate::beam_mesh;
-use elements::{hermite, BeamEB2d, ElasticLayer, MassKind, PointMass, SpringDamper};
+use elements::{
+    hermite, BeamEB2d, BeamEB3d, ElasticLayer, LayerAction, MassKind, PointMass, Section3d,
+    SpringDamper,
+};
 use fe_core::{Dof, Model, NodalLoad, NodeDof, NodeId};
 use meshes::{LayeredMesh, LineMesh};
 use std::collections::BTreeMap;
@@ -20,8 +23,29 @@ pub struct BeamInfo {
     pub elements: Vec<usize>,
     /// Elevation (m).
     pub z: f64,
+    /// Lateral position (m).
+    pub y: f64,
     /// Flexural rigidity EI (N·m²).
     pub ei: f64,
+}
+
+/// The spatial constants of a validated section (seed-independent: EA = E·A,
+/// EI_z = E·I_z, GJ = G·J, ρI_p with I_p = I + I_z unless given).
+pub fn section_3d(sec: &Section, ei: f64, mpl: f64) -> Section3d {
+    let e = sec.e.unwrap_or(0.0);
+    let ip = sec
+        .ip
+        .unwrap_or(sec.i.unwrap_or(0.0) + sec.iz.unwrap_or(0.0));
+    Section3d {
+        ea: sec.ea.unwrap_or(e * sec.a.unwrap_or(0.0)),
+        ei_y: ei,
+        ei_z: sec.eiz.unwrap_or(e * sec.iz.unwrap_or(0.0)),
+        gj: sec
+            .gj
+            .unwrap_or(sec.g.unwrap_or(0.0) * sec.j.unwrap_or(0.0)),
+        mass_per_length: mpl,
+        polar_inertia: sec.mr.unwrap_or(sec.rho.unwrap_or(0.0) * ip),
+    }
 }
 
 /// A model built from a deck.
@@ -98,8 +122,9 @@ pub fn build(d: &Deck, overrides: &BTreeMap<String, LayerOverride>) -> Built {
     for (line, members) in groups {
         let lm = LayeredMesh::new(line, members.iter().map(|&i| d.beam[i].z).collect());
         let first = model.nodes.len();
-        for (x, z) in lm.coordinates() {
-            model.add_node(x, z);
+        let ys: Vec<f64> = members.iter().map(|&i| d.beam[i].y).collect();
+        for (k, (x, z)) in lm.coordinates().into_iter().enumerate() {
+            model.add_node_at(x, ys[k % ys.len()], z);
         }
         for (level, &bi) in members.iter().enumerate() {
             let b = &d.beam[bi];
@@ -121,17 +146,17 @@ pub fn build(d: &Deck, overrides: &BTreeMap<String, LayerOverride>) -> Built {
             let nodes: Vec<NodeId> = (0..lm.line.x.len())
                 .map(|s| NodeId(first + lm.node(level, s)))
                 .collect();
+            let spatial = d.space == Space::Spatial;
+            let sec3 = section_3d(sec, ei, mpl);
             let elements = (0..lm.line.n_elements())
                 .map(|e| {
                     let (_, _, len) = lm.element(level, e);
-                    model.add_element(Box::new(BeamEB2d::new(
-                        nodes[e],
-                        nodes[e + 1],
-                        len,
-                        ei,
-                        mpl,
-                        kind,
-                    )))
+                    let (a, b) = (nodes[e], nodes[e + 1]);
+                    model.add_element(if spatial {
+                        Box::new(BeamEB3d::new(a, b, len, sec3, kind))
+                    } else {
+                        Box::new(BeamEB2d::new(a, b, len, ei, mpl, kind))
+                    })
                 })
                 .collect();
             let last = lm.line.span_bounds.len() - 1;
@@ -141,7 +166,7 @@ pub fn build(d: &Deck, overrides: &BTreeMap<String, LayerOverride>) -> Built {
                     j if j == last => &b.end,
                     _ => &b.supports,
                 };
-                support(&mut model, nodes[st], spec, &layers);
+                support(&mut model, nodes[st], spec, &layers, spatial, j == 0);
             }
             beams[bi] = Some(BeamInfo {
                 name: b.name.clone(),
@@ -149,6 +174,7 @@ pub fn build(d: &Deck, overrides: &BTreeMap<String, LayerOverride>) -> Built {
                 nodes,
                 elements,
                 z: b.z,
+                y: b.y,
                 ei,
             });
         }
@@ -178,6 +204,23 @@ pub fn build(d: &Deck, overrides: &BTreeMap<String, LayerOverride>) -> Built {
                 k,
                 c,
             );
+            if d.space == Space::Spatial {
+                for (action, k, c) in [
+                    (LayerAction::Lateral, l.ky, l.cy),
+                    (LayerAction::Rocking, l.kr, l.cr),
+                ] {
+                    if k > 0.0 || c > 0.0 {
+                        model.add_element(Box::new(ElasticLayer::acting(
+                            action,
+                            [up.nodes[e], up.nodes[e + 1]],
+                            [lo.nodes[e], lo.nodes[e + 1]],
+                            len,
+                            k,
+                            c,
+                        )));
+                    }
+                }
+            }
             layer_cells.push(LayerCell {
                 element: model.add_element(Box::new(el)),
                 upper: up.nodes[e],
@@ -192,13 +235,19 @@ pub fn build(d: &Deck, overrides: &BTreeMap<String, LayerOverride>) -> Built {
         }
     }
     for s in &d.spring {
-        let dof = match s.dof {
-            DofSpec::Uz => Dof::Uz,
-            DofSpec::Ry => Dof::Ry,
-        };
+        let dof = s.dof.dof();
+        let from = find(&s.beam);
         for x in s.positions() {
-            let a = NodeDof::new(node_at(find(&s.beam), x), dof);
+            let a = NodeDof::new(node_at(from, x), dof);
             let el = match &s.to {
+                Some(to) if d.space == Space::Spatial => {
+                    let other = find(to);
+                    SpringDamper::combination(
+                        offset_terms(a, node_at(other, x), from.y - other.y, from.z - other.z),
+                        s.k,
+                        s.c,
+                    )
+                }
                 Some(to) => {
                     SpringDamper::between(a, NodeDof::new(node_at(find(to), x), dof), s.k, s.c)
                 }
@@ -232,11 +281,50 @@ pub fn build(d: &Deck, overrides: &BTreeMap<String, LayerOverride>) -> Built {
     }
 }
 
-/// A support at a beam node: fixed DOFs or springs to ground.
-fn support(model: &mut Model, n: NodeId, spec: &EndSpec, layers: &BTreeMap<String, (f64, f64)>) {
+/// The stretch terms of a spring on DOF a.dof from node a (at its beam's axis) to the
+/// same point carried rigidly by node b, whose axis lies (dy, dz) (m) away: the point's
+/// displacement on b is u_b + φ × r with r = (0, dy, dz), in slope form
+/// w = w_b + dy·φ_b, v = v_b − dz·φ_b, u = u_b − dz·θy_b − dy·θz_b (Dof docs).
+fn offset_terms(a: NodeDof, b: NodeId, dy: f64, dz: f64) -> Vec<(NodeDof, f64)> {
+    let on_b = |d| NodeDof::new(b, d);
+    let mut t = vec![(a, 1.0), (on_b(a.dof), -1.0)];
+    let lever: &[(Dof, f64)] = match a.dof {
+        Dof::Uz => &[(Dof::Rx, -dy)],
+        Dof::Uy => &[(Dof::Rx, dz)],
+        Dof::Ux => &[(Dof::Ry, dz), (Dof::Rz, dy)],
+        _ => &[],
+    };
+    t.extend(
+        lever
+            .iter()
+            .filter(|(_, w)| *w != 0.0)
+            .map(|&(d, w)| (on_b(d), w)),
+    );
+    t
+}
+
+/// A support at a beam node: fixed DOFs or springs to ground. In space a simple support
+/// is a fork (w, v and the twist held) and the first support of a beam also holds u
+/// (a fixed bearing; the others slide); a clamp holds all six.
+fn support(
+    model: &mut Model,
+    n: NodeId,
+    spec: &EndSpec,
+    layers: &BTreeMap<String, (f64, f64)>,
+    spatial: bool,
+    first: bool,
+) {
     let (uz, ry) = (NodeDof::new(n, Dof::Uz), NodeDof::new(n, Dof::Ry));
+    let at = |d| NodeDof::new(n, d);
     match spec {
         EndSpec::Free => {}
+        EndSpec::SimplySupported if spatial => {
+            model.fixed.extend([uz, at(Dof::Uy), at(Dof::Rx)]);
+            if first {
+                model.fixed.push(at(Dof::Ux));
+            }
+        }
+        EndSpec::Clamped if spatial => model.fixed.extend(fe_core::ALL_DOFS.map(at)),
         EndSpec::SimplySupported => model.fixed.push(uz),
         EndSpec::Clamped => model.fixed.extend([uz, ry]),
         EndSpec::Elastic { kz, kr, cz, cr } => {

@@ -14,6 +14,11 @@ pub struct Deck {
     /// Free text shown in the summary.
     #[serde(default)]
     pub title: String,
+    /// "plane" (default: beams bend in the x–z plane) or "spatial" (beams with axial,
+    /// torsion and both bending planes; springs on any of the six DOFs; layers also
+    /// lateral and in rocking).
+    #[serde(default)]
+    pub space: Space,
     /// Cross-section properties, referenced by beams.
     #[serde(default)]
     pub section: Vec<Section>,
@@ -59,6 +64,17 @@ pub struct Deck {
     pub dir: std::path::PathBuf,
 }
 
+/// The structure's space.
+#[derive(Copy, Clone, Debug, Default, Deserialize, PartialEq, Eq)]
+#[serde(rename_all = "snake_case")]
+pub enum Space {
+    /// Bending in the x–z plane (DOFs uz, ry).
+    #[default]
+    Plane,
+    /// Spatial beams (DOFs ux, uy, uz, rx, ry, rz).
+    Spatial,
+}
+
 /// Settings of `vbi verify` (FE against the exact solution).
 #[derive(Debug, Deserialize)]
 #[serde(deny_unknown_fields)]
@@ -89,6 +105,30 @@ pub struct Section {
     pub ei: Option<f64>,
     /// Mass per unit length (kg/m), instead of rho and A.
     pub m: Option<f64>,
+    /// Spatial beams: second moment of area for lateral bending, about z (m⁴).
+    #[serde(rename = "Iz")]
+    pub iz: Option<f64>,
+    /// Spatial beams: lateral flexural rigidity EI_z (N·m²), instead of E and Iz.
+    #[serde(rename = "EIz")]
+    pub eiz: Option<f64>,
+    /// Spatial beams: shear modulus (Pa).
+    #[serde(rename = "G")]
+    pub g: Option<f64>,
+    /// Spatial beams: Saint-Venant torsion constant (m⁴).
+    #[serde(rename = "J")]
+    pub j: Option<f64>,
+    /// Spatial beams: torsional rigidity GJ (N·m²), instead of G and J.
+    #[serde(rename = "GJ")]
+    pub gj: Option<f64>,
+    /// Spatial beams: axial rigidity EA (N), default E·A.
+    #[serde(rename = "EA")]
+    pub ea: Option<f64>,
+    /// Spatial beams: polar moment of area for the rotary inertia (m⁴), default I + Iz.
+    #[serde(rename = "Ip")]
+    pub ip: Option<f64>,
+    /// Spatial beams: rotary (polar) mass inertia per length ρI_p (kg·m), instead of
+    /// rho and Ip.
+    pub mr: Option<f64>,
 }
 
 /// Mass matrix formulation of a beam.
@@ -117,9 +157,13 @@ pub struct Beam {
     /// x of the start (m), default 0.
     #[serde(default)]
     pub x0: f64,
-    /// Elevation (m), for output geometry only; default 0.
+    /// Elevation of the axis (m), default 0: output geometry, and in spatial decks the
+    /// lever arm of springs to other beams.
     #[serde(default)]
     pub z: f64,
+    /// Lateral position of the axis (m, to the left), spatial decks only; default 0.
+    #[serde(default)]
+    pub y: f64,
     /// Elements per span.
     pub elements: i64,
     /// Mass formulation, default consistent.
@@ -238,6 +282,19 @@ pub struct Layer {
     /// Viscous damping per unit length (N·s/m²), default 0.
     #[serde(default)]
     pub c: f64,
+    /// Spatial decks: lateral (shear) stiffness per unit length (N/m²), default 0.
+    #[serde(default)]
+    pub ky: f64,
+    /// Spatial decks: lateral damping per unit length (N·s/m²), default 0.
+    #[serde(default)]
+    pub cy: f64,
+    /// Spatial decks: rocking stiffness per unit length (N·m/rad per m), default 0; a
+    /// layer of width b has k b²/12.
+    #[serde(default)]
+    pub kr: f64,
+    /// Spatial decks: rocking damping per unit length (N·m·s/rad per m), default 0.
+    #[serde(default)]
+    pub cr: f64,
 }
 
 /// Which nodal DOF a spring acts on.
@@ -247,8 +304,31 @@ pub enum DofSpec {
     /// Vertical displacement (k in N/m).
     #[default]
     Uz,
-    /// Rotation (k in N·m/rad).
+    /// Rotation of the x–z plane, dw/dx (k in N·m/rad).
     Ry,
+    /// Spatial decks: axial displacement (N/m).
+    Ux,
+    /// Spatial decks: lateral displacement (N/m).
+    Uy,
+    /// Spatial decks: twist (N·m/rad).
+    Rx,
+    /// Spatial decks: rotation of the x–y plane, dv/dx (N·m/rad).
+    Rz,
+}
+
+impl DofSpec {
+    /// The model DOF.
+    pub fn dof(self) -> fe_core::Dof {
+        use fe_core::Dof;
+        match self {
+            DofSpec::Uz => Dof::Uz,
+            DofSpec::Ry => Dof::Ry,
+            DofSpec::Ux => Dof::Ux,
+            DofSpec::Uy => Dof::Uy,
+            DofSpec::Rx => Dof::Rx,
+            DofSpec::Rz => Dof::Rz,
+        }
+    }
 }
 
 /// A discrete spring–damper at a beam node, to ground or to the node of another beam.

@@ -129,6 +129,92 @@ pub(super) fn beam_mesh(b: &Beam) -> Option<LineMesh> {
         .then(|| LineMesh::spans(b.x0, &spans, b.elements as usize))
 }
 
+/// Spatial keys only in spatial decks; spatial decks give every section its lateral,
+/// torsional, axial and rotary properties.
+fn space(c: &mut Checker, d: &Deck, root: &KeyPath) {
+    let spatial = d.space == Space::Spatial;
+    let need = "needs `space = \"spatial\"` at the top of the deck";
+    for (i, s) in d.section.iter().enumerate() {
+        let k = root.key("section").index(i);
+        let keys = [
+            ("Iz", s.iz, "m^4"),
+            ("EIz", s.eiz, "N·m^2"),
+            ("G", s.g, "Pa"),
+            ("J", s.j, "m^4"),
+            ("GJ", s.gj, "N·m^2"),
+            ("EA", s.ea, "N"),
+            ("Ip", s.ip, "m^4"),
+            ("mr", s.mr, "kg·m"),
+        ];
+        for (key, v, unit) in keys {
+            match (spatial, v) {
+                (false, Some(_)) => c.fail(k.key(key), format!("`{key}` ({unit}) {need}")),
+                (true, Some(v)) => c.positive(k.key(key), v, unit),
+                _ => {}
+            }
+        }
+        if spatial {
+            let has = |a: Option<f64>, b: Option<f64>| a.is_some() && b.is_some();
+            for (ok, what) in [
+                (
+                    s.eiz.is_some() || has(s.e, s.iz),
+                    "lateral bending: EIz (N·m^2), or E and Iz (m^4)",
+                ),
+                (
+                    s.gj.is_some() || has(s.g, s.j),
+                    "torsion: GJ (N·m^2), or G (Pa) and J (m^4)",
+                ),
+                (
+                    s.ea.is_some() || has(s.e, s.a),
+                    "axial: EA (N), or E and A (m^2)",
+                ),
+                (
+                    s.mr.is_some() || s.rho.is_some(),
+                    "rotary inertia: mr (kg·m), or rho with I, Iz or Ip",
+                ),
+            ] {
+                if !ok {
+                    c.fail(
+                        k.clone(),
+                        format!("a section of a spatial deck needs its {what}"),
+                    );
+                }
+            }
+        }
+    }
+    for (i, b) in d.beam.iter().enumerate() {
+        let k = root.key("beam").index(i);
+        if spatial {
+            c.finite(k.key("y"), b.y, "m");
+        } else if b.y != 0.0 {
+            c.fail(k.key("y"), format!("a lateral position {need}"));
+        }
+    }
+    for (i, l) in d.layer.iter().enumerate() {
+        let k = root.key("layer").index(i);
+        for (key, v, unit) in [
+            ("ky", l.ky, "N/m^2"),
+            ("cy", l.cy, "N·s/m^2"),
+            ("kr", l.kr, "N·m/rad/m"),
+            ("cr", l.cr, "N·m·s/rad/m"),
+        ] {
+            if spatial {
+                c.non_negative(k.key(key), v, unit);
+            } else if v != 0.0 {
+                c.fail(k.key(key), format!("`{key}` ({unit}) {need}"));
+            }
+        }
+    }
+    for (i, s) in d.spring.iter().enumerate() {
+        if !spatial && !matches!(s.dof, DofSpec::Uz | DofSpec::Ry) {
+            c.fail(
+                root.key("spring").index(i).key("dof"),
+                format!("dof \"{}\" {need}", s.dof.dof().name()),
+            );
+        }
+    }
+}
+
 /// Largest number of elements per span accepted.
 const MAX_ELEMENTS: i64 = 10_000_000;
 
@@ -170,6 +256,8 @@ pub(super) fn validate(d: &Deck, loc: &Locator) -> Vec<Issue> {
             );
         }
     }
+
+    space(&mut c, d, &root);
 
     let mut meshes: BTreeMap<&str, LineMesh> = BTreeMap::new();
     let wheelset_only = !d.analysis.is_empty()
