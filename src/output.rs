@@ -417,7 +417,7 @@ fn vehicle_entry(v: &crate::train::VehicleResult) -> Value {
             |(s, t, c)| json!({"step": s, "t_s": t, "contact": c}),
         )
     };
-    json!({
+    let mut entry = json!({
         "history_csv": v.csv,
         "dofs": v.dofs,
         "az_abs_max_m_s2": num(v.bodies.iter().map(|b| b.1).fold(0.0, f64::max)),
@@ -430,5 +430,28 @@ fn vehicle_entry(v: &crate::train::VehicleResult) -> Value {
         "separated_contact_steps": v.stats.separated,
         "first_tension": lift(&v.stats.first_tension),
         "sperling_wz": v.sperling.iter().map(|(n, w)| (n.clone(), num(*w))).collect::<Map<String, Value>>(),
-    })
+    });
+    if !v.lateral.is_empty() {
+        // spatial cars: lateral wheel forces, derailment quotients, lateral accelerations
+        entry["wheels_lateral"] = v
+            .lateral
+            .iter()
+            .map(|(n, y, q)| {
+                (
+                    n.clone(),
+                    json!({"Y_abs_max_N": num(*y), "Y_over_Q_max": num(*q)}),
+                )
+            })
+            .collect::<Map<String, Value>>()
+            .into();
+        entry["Y_over_Q_max"] = num(v.lateral.iter().map(|l| l.2).fold(0.0, f64::max));
+        entry["ay_abs_max_m_s2"] = num(v.bodies_lateral.iter().map(|b| b.1).fold(0.0, f64::max));
+        entry["bodies_lateral"] = v
+            .bodies_lateral
+            .iter()
+            .map(|(n, a)| (n.clone(), json!({"ay_abs_max_m_s2": num(*a)})))
+            .collect::<Map<String, Value>>()
+            .into();
+    }
+    entry
 }

@@ -9,15 +9,15 @@ use crate::deck::{
 use crate::stream::CsvStream;
 use elements::hermite;
 use faer::MatRef;
-use fe_core::{AlphaParams, DofMap};
+use fe_core::{AlphaParams, Dof, DofMap, NodeDof};
 use fe_core::{StateReader, StateWriter};
 use meshes::LineMesh;
 use solvers::coupled::{PointCoupling, Site};
 use std::fmt::Write as _;
 use vehicle::irregularity::{Component, FraClass, Profile, Sample, Spectrum};
 use vehicle::{
-    hertz_constant, Body, Contact, ContactLaw, CouplingStats, Fleet, PlanarVehicle, Suspension,
-    Train,
+    hertz_constant, Body, Contact, ContactLaw, CouplingStats, Fleet, PlanarVehicle, SpatialContact,
+    Suspension, Train,
 };
 
 /// The multibody model of a validated vehicle spec.
@@ -81,8 +81,30 @@ pub fn planar_vehicle(v: &VehicleSpec) -> PlanarVehicle {
     }
 }
 
-/// The named trains of a validated deck, at speed `speed` when given.
+/// The named trains of a validated deck, at speed `speed` when given; on a spatial
+/// track (`right_rail`) their preset cars are spatial ones with contact points
+/// ±`half_spacing` (m) apart.
 pub fn trains(d: &Deck, names: &[String], speed: Option<f64>) -> Vec<Train> {
+    let spatial = d.track.as_ref().is_some_and(|t| t.right_rail.is_some());
+    let half_spacing = spatial.then(|| {
+        let (_, t, _) = crate::lateral::geometry(d).expect("validated wheel–rail geometry");
+        half_spacing(&t)
+    });
+    trains_on(d, names, speed, half_spacing)
+}
+
+/// Half the lateral spacing of the contact points of a centred wheelset (m).
+fn half_spacing(t: &vehicle::wheel_rail::ContactTable) -> f64 {
+    let c = t.at(0.0);
+    0.5 * (c.left.y - c.right.y)
+}
+
+fn trains_on(
+    d: &Deck,
+    names: &[String],
+    speed: Option<f64>,
+    half_spacing: Option<f64>,
+) -> Vec<Train> {
     names
         .iter()
         .map(|n| {
@@ -98,7 +120,13 @@ pub fn trains(d: &Deck, names: &[String], speed: Option<f64>) -> Vec<Train> {
                 .expect("validated vehicle");
             Train {
                 name: t.name.clone(),
-                cars: vec![planar_vehicle(v).into(); t.cars as usize],
+                cars: vec![
+                    match half_spacing {
+                        Some(b) => vehicle::presets::crh5_spatial(b).into(),
+                        None => planar_vehicle(v).into(),
+                    };
+                    t.cars as usize
+                ],
                 car_spacing: t.car_spacing.or(vehicle_length(v)).unwrap_or(0.0),
                 speed: speed.unwrap_or(t.speed),
                 start: t.start,
@@ -109,7 +137,25 @@ pub fn trains(d: &Deck, names: &[String], speed: Option<f64>) -> Vec<Train> {
 
 /// The track's irregularity profile covering [from, to] (m), or why not.
 pub fn profile(d: &Deck, from: f64, to: f64) -> Result<Option<Profile>, String> {
-    let Some(spec) = d.track.as_ref().and_then(|t| t.irregularity.as_ref()) else {
+    irregularity(
+        d,
+        d.track.as_ref().and_then(|t| t.irregularity.as_ref()),
+        Component::Vertical,
+        from,
+        to,
+    )
+}
+
+/// One irregularity of the track (a component of the FRA spectrum, or a CSV) over
+/// [from, to] (m).
+fn irregularity(
+    d: &Deck,
+    spec: Option<&IrregularitySpec>,
+    component: Component,
+    from: f64,
+    to: f64,
+) -> Result<Option<Profile>, String> {
+    let Some(spec) = spec else {
         return Ok(None);
     };
     match spec {
@@ -123,7 +169,7 @@ pub fn profile(d: &Deck, from: f64, to: f64) -> Result<Option<Profile>, String> 
         } => {
             let s = Spectrum {
                 class: FraClass::new(*class as u8).expect("validated class"),
-                component: Component::Vertical,
+                component,
                 k: *k,
             };
             let sample = Sample::generate(&s, *lambda_min, *lambda_max, *terms as usize, *seed);
@@ -160,13 +206,38 @@ pub struct VehicleResult {
     /// Sperling ride index Wz (vertical) of every car body, from its acceleration
     /// history at the output rate.
     pub sperling: Vec<(String, f64)>,
+    /// Spatial cars, per wheel: name, largest |Y| (N, lateral force) and largest
+    /// derailment quotient |Y/Q| (while the wheel carries at least a tenth of its static
+    /// load Q₀; an unloaded wheel's quotient means nothing).
+    pub lateral: Vec<(String, f64, f64)>,
+    /// Spatial cars, per body: name and largest |lateral acceleration| (m/s²).
+    pub bodies_lateral: Vec<(String, f64)>,
+}
+
+/// The lateral wheel forces of spatial cars as channels after the vertical ones: the
+/// rails' lateral displacement and velocity under each wheel at the last balance point,
+/// and work rows of a step.
+struct LateralChannels {
+    rail_y: Vec<f64>,
+    rail_vy: Vec<f64>,
+    w0v: Vec<f64>,
+    /// Largest |Y| (N) and |Y/Q| per wheel.
+    peaks: Vec<(f64, f64)>,
+    /// Body lateral displacement, acceleration and largest |a_y| (m/s²).
+    y: Vec<f64>,
+    ay: Vec<f64>,
+    ay_max: Vec<f64>,
 }
 
 /// The trains on the rail beam: positions → sites, the fleet's steps, streamed output.
 pub struct TrackCoupling {
     fleet: Fleet,
     mesh: LineMesh,
-    eqs: Vec<[Option<usize>; 4]>,
+    /// Per rail (one, or left and right), per element: the equations of its vertical
+    /// [uz, ry] and lateral [uy, rz] DOFs at both nodes.
+    rails: Vec<[Vec<[Option<usize>; 4]>; 2]>,
+    /// Spatial track: the lateral channels and the rails' lateral motion.
+    lateral: Option<LateralChannels>,
     mode: Option<ContactOverride>,
     out: CsvStream,
     every: usize,
@@ -203,22 +274,70 @@ impl TrackCoupling {
         frames: Option<crate::vtk::VehicleFrames>,
     ) -> Result<Self, String> {
         let track = d.track.as_ref().expect("validated track");
-        let b = built
-            .beams
-            .iter()
-            .position(|b| b.name == track.rail)
-            .expect("validated rail");
-        let mesh = built.beams[b].mesh.clone();
-        let eqs = (0..mesh.n_elements())
-            .map(|e| element_dofs(&built.beams[b], e).map(|d| dofs.eq(d)))
+        let beam = |name: &String| {
+            built
+                .beams
+                .iter()
+                .find(|b| &b.name == name)
+                .expect("validated rail")
+        };
+        let mesh = beam(&track.rail).mesh.clone();
+        let rails = std::iter::once(&track.rail)
+            .chain(track.right_rail.as_ref())
+            .map(|r| {
+                let b = beam(r);
+                let lateral = |e| {
+                    let [a, _, z, _] = element_dofs(b, e);
+                    [
+                        (a.node, Dof::Uy),
+                        (a.node, Dof::Rz),
+                        (z.node, Dof::Uy),
+                        (z.node, Dof::Rz),
+                    ]
+                    .map(|(n, d)| dofs.eq(NodeDof::new(n, d)))
+                };
+                [
+                    (0..mesh.n_elements())
+                        .map(|e| element_dofs(b, e).map(|d| dofs.eq(d)))
+                        .collect(),
+                    (0..mesh.n_elements()).map(lateral).collect(),
+                ]
+            })
             .collect();
-        let mut fleet = Fleet::new(&trains(d, names, speed)).map_err(|e| e.to_string())?;
+        let geometry = match track.right_rail {
+            Some(_) => Some(crate::lateral::geometry(d)?),
+            None => None,
+        };
+        let spacing = geometry.as_ref().map(|(_, t, _)| half_spacing(t));
+        let mut fleet =
+            Fleet::new(&trains_on(d, names, speed, spacing)).map_err(|e| e.to_string())?;
         let nc = fleet.contacts();
         let xs0: Vec<f64> = (0..nc).map(|j| fleet.contact_x(j, 0.0)).collect();
         let xs1: Vec<f64> = (0..nc).map(|j| fleet.contact_x(j, duration)).collect();
         let from = xs0.iter().copied().fold(f64::INFINITY, f64::min);
         let to = xs1.iter().copied().fold(f64::NEG_INFINITY, f64::max);
         fleet.set_profile(profile(d, from, to)?);
+        if let Some((g, table, mu)) = geometry {
+            fleet.set_spatial_contact(SpatialContact {
+                table,
+                r0: g.wheel_radius,
+                mu,
+                alignment: irregularity(
+                    d,
+                    track.alignment.as_ref(),
+                    Component::Alignment,
+                    from,
+                    to,
+                )?,
+                cross_level: irregularity(
+                    d,
+                    track.cross_level.as_ref(),
+                    Component::CrossLevel,
+                    from,
+                    to,
+                )?,
+            });
+        }
         let io = |e: std::io::Error| format!("cannot write {}: {e}", csv.display());
         let mut header = String::from("t_s");
         for n in fleet.contact_names() {
@@ -229,6 +348,15 @@ impl TrackCoupling {
         }
         for n in fleet.suspension_names() {
             header += &format!(",{n}_F_N");
+        }
+        let spatial = fleet.is_spatial();
+        if spatial {
+            for n in fleet.contact_names() {
+                header += &format!(",{n}_Y_N");
+            }
+            for n in fleet.body_names() {
+                header += &format!(",{n}_uy_m,{n}_ay_m_s2");
+            }
         }
         let out = CsvStream::create(csv, &header).map_err(io)?;
         let nb = fleet.body_names().count();
@@ -247,11 +375,23 @@ impl TrackCoupling {
             stats: CouplingStats::default(),
             dofs: fleet.dofs(),
             sperling: Vec::new(),
+            lateral: Vec::new(),
+            bodies_lateral: Vec::new(),
         };
+        let lateral = spatial.then(|| LateralChannels {
+            rail_y: vec![0.0; nc],
+            rail_vy: vec![0.0; nc],
+            w0v: vec![0.0; nc],
+            peaks: vec![(0.0, 0.0); nc],
+            y: vec![0.0; nb],
+            ay: vec![0.0; nb],
+            ay_max: vec![0.0; nb],
+        });
         Ok(Self {
             fleet,
             mesh,
-            eqs,
+            rails,
+            lateral,
             mode,
             out,
             every: every.max(1),
@@ -287,6 +427,20 @@ impl TrackCoupling {
         }
         for (s, &f) in self.result.suspensions.iter_mut().zip(&self.fs) {
             s.1 = s.1.max(f.abs());
+        }
+        if let Some(l) = self.lateral.as_mut() {
+            self.fleet.body_lateral(&mut l.y, &mut l.ay);
+            for (m, a) in l.ay_max.iter_mut().zip(&l.ay) {
+                *m = m.max(a.abs());
+            }
+            let forces = self.fleet.lateral().iter().zip(self.fleet.forces());
+            for ((pk, (h, q)), c) in l.peaks.iter_mut().zip(forces).zip(&self.result.contacts) {
+                pk.0 = pk.0.max(h.abs());
+                // the quotient of a wheel carrying at least a tenth of its static load
+                if *q > 0.1 * c.1 {
+                    pk.1 = pk.1.max(h.abs() / q);
+                }
+            }
         }
         if let Some(frames) = self.frames.as_mut() {
             self.fleet
@@ -324,6 +478,14 @@ impl TrackCoupling {
         for f in &self.fs {
             let _ = write!(row, ",{f:e}");
         }
+        if let Some(l) = &self.lateral {
+            for h in self.fleet.lateral() {
+                let _ = write!(row, ",{h:e}");
+            }
+            for (y, a) in l.y.iter().zip(&l.ay) {
+                let _ = write!(row, ",{y:e},{a:e}");
+            }
+        }
         self.out.end_row()
     }
 
@@ -332,6 +494,20 @@ impl TrackCoupling {
     pub fn finish(mut self) -> std::io::Result<VehicleResult> {
         self.out.flush()?;
         self.result.stats = self.fleet.stats().clone();
+        if let Some(l) = &self.lateral {
+            self.result.lateral = self
+                .fleet
+                .contact_names()
+                .zip(&l.peaks)
+                .map(|(n, &(y, q))| (n.to_string(), y, q))
+                .collect();
+            self.result.bodies_lateral = self
+                .fleet
+                .body_names()
+                .zip(&l.ay_max)
+                .map(|(n, &a)| (n.to_string(), a))
+                .collect();
+        }
         let (h, c) = crate::plot::read_csv(self.out.path()).map_err(std::io::Error::other)?;
         for (name, col) in h.iter().zip(&c) {
             if let Some(body) = name
@@ -351,15 +527,19 @@ impl TrackCoupling {
 }
 
 impl PointCoupling for TrackCoupling {
+    /// The vertical channels, then on a spatial track one lateral channel per wheel.
     fn contacts(&self) -> usize {
-        self.fleet.contacts()
+        self.fleet.contacts() * if self.lateral.is_some() { 2 } else { 1 }
     }
 
     fn site(&self, j: usize, t: f64) -> Site {
+        let nv = self.fleet.contacts();
+        let (wheel, plane) = if j < nv { (j, 0) } else { (j - nv, 1) };
+        let rail = usize::from(self.fleet.contact_side(wheel) < 0.0);
         let mut s = Site::default();
-        if let Some((e, xi)) = self.mesh.locate(self.fleet.contact_x(j, t)) {
+        if let Some((e, xi)) = self.mesh.locate(self.fleet.contact_x(wheel, t)) {
             let n = hermite::shape(xi, self.mesh.x[e + 1] - self.mesh.x[e]);
-            for (eq, w) in self.eqs[e].iter().zip(n) {
+            for (eq, w) in self.rails[rail][plane][e].iter().zip(n) {
                 if let Some(eq) = eq {
                     s.eqs[s.len] = *eq;
                     s.w[s.len] = w;
@@ -374,13 +554,23 @@ impl PointCoupling for TrackCoupling {
         if self.mode == Some(ContactOverride::Rigid) {
             self.fleet.rigid_contacts();
         }
-        self.fleet.equilibrate(w0, s).map_err(|e| e.to_string())?;
+        let nv = self.fleet.contacts();
+        self.fleet
+            .equilibrate(&w0[..nv], s.submatrix(0, 0, nv, nv))
+            .map_err(|e| e.to_string())?;
         match self.mode {
             Some(ContactOverride::Linearised) => self.fleet.linearise_contacts(),
             Some(ContactOverride::ConstantForce) => self.fleet.freeze_contact_forces(),
             _ => {}
         }
-        p.copy_from_slice(self.fleet.forces());
+        p.fill(0.0);
+        p[..nv].copy_from_slice(self.fleet.forces());
+        if let Some(l) = self.lateral.as_mut() {
+            // the rails' lateral displacement under the wheels at rest
+            for j in 0..nv {
+                l.rail_y[j] = w0[nv + j] - (0..nv).map(|k| s[(nv + j, k)] * p[k]).sum::<f64>();
+            }
+        }
         self.record(0, 0.0).map_err(|e| e.to_string())
     }
 
@@ -397,11 +587,38 @@ impl PointCoupling for TrackCoupling {
         s: MatRef<'_, f64>,
         p: &mut [f64],
     ) -> Result<(), String> {
-        p.copy_from_slice(
-            self.fleet
-                .advance(step, t_f, w0, s)
-                .map_err(|e| e.to_string())?,
-        );
+        let nv = self.fleet.contacts();
+        let Some(l) = self.lateral.as_mut() else {
+            p.copy_from_slice(
+                self.fleet
+                    .advance(step, t_f, w0, s)
+                    .map_err(|e| e.to_string())?,
+            );
+            return self
+                .record(step, step as f64 * self.dt)
+                .map_err(|e| format!("cannot write the vehicle history: {e}"));
+        };
+        // lateral forces from the predicted motion (explicit in the step), then the
+        // vertical contacts with the rails' vertical response to them
+        let h = self
+            .fleet
+            .lateral_forces(t_f, &l.rail_y, &l.rail_vy)
+            .map_err(|e| e.to_string())?;
+        p[nv..].copy_from_slice(h);
+        for j in 0..nv {
+            l.w0v[j] = w0[j] - (0..nv).map(|k| s[(j, nv + k)] * p[nv + k]).sum::<f64>();
+        }
+        let pv = self
+            .fleet
+            .advance(step, t_f, &l.w0v, s.submatrix(0, 0, nv, nv))
+            .map_err(|e| e.to_string())?;
+        p[..nv].copy_from_slice(pv);
+        // the rails' lateral displacement at this balance point, and its rate
+        for j in 0..nv {
+            let y = w0[nv + j] - (0..2 * nv).map(|k| s[(nv + j, k)] * p[k]).sum::<f64>();
+            l.rail_vy[j] = (y - l.rail_y[j]) / self.dt;
+            l.rail_y[j] = y;
+        }
         self.record(step, step as f64 * self.dt)
             .map_err(|e| format!("cannot write the vehicle history: {e}"))
     }
@@ -409,6 +626,14 @@ impl PointCoupling for TrackCoupling {
     fn save_state(&mut self, w: &mut StateWriter) -> Result<(), String> {
         self.out.save_state(w)?;
         self.fleet.save_state(w);
+        if let Some(l) = &self.lateral {
+            w.f64s(&l.rail_y);
+            w.f64s(&l.rail_vy);
+            w.f64s(&l.ay_max);
+            for pk in &l.peaks {
+                w.f64s(&[pk.0, pk.1]);
+            }
+        }
         for c in &self.result.contacts {
             w.f64s(&[c.1, c.2, c.3]);
         }
@@ -424,6 +649,16 @@ impl PointCoupling for TrackCoupling {
     fn restore_state(&mut self, r: &mut StateReader<'_>) -> Result<(), String> {
         self.out.restore_state(r)?;
         self.fleet.restore_state(r)?;
+        if let Some(l) = self.lateral.as_mut() {
+            r.f64s_into(&mut l.rail_y)?;
+            r.f64s_into(&mut l.rail_vy)?;
+            r.f64s_into(&mut l.ay_max)?;
+            for pk in &mut l.peaks {
+                let mut x = [0.0; 2];
+                r.f64s_into(&mut x)?;
+                *pk = (x[0], x[1]);
+            }
+        }
         for c in &mut self.result.contacts {
             let mut x = [0.0; 3];
             r.f64s_into(&mut x)?;

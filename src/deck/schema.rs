@@ -949,6 +949,14 @@ pub struct TrackSpec {
     pub rigid_after: f64,
     /// Vertical irregularity of the rail top, default none.
     pub irregularity: Option<IrregularitySpec>,
+    /// Spatial decks: the right rail beam; `rail` is then the left one, and the trains'
+    /// preset vehicles run as spatial cars with wheel–rail creep ([wheel_rail]).
+    pub right_rail: Option<String>,
+    /// Spatial track: lateral alignment irregularity (m, to the left), default none.
+    pub alignment: Option<IrregularitySpec>,
+    /// Spatial track: cross-level irregularity (m; the left rail half of it up, the
+    /// right one half down), default none.
+    pub cross_level: Option<IrregularitySpec>,
 }
 
 /// A vertical track irregularity.

@@ -631,6 +631,14 @@ impl Fleet {
         let mut x = vec![0.0; n + nc];
         let mut delta = vec![0.0; nc];
         let pin = (0..n).map(|i| self.k[(i, i)]).fold(1.0, f64::max);
+        let centre: Vec<f64> = self
+            .wheelsets
+            .iter()
+            .map(|w| {
+                let align = self.spatial.as_ref().and_then(|s| s.alignment.as_ref());
+                align.map_or(0.0, |a| a.at(self.contact_x(w.wheels[0], 0.0)))
+            })
+            .collect();
         for (pass, laws) in [(0, &nominal), (1, &laws)] {
             let iterations = if pass == 0 { 1 } else { 100 };
             let mut converged = pass == 0;
@@ -644,12 +652,13 @@ impl Fleet {
                         jac[(i, j)] = self.k[(i, j)];
                     }
                 }
-                // spatial wheelsets stand centred on the track: their lateral and yaw
-                // motions, held by the contact alone, are pinned in the static solve
-                for w in &self.wheelsets {
-                    for d in [w.dofs[0], w.dofs[3]] {
+                // spatial wheelsets stand centred on the track's line (its alignment):
+                // their lateral and yaw motions, held by the contact alone, are pinned
+                // in the static solve
+                for (w, y0) in self.wheelsets.iter().zip(&centre) {
+                    for (d, target) in [(w.dofs[0], *y0), (w.dofs[3], 0.0)] {
                         jac[(d, d)] += pin;
-                        res[(d, 0)] += pin * q[d];
+                        res[(d, 0)] += pin * (q[d] - target);
                     }
                 }
                 for (jc, c) in self.contacts.iter().enumerate() {

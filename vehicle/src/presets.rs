@@ -83,8 +83,8 @@ pub fn crh5() -> PlanarVehicle {
 /// The full length of the CRH5 car of seed Table 6-4 (m), the default car spacing.
 pub const CRH5_LENGTH: f64 = 10.0;
 
-/// The CRH5 car of seed Table 6-4 as a spatial model (31 DOFs): car body and bogie
-/// frames with [y, z, φ, θ, ψ], four wheelsets with [y, z, φ, ψ], primary and secondary
+/// The CRH5 car of seed Table 6-4 as a spatial model (34 DOFs): car body and bogie
+/// frames with [x, y, z, φ, θ, ψ], four wheelsets with [y, z, φ, ψ], primary and secondary
 /// suspensions per side at d₁ = d₂ = 1.10 m with the table's stiffness and damping
 /// along x, y, z (the labels read as in the digest: the second K₂x/"C₂z" pair is the
 /// secondary longitudinal one), one Hertz wheel (R_w = 0.445 m) on each rail at
@@ -94,8 +94,8 @@ pub const CRH5_LENGTH: f64 = 10.0;
 /// h₃ = 0.645 m above them, the secondary suspension h₂ = 0.20 m above the bogie
 /// centre and the car-body centre h₁ = 1.80 m above it (3.09 m above the rail — high
 /// for a real car, used unchanged). The primary suspension acts at the axle-box
-/// (wheelset-centre) height. In symmetric (vertical) motion the model reduces exactly
-/// to [`crh5`].
+/// (wheelset-centre) height. In symmetric (vertical) motion, with the longitudinal
+/// springs taken out, the model reduces to [`crh5`] (vehicle/tests/spatial_car.rs).
 pub fn crh5_spatial(half_spacing: f64) -> SpatialCar {
     let r_w = 0.445;
     let (h1, h2, h3) = (1.80, 0.20, 0.645);

@@ -209,8 +209,47 @@ impl Checker<'_> {
         }
         self.non_negative(k.key("rigid_before"), t.rigid_before, "m");
         self.non_negative(k.key("rigid_after"), t.rigid_after, "m");
-        let ki = k.key("irregularity");
-        match &t.irregularity {
+        if let Some(r) = &t.right_rail {
+            let kr = k.key("right_rail");
+            if d.space != Space::Spatial {
+                self.fail(
+                    kr,
+                    "two rails need `space = \"spatial\"` at the top of the deck".into(),
+                );
+            } else {
+                match (meshes.get(t.rail.as_str()), meshes.get(r.as_str())) {
+                    (_, None) => self.fail(kr, format!("expected the name of a [[beam]], found \"{r}\"")),
+                    (Some(a), Some(b)) if a != b => self.fail(kr, format!("the two rails need the same mesh: give \"{}\" and \"{r}\" the same x0, spans and elements", t.rail)),
+                    _ if r == &t.rail => self.fail(kr, "expected a beam other than `rail` (the left one)".into()),
+                    _ => {}
+                }
+                for v in &d.vehicle {
+                    if v.preset.as_deref() != Some("crh5") {
+                        self.fail(KeyPath::default().key("vehicle"), format!("vehicle \"{}\": spatial tracks run the spatial models of presets only (preset = \"crh5\")", v.name));
+                    }
+                }
+            }
+        }
+        for (key, spec) in [("alignment", &t.alignment), ("cross_level", &t.cross_level)] {
+            if spec.is_some() && t.right_rail.is_none() {
+                self.fail(
+                    k.key(key),
+                    format!("`{key}` acts on a spatial track: give `right_rail`"),
+                );
+            }
+        }
+        for (key, spec) in [
+            ("irregularity", &t.irregularity),
+            ("alignment", &t.alignment),
+            ("cross_level", &t.cross_level),
+        ] {
+            self.irregularity(d, k.key(key), spec.as_ref());
+        }
+    }
+
+    /// An irregularity spec: FRA class, factor, wavelengths and terms, or a readable CSV.
+    fn irregularity(&mut self, d: &Deck, ki: KeyPath, spec: Option<&IrregularitySpec>) {
+        match spec {
             Some(IrregularitySpec::Fra {
                 class,
                 k: kf,
