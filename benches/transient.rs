@@ -6,8 +6,6 @@
 //! Run with `cargo bench --bench transient`; sizes are printed before the timings. Steps
 //! per second = 20 000 / time; DOF·steps per second = DOFs × that.
 
-use fe_core::{Assembler, Coeffs, DofMap};
-use solvers::SymmetricFactor;
 use vbi::deck;
 
 mod common;
@@ -50,21 +48,7 @@ fn transient_2s(bencher: divan::Bencher, spans: usize) {
 /// One forward/back substitution with the factored H = M + γΔt C + βΔt² K.
 #[divan::bench(args = SPANS, sample_count = 20, sample_size = 10)]
 fn floor_substitution(bencher: divan::Bencher, spans: usize) {
-    let b = deck::build(&deck_of(spans), &Default::default());
-    let dofs = DofMap::build(&b.model).unwrap();
-    let asm = Assembler::new(&b.model, &dofs).unwrap();
-    let dt = 1e-4;
-    let h = asm.assemble(
-        &b.model,
-        Coeffs {
-            m: 1.0,
-            c: 0.5 * dt,
-            k: 0.25 * dt * dt,
-        },
-    );
-    let mut fac = SymmetricFactor::analyze(h.symbolic()).unwrap();
-    fac.factor(h.as_ref()).unwrap();
-    let n = dofs.n_eq();
+    let (mut fac, n) = vbi::bench::effective_factor(&deck_of(spans), 1e-4);
     let mut x = vec![1.0; n];
     bencher.bench_local(|| {
         fac.solve_in_place(faer::MatMut::from_column_major_slice_mut(&mut x, n, 1))
@@ -74,21 +58,9 @@ fn floor_substitution(bencher: divan::Bencher, spans: usize) {
 /// One sparse product y = K x.
 #[divan::bench(args = SPANS, sample_count = 20, sample_size = 10)]
 fn floor_matvec(bencher: divan::Bencher, spans: usize) {
-    let b = deck::build(&deck_of(spans), &Default::default());
-    let dofs = DofMap::build(&b.model).unwrap();
-    let asm = Assembler::new(&b.model, &dofs).unwrap();
-    let k = asm.assemble(&b.model, Coeffs::STIFFNESS);
-    let n = dofs.n_eq();
+    let k = vbi::bench::stiffness(&deck_of(spans));
+    let n = k.nrows();
     let x = vec![1.0; n];
     let mut y = vec![0.0; n];
-    bencher.bench_local(|| {
-        faer::sparse::linalg::matmul::sparse_dense_matmul(
-            faer::MatMut::from_column_major_slice_mut(&mut y, n, 1),
-            faer::Accum::Replace,
-            k.as_ref(),
-            faer::MatRef::from_column_major_slice(&x, n, 1),
-            1.0,
-            faer::Par::Seq,
-        )
-    });
+    bencher.bench_local(|| vbi::bench::matvec(&k, &x, &mut y));
 }

@@ -80,6 +80,62 @@ enum Cmd {
         /// The model deck (TOML).
         deck: PathBuf,
     },
+    /// Time the solver on this machine: assembly, factorisation, the per-step floor
+    /// (substitution + K·x), a linear transient and the first modes of double-beam
+    /// viaducts (0.5 m elements, 32 m spans); prints a Markdown table.
+    Bench {
+        /// Viaduct sizes in spans (about 255 DOFs per span), comma-separated.
+        #[arg(long, value_delimiter = ',', default_values_t = [4usize, 39])]
+        spans: Vec<usize>,
+        /// Steps of the transient (Δt = 1e-4 s).
+        #[arg(long, default_value_t = 5000, value_parser = clap::value_parser!(u64).range(1..))]
+        steps: u64,
+        /// Number of modes of the modal analysis.
+        #[arg(long, default_value_t = 20, value_parser = clap::value_parser!(u64).range(1..))]
+        modes: u64,
+        /// Where the analyses write their files (default: a temporary folder).
+        #[arg(long)]
+        out: Option<PathBuf>,
+    },
+}
+
+/// `vbi bench`: the table of [`vbi::bench`] on stdout.
+fn bench(spans: &[usize], steps: usize, modes: usize, out: Option<PathBuf>) -> ExitCode {
+    let out = out.unwrap_or_else(|| std::env::temp_dir().join("vbi-bench"));
+    if let Err(e) = std::fs::create_dir_all(&out) {
+        let _ = writeln!(
+            std::io::stderr(),
+            "error: cannot create {}: {e}",
+            out.display()
+        );
+        return ExitCode::from(EXIT_IO);
+    }
+    if let Some(bad) = spans.iter().find(|&&s| s == 0 || s > 100_000) {
+        let _ = writeln!(
+            std::io::stderr(),
+            "error: --spans: expected 1 to 100000 spans, found {bad}"
+        );
+        return ExitCode::from(EXIT_DECK);
+    }
+    let mut rows = Vec::new();
+    for &s in spans {
+        let _ = writeln!(std::io::stderr(), "viaduct of {s} spans ...");
+        rows.push(vbi::bench::measure(s, steps, modes, &out));
+    }
+    let mut stdout = std::io::stdout();
+    let _ = writeln!(
+        stdout,
+        "vbi {} on {} threads; double-beam viaducts, 0.5 m elements, transient Δt = 1e-4 s (Newmark), modes by shift-invert Lanczos\n",
+        env!("CARGO_PKG_VERSION"),
+        std::thread::available_parallelism().map_or(1, |n| n.get())
+    );
+    match vbi::bench::table(&rows, modes, &mut stdout) {
+        Ok(()) => ExitCode::SUCCESS,
+        Err(e) => {
+            let _ = writeln!(std::io::stderr(), "error: {e}");
+            ExitCode::from(EXIT_IO)
+        }
+    }
 }
 
 const EXIT_DECK: u8 = 2;
@@ -133,6 +189,12 @@ fn main() -> ExitCode {
             shard,
         ),
         Cmd::Merge { deck, out, shards } => merge(&deck, &out, &shards),
+        Cmd::Bench {
+            spans,
+            steps,
+            modes,
+            out,
+        } => bench(&spans, steps as usize, modes as usize, out),
         Cmd::Verify { deck, out } => verify(&deck, &out),
         Cmd::Plot { dir } => match vbi::plot::plot_folder(&dir) {
             Ok(files) => {

@@ -65,3 +65,37 @@ fn every_example_deck_is_valid() {
     }
     assert!(n >= 5);
 }
+
+#[test]
+fn vbi_bench_prints_its_table_of_sizes_and_timings() {
+    // the command runs end to end on a small viaduct and reports the model size and the
+    // floor multiple (timings themselves are benchmarks, not tested); 0 spans is an error
+    let dir = common::scratch("bench");
+    let (code, out, err) = common::vbi(&[
+        "bench",
+        "--spans",
+        "1",
+        "--steps",
+        "50",
+        "--modes",
+        "4",
+        "--out",
+        dir.to_str().unwrap(),
+    ]);
+    assert_eq!(code, 0, "{err}");
+    let row = out
+        .lines()
+        .find(|l| l.starts_with("| 1 |"))
+        .unwrap_or_else(|| panic!("no row in {out}"));
+    let cells: Vec<&str> = row.trim_matches('|').split('|').map(str::trim).collect();
+    assert_eq!(cells.len(), 13, "{row}");
+    assert_eq!(
+        cells[2], "258",
+        "DOFs of one span (2 × 65 nodes × 2 − 2 supports): {row}"
+    );
+    let multiple: f64 = cells[11].parse().unwrap();
+    assert!(multiple.is_finite() && multiple > 0.0, "{row}");
+    let (code, _, err) = common::vbi(&["bench", "--spans", "0"]);
+    assert_eq!(code, 2, "{err}");
+    assert!(err.contains("--spans"), "{err}");
+}

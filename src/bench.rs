@@ -1,0 +1,247 @@
+//! `vbi bench`: what the solver kernels and whole analyses cost on this machine, on the
+//! double-beam viaduct of the benchmarks (`cargo bench`): a floating slab (E = 34.5 GPa,
+//! I = 0.0093 m⁴, ρA = 2275 kg/m) on a layer k = 1e7 N/m², c = 2e4 N·s/m² over a continuous
+//! box girder (I = 8 m⁴, ρA = 20 000 kg/m) on 32 m spans, 64 elements (0.5 m) per span:
+//! about 255 DOFs per span, a realistic element size (the condition number of K then
+//! grows with the length, not with N⁴ of a refined short beam).
+//!
+//! Per model: assembly (pattern and values of K and M), factorisation of the Newmark
+//! effective matrix, the per-step floor (one forward/back substitution with that factor
+//! plus one sparse K·x), a linear Newmark transient under a 170 kN axle at 80 m/s
+//! (Δt = 1e-4 s) as `vbi run` does it, its steps per second, DOF·steps per second and
+//! its cost per step as a multiple of the floor, and the first 20 modes (shift-invert
+//! Lanczos with the Sturm check).
+
+use crate::deck::{self, Deck};
+use fe_core::{Assembler, Coeffs, DofMap, SpMat};
+use solvers::SymmetricFactor;
+use std::io::Write;
+use std::time::Instant;
+
+/// The model part of the viaduct deck (no analyses) for `spans` spans.
+pub fn viaduct_text(spans: usize) -> String {
+    let list = vec!["32.0"; spans].join(", ");
+    format!(
+        r#"
+[[section]]
+name = "slab"
+E = 3.45e10
+I = 0.0093
+rho = 2500
+A = 0.91
+[[section]]
+name = "girder"
+E = 3.45e10
+I = 8.0
+rho = 2500
+A = 8.0
+[[beam]]
+name = "slab"
+section = "slab"
+spans = [{list}]
+elements = 64
+z = 1.0
+start = "free"
+end = "free"
+supports = "free"
+[[beam]]
+name = "girder"
+section = "girder"
+spans = [{list}]
+elements = 64
+start = "simply_supported"
+end = "simply_supported"
+[[layer]]
+name = "pad"
+upper = "slab"
+lower = "girder"
+k = 1e7
+c = 2e4
+"#
+    )
+}
+
+/// The viaduct with a moving 170 kN axle at 80 m/s over `steps` steps of 1e-4 s
+/// (Newmark average acceleration) and a modal analysis of the first `modes` modes.
+pub fn viaduct(spans: usize, steps: usize, modes: usize) -> Deck {
+    let text = viaduct_text(spans)
+        + &format!(
+            r#"
+[[load]]
+type = "moving"
+beam = "slab"
+fz = -1.7e5
+speed = 80.0
+[[analysis]]
+name = "transient"
+type = "transient"
+dt = 1e-4
+duration = {}
+output_every = 100
+points = [{{ name = "mid1", beam = "girder", x = 16.0 }}]
+[[analysis]]
+name = "modes"
+type = "modal"
+modes = {modes}
+method = "lanczos"
+"#,
+            steps as f64 * 1e-4
+        );
+    deck::parse(&text, "viaduct.toml").expect("valid benchmark deck")
+}
+
+/// The Newmark effective matrix H = M + γΔt C + βΔt² K (γ = 1/2, β = 1/4) of a deck,
+/// factored, and its order.
+pub fn effective_factor(d: &Deck, dt: f64) -> (SymmetricFactor, usize) {
+    let b = deck::build(d, &Default::default());
+    let dofs = DofMap::build(&b.model).expect("valid model");
+    let asm = Assembler::new(&b.model, &dofs).expect("valid model");
+    let h = asm.assemble(
+        &b.model,
+        Coeffs {
+            m: 1.0,
+            c: 0.5 * dt,
+            k: 0.25 * dt * dt,
+        },
+    );
+    let mut fac = SymmetricFactor::analyze(h.symbolic()).expect("symbolic factorisation");
+    fac.factor(h.as_ref()).expect("positive definite H");
+    (fac, dofs.n_eq())
+}
+
+/// The stiffness matrix of a deck.
+pub fn stiffness(d: &Deck) -> SpMat {
+    let b = deck::build(d, &Default::default());
+    let dofs = DofMap::build(&b.model).expect("valid model");
+    let asm = Assembler::new(&b.model, &dofs).expect("valid model");
+    asm.assemble(&b.model, Coeffs::STIFFNESS)
+}
+
+/// y = K x (sequential).
+pub fn matvec(k: &SpMat, x: &[f64], y: &mut [f64]) {
+    let n = x.len();
+    faer::sparse::linalg::matmul::sparse_dense_matmul(
+        faer::MatMut::from_column_major_slice_mut(y, n, 1),
+        faer::Accum::Replace,
+        k.as_ref(),
+        faer::MatRef::from_column_major_slice(x, n, 1),
+        1.0,
+        faer::Par::Seq,
+    );
+}
+
+/// The timings of one model (s).
+#[derive(Clone, Debug)]
+pub struct Row {
+    /// Spans of the viaduct.
+    pub spans: usize,
+    /// Nodes, DOFs and non-zeros of K.
+    pub size: (usize, usize, usize),
+    /// DOF map, pattern and values of K and M.
+    pub assembly: f64,
+    /// Symbolic and numeric factorisation of H.
+    pub factor: f64,
+    /// One forward/back substitution (median of repetitions).
+    pub substitution: f64,
+    /// One K·x (median of repetitions).
+    pub matvec: f64,
+    /// The whole transient analysis and its steps.
+    pub transient: (f64, usize),
+    /// The modal analysis.
+    pub modes: f64,
+}
+
+impl Row {
+    /// Wall time per step of the transient over the floor (substitution + K·x).
+    pub fn floor_multiple(&self) -> f64 {
+        self.transient.0 / self.transient.1 as f64 / (self.substitution + self.matvec)
+    }
+}
+
+fn median(mut f: impl FnMut(), reps: usize) -> f64 {
+    let mut t: Vec<f64> = (0..reps)
+        .map(|_| {
+            let s = Instant::now();
+            f();
+            s.elapsed().as_secs_f64()
+        })
+        .collect();
+    t.sort_by(f64::total_cmp);
+    t[reps / 2]
+}
+
+/// Times one viaduct of `spans` spans; the analyses write into `out`.
+pub fn measure(spans: usize, steps: usize, modes: usize, out: &std::path::Path) -> Row {
+    let d = viaduct(spans, steps, modes);
+    let b = deck::build(&d, &Default::default());
+    let t = Instant::now();
+    let dofs = DofMap::build(&b.model).expect("valid model");
+    let asm = Assembler::new(&b.model, &dofs).expect("valid model");
+    let (_k, _m) = (
+        asm.assemble(&b.model, Coeffs::STIFFNESS),
+        asm.assemble(&b.model, Coeffs::MASS),
+    );
+    let assembly = t.elapsed().as_secs_f64();
+    let size = (b.model.nodes.len(), dofs.n_eq(), asm.nnz());
+    let t = Instant::now();
+    let (mut fac, n) = effective_factor(&d, 1e-4);
+    let factor = t.elapsed().as_secs_f64();
+    let mut x = vec![1.0; n];
+    let substitution = median(
+        || fac.solve_in_place(faer::MatMut::from_column_major_slice_mut(&mut x, n, 1)),
+        21,
+    );
+    let k = stiffness(&d);
+    let (xs, mut y) = (vec![1.0; n], vec![0.0; n]);
+    let mv = median(|| matvec(&k, &xs, &mut y), 21);
+    let run = |name: &str| {
+        let a = d
+            .analysis
+            .iter()
+            .find(|a| a.name() == name)
+            .expect("analysis");
+        let t = Instant::now();
+        crate::analysis::run_one(&d, a, Some(out)).expect("benchmark analysis");
+        t.elapsed().as_secs_f64()
+    };
+    Row {
+        spans,
+        size,
+        assembly,
+        factor,
+        substitution,
+        matvec: mv,
+        transient: (run("transient"), steps),
+        modes: run("modes"),
+    }
+}
+
+/// Writes the table of rows (Markdown).
+pub fn table(rows: &[Row], modes: usize, w: &mut impl Write) -> std::io::Result<()> {
+    writeln!(
+        w,
+        "| spans | nodes | DOFs | nnz(K) | assembly (ms) | factor (ms) | substitution (µs) | K·x (µs) | transient steps | steps/s | DOF·steps/s | per step / floor | {modes} modes (s) |"
+    )?;
+    writeln!(w, "|---|---|---|---|---|---|---|---|---|---|---|---|---|")?;
+    for r in rows {
+        let (t, steps) = r.transient;
+        writeln!(
+            w,
+            "| {} | {} | {} | {} | {:.1} | {:.1} | {:.1} | {:.1} | {} | {:.0} | {:.3e} | {:.2} | {:.2} |",
+            r.spans,
+            r.size.0,
+            r.size.1,
+            r.size.2,
+            r.assembly * 1e3,
+            r.factor * 1e3,
+            r.substitution * 1e6,
+            r.matvec * 1e6,
+            steps,
+            steps as f64 / t,
+            r.size.1 as f64 * steps as f64 / t,
+            r.floor_multiple(),
+            r.modes
+        )?;
+    }
+    Ok(())
+}
