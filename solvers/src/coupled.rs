@@ -70,12 +70,19 @@ pub trait PointCoupling {
 }
 
 /// Columns A⁻¹ e_d of a factored matrix, computed on demand, least recently used
-/// dropped beyond a memory budget.
+/// dropped beyond a memory budget. Columns live in slots; the slots of the current
+/// sites are looked up once per step ([`Influence::ensure`]), so the flexibility reads
+/// them by index.
 pub struct Influence {
-    cols: HashMap<usize, (Vec<f64>, u64)>,
+    /// Slot of each cached equation.
+    index: HashMap<usize, usize>,
+    /// Column values, equation and last use of each slot.
+    slots: Vec<(Vec<f64>, usize, u64)>,
     clock: u64,
     budget: usize,
     n: usize,
+    /// The slots of each site's entries in this step.
+    site_slots: Vec<[usize; 4]>,
     /// Columns computed so far (substitutions made).
     pub computed: usize,
 }
@@ -84,77 +91,93 @@ impl Influence {
     /// A cache for n equations holding at most `bytes` of columns (at least 64 columns).
     pub fn new(n: usize, bytes: usize) -> Self {
         Self {
-            cols: HashMap::new(),
+            index: HashMap::new(),
+            slots: Vec::new(),
             clock: 0,
             budget: (bytes / (8 * n.max(1))).max(64),
             n,
+            site_slots: Vec::new(),
             computed: 0,
         }
     }
 
-    /// Makes sure the columns of every equation of `sites` are present.
+    /// Makes sure the columns of every equation of `sites` are present and notes their
+    /// slots (allocation-free once the cache and the site count are settled).
     pub fn ensure(&mut self, fac: &mut SymmetricFactor, sites: &[Site]) {
         self.clock += 1;
-        for s in sites {
-            for (eq, _) in s.entries() {
-                if let Some(c) = self.cols.get_mut(&eq) {
-                    c.1 = self.clock;
-                    continue;
-                }
-                if self.cols.len() >= self.budget {
-                    // drop the least recently used column not needed in this step
-                    if let Some(old) = self
-                        .cols
-                        .iter()
-                        .filter(|(_, c)| c.1 < self.clock)
-                        .min_by_key(|(_, c)| c.1)
-                        .map(|(&k, _)| k)
-                    {
-                        self.cols.remove(&old);
-                    }
-                }
-                let mut col = vec![0.0; self.n];
-                col[eq] = 1.0;
-                fac.solve_in_place(MatMut::from_column_major_slice_mut(&mut col, self.n, 1));
-                self.computed += 1;
-                self.cols.insert(eq, (col, self.clock));
+        self.site_slots.resize(sites.len(), [0; 4]);
+        for (j, s) in sites.iter().enumerate() {
+            for (i, (eq, _)) in s.entries().enumerate() {
+                let slot = match self.index.get(&eq) {
+                    Some(&k) => k,
+                    None => self.fill(fac, eq),
+                };
+                self.slots[slot].2 = self.clock;
+                self.site_slots[j][i] = slot;
             }
         }
     }
 
-    fn col(&self, eq: usize) -> &[f64] {
-        &self.cols[&eq].0
+    /// Computes the column of `eq` into a new slot, or into the least recently used one
+    /// not needed in this step when the budget is spent; returns the slot.
+    fn fill(&mut self, fac: &mut SymmetricFactor, eq: usize) -> usize {
+        let slot = if self.slots.len() < self.budget {
+            self.slots.push((vec![0.0; self.n], eq, 0));
+            self.slots.len() - 1
+        } else {
+            let (k, _) = self
+                .slots
+                .iter()
+                .enumerate()
+                .filter(|(_, c)| c.2 < self.clock)
+                .min_by_key(|(_, c)| c.2)
+                .expect("a column not used in this step");
+            self.index.remove(&self.slots[k].1);
+            self.slots[k].1 = eq;
+            k
+        };
+        let col = &mut self.slots[slot].0;
+        col.fill(0.0);
+        col[eq] = 1.0;
+        fac.solve_in_place(MatMut::from_column_major_slice_mut(col, self.n, 1));
+        self.computed += 1;
+        self.index.insert(eq, slot);
+        slot
     }
 
-    /// w₀_j = Σ_i w_ji (x[e_ji] + c·(A⁻¹ r)[e_ji]) and S_jk = c Σ_i Σ_l w_ji w_kl
-    /// (A⁻¹)[e_ji, e_kl] for the sites (their columns ensured).
+    /// w₀_j = Σ_i w_ji (x[e_ji] + c·a[e_ji]) with a = A⁻¹ r the free solution (solved by
+    /// the caller: one substitution is cheaper than a dot product with every site's
+    /// column), and S_jk = c Σ_i Σ_l w_ji w_kl (A⁻¹)[e_ji, e_kl] for the sites of the last
+    /// [`Influence::ensure`] (symmetric: the upper triangle is computed and mirrored).
     pub fn flexibility(
         &self,
         sites: &[Site],
         x: &[f64],
-        r: &[f64],
+        a: &[f64],
         c: f64,
         w0: &mut [f64],
         mut s: MatMut<'_, f64>,
     ) {
         for (j, sj) in sites.iter().enumerate() {
-            w0[j] = sj
-                .entries()
-                .map(|(e, w)| {
-                    let ar: f64 = self.col(e).iter().zip(r).map(|(a, b)| a * b).sum();
-                    w * (x[e] + c * ar)
-                })
-                .sum();
-            for (k, sk) in sites.iter().enumerate() {
-                s[(j, k)] = c * sk
+            w0[j] = sj.entries().map(|(e, w)| w * (x[e] + c * a[e])).sum();
+            for (k, sk) in sites.iter().enumerate().skip(j) {
+                let v = c * sk
                     .entries()
-                    .map(|(e, wl)| {
-                        let col = self.col(e);
+                    .zip(&self.site_slots[k])
+                    .map(|((_, wl), &slot)| {
+                        let col = &self.slots[slot].0;
                         wl * sj.entries().map(|(d, wi)| wi * col[d]).sum::<f64>()
                     })
                     .sum::<f64>();
+                s[(j, k)] = v;
+                s[(k, j)] = v;
             }
         }
+    }
+
+    /// The cached column of `eq` (ensured).
+    fn col(&self, eq: usize) -> &[f64] {
+        &self.slots[self.index[&eq]].0
     }
 }
 

@@ -141,6 +141,42 @@ fn axpy(y: &mut [f64], a: &SpMat, x: &[f64], s: f64) {
     );
 }
 
+/// Whether M, C and K share one sparsity pattern (they do when one assembler built
+/// them), so that [`subtract_mck`] can stream it once.
+fn one_pattern(sys: &System) -> bool {
+    let (k, m, c) = (sys.k.symbolic(), sys.m.symbolic(), sys.c.symbolic());
+    [m, c]
+        .iter()
+        .all(|s| s.col_ptr() == k.col_ptr() && s.row_idx() == k.row_idx())
+}
+
+/// y −= s·M x + C v + K u: in one pass over the common pattern when `fused` (the step's
+/// three products read the indices once, not three times), else three products.
+fn subtract_mck(
+    y: &mut [f64],
+    sys: System,
+    fused: bool,
+    (s, x): (f64, &[f64]),
+    v: &[f64],
+    u: &[f64],
+) {
+    if !fused {
+        axpy(y, sys.m, x, -s);
+        axpy(y, sys.c, v, -1.0);
+        axpy(y, sys.k, u, -1.0);
+        return;
+    }
+    let pat = sys.k.symbolic();
+    let (cp, ri) = (pat.col_ptr(), pat.row_idx());
+    let (mv, cv, kv) = (sys.m.val(), sys.c.val(), sys.k.val());
+    for j in 0..pat.ncols() {
+        let (xj, vj, uj) = (s * x[j], v[j], u[j]);
+        for p in cp[j]..cp[j + 1] {
+            y[ri[p]] -= mv[p] * xj + cv[p] * vj + kv[p] * uj;
+        }
+    }
+}
+
 /// A uniform time grid: `steps` steps of `dt` (s) from t = 0.
 #[derive(Copy, Clone, Debug, PartialEq)]
 pub struct TimeGrid {
@@ -303,7 +339,9 @@ pub fn integrate_coupled(
     let mut f_new = vec![0.0; n];
     let mut rhs = vec![0.0; n];
     let mut tmp = vec![0.0; n];
+    let mut vt = vec![0.0; n];
     let mut a = vec![0.0; n];
+    let fused = one_pattern(&sys);
     let setup = |e: String| TransientError::Output {
         step: 0,
         time: 0.0,
@@ -376,6 +414,8 @@ pub fn integrate_coupled(
         faer::Mat::<f64>::zeros(nc, nc),
         vec![0.0; nc],
     );
+    // the free solution H⁻¹ r of a coupled step (work vector, allocated once)
+    let mut free_solution = vec![0.0; if coupling.is_some() { n } else { 0 }];
     if first == 1 {
         obs.observe(0, 0.0, &u, &v, &a)
             .map_err(|message| TransientError::Output {
@@ -412,24 +452,23 @@ pub fn integrate_coupled(
         for i in 0..n {
             rhs[i] = (1.0 - af) * f_new[i] + af * f_old[i];
         }
-        axpy(&mut rhs, sys.m, &a, -p.alpha_m);
         for i in 0..n {
-            tmp[i] = v[i] + (1.0 - af) * (1.0 - p.gamma) * dt * a[i];
-        }
-        axpy(&mut rhs, sys.c, &tmp, -1.0);
-        for i in 0..n {
+            vt[i] = v[i] + (1.0 - af) * (1.0 - p.gamma) * dt * a[i];
             tmp[i] = u[i] + (1.0 - af) * (dt * v[i] + (0.5 - p.beta) * dt * dt * a[i]);
         }
-        axpy(&mut rhs, sys.k, &tmp, -1.0);
+        subtract_mck(&mut rhs, sys, fused, (p.alpha_m, &a), &vt, &tmp);
         if let Some(cp) = coupling.as_deref_mut() {
             // tmp = ũ_f: u_f = ũ_f + (1 − αf)βΔt² a_{n+1}
             let (infl, sites, w0, s, pc) = &mut contact;
+            let free = &mut free_solution[..];
             let t_f = t - af * dt;
             for (j, site) in sites.iter_mut().enumerate() {
                 *site = cp.site(j, t_f);
             }
             infl.ensure(&mut fac, sites);
-            infl.flexibility(sites, &tmp, &rhs, ck, w0, s.as_mut());
+            free.copy_from_slice(&rhs);
+            fac.solve_in_place(MatMut::from_column_major_slice_mut(free, n, 1));
+            infl.flexibility(sites, &tmp, free, ck, w0, s.as_mut());
             cp.advance(step, t_f, w0, s.as_ref(), pc)
                 .map_err(|message| TransientError::Coupling {
                     step,
