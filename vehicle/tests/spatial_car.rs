@@ -118,6 +118,7 @@ fn in_vertical_motion_the_spatial_car_is_the_planar_car() {
             .fold(0.0, f64::max);
         assert!(net < 1e-6 * p0, "net lateral force {net} N");
     });
+    eprintln!("found: largest difference {worst:.2e} of the static load");
     assert!(
         worst < 1e-8,
         "largest difference {worst:e} of the static load"
@@ -165,6 +166,10 @@ fn the_car_follows_a_long_alignment_wave_and_rolls_with_the_cross_level() {
         f.contact_displacements(&mut uz);
         roll_err = roll_err.max(((uz[0] - uz[1]) - camp * shape).abs() / camp);
     });
+    eprintln!(
+        "found: track line followed within {follow:.2e}, roll {roll_err:.2e}, Newton's law {:.2e}",
+        newton / hmax
+    );
     assert!(
         follow < 0.03,
         "wheelset 1 off the track line by {follow} of the amplitude"
@@ -198,6 +203,7 @@ fn lateral_motion_decays_below_the_critical_speed_and_hunts_above() {
                 late = late.max(y[2].abs());
             }
         });
+        eprintln!("found: {v} m/s, amplitude {late:.3e} m in the third second");
         if decays {
             assert!(late < 3e-4, "{v} m/s: amplitude {late} in the third second");
         } else {
