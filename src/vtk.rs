@@ -42,8 +42,8 @@ enum Cell {
 /// The model's geometry and what each cell reports.
 pub struct Geometry {
     points: Vec<f64>,
-    /// Equations of (Ux, Uz, Ry) at each point (none for ground points).
-    eqs: Vec<[Option<usize>; 3]>,
+    /// Equations of (Ux, Uz, Ry, Uy) at each point (none for ground points).
+    eqs: Vec<[Option<usize>; 4]>,
     conn: Vec<u64>,
     offsets: Vec<u64>,
     types: Vec<CellType>,
@@ -63,10 +63,10 @@ impl Geometry {
             cells: Vec::new(),
         };
         for (i, n) in model.nodes.iter().enumerate() {
-            g.points.extend_from_slice(&[n.x, 0.0, n.z]);
+            g.points.extend_from_slice(&[n.x, n.y, n.z]);
             let id = fe_core::NodeId(i);
             g.eqs
-                .push([Dof::Ux, Dof::Uz, Dof::Ry].map(|d| dofs.eq(NodeDof::new(id, d))));
+                .push([Dof::Ux, Dof::Uz, Dof::Ry, Dof::Uy].map(|d| dofs.eq(NodeDof::new(id, d))));
         }
         let push = |g: &mut Self, verts: &[u64], t: CellType, cell: Cell| {
             g.conn.extend_from_slice(verts);
@@ -108,8 +108,8 @@ impl Geometry {
                     if nodes.len() == 1 {
                         // to ground: a ground point below the node
                         let n = &model.nodes[nodes[0]];
-                        g.points.extend_from_slice(&[n.x, 0.0, n.z - GROUND_OFFSET]);
-                        g.eqs.push([None; 3]);
+                        g.points.extend_from_slice(&[n.x, n.y, n.z - GROUND_OFFSET]);
+                        g.eqs.push([None; 4]);
                         nodes.push(g.eqs.len() - 1);
                     }
                     let v = [nodes[0] as u64, nodes[1] as u64];
@@ -138,7 +138,7 @@ impl Geometry {
     }
 
     /// A dataset of the model in state (u, v, a) over the equations: point data
-    /// `displacement`, `velocity`, `acceleration` (3-vectors: x, 0, z) and `rotation`
+    /// `displacement`, `velocity`, `acceleration` (3-vectors: x, y, z; y is 0 in plane models) and `rotation`
     /// (Ry, rad); cell data `element_type` ([`code`]), `layer_k` (N/m²), `layer_c`
     /// (N·s/m²), `layer_q` (N/m, k Δw + c Δẇ at the connector's station, upper minus
     /// lower) and `bending_moment` (N·m, EI w'' at the element's middle).
@@ -147,7 +147,7 @@ impl Geometry {
         let vec3 = |x: &[f64]| -> Vec<f64> {
             self.eqs
                 .iter()
-                .flat_map(|e| [at(x, e[0]), 0.0, at(x, e[1])])
+                .flat_map(|e| [at(x, e[0]), at(x, e[3]), at(x, e[1])])
                 .collect()
         };
         let rotation: Vec<f64> = self.eqs.iter().map(|e| at(u, e[2])).collect();
