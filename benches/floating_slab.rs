@@ -5,9 +5,13 @@
 //! spatial vehicles with creep on the spatial model (ch7_v100_spatial.toml: two rails,
 //! alignment and cross-level too). The whole analysis as `vbi run` does it, with its
 //! history, vehicle and control CSVs but without VTK and plots. Run with
-//! `cargo bench --bench floating_slab`; the model sizes are printed first.
+//! `cargo bench --bench floating_slab`; the model sizes are printed first. The per-step
+//! floor of each structure: one forward/back substitution with its factored effective
+//! matrix and one K·x (`floor_*`).
 
 use vbi::deck;
+
+mod common;
 
 fn deck(path: &str) -> deck::Deck {
     let text = std::fs::read_to_string(path).expect("example deck");
@@ -67,4 +71,20 @@ fn ch7_v100(bencher: divan::Bencher, analysis: &str) {
 #[divan::bench(args = ["passive", "semi_active"], sample_count = 3, sample_size = 1)]
 fn ch7_v100_spatial(bencher: divan::Bencher, analysis: &str) {
     run(SPATIAL, analysis, bencher);
+}
+
+fn model(name: &str) -> deck::Deck {
+    deck(if name == "plane" { PLANE } else { SPATIAL })
+}
+
+/// One forward/back substitution with the factored H = M + γΔt C + βΔt² K of each model.
+#[divan::bench(args = ["plane", "spatial"], sample_count = 20, sample_size = 20)]
+fn floor_substitution(bencher: divan::Bencher, name: &str) {
+    common::bench_substitution(bencher, &model(name));
+}
+
+/// One sparse product y = K x of each model.
+#[divan::bench(args = ["plane", "spatial"], sample_count = 20, sample_size = 20)]
+fn floor_matvec(bencher: divan::Bencher, name: &str) {
+    common::bench_matvec(bencher, &model(name));
 }

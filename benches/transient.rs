@@ -48,19 +48,11 @@ fn transient_2s(bencher: divan::Bencher, spans: usize) {
 /// One forward/back substitution with the factored H = M + γΔt C + βΔt² K.
 #[divan::bench(args = SPANS, sample_count = 20, sample_size = 10)]
 fn floor_substitution(bencher: divan::Bencher, spans: usize) {
-    let (mut fac, n) = vbi::bench::effective_factor(&deck_of(spans), 1e-4);
-    let mut x = vec![1.0; n];
-    bencher.bench_local(|| {
-        fac.solve_in_place(faer::MatMut::from_column_major_slice_mut(&mut x, n, 1))
-    });
+    common::bench_substitution(bencher, &deck_of(spans));
 }
 
 /// One sparse product y = K x.
 #[divan::bench(args = SPANS, sample_count = 20, sample_size = 10)]
 fn floor_matvec(bencher: divan::Bencher, spans: usize) {
-    let k = vbi::bench::stiffness(&deck_of(spans));
-    let n = k.nrows();
-    let x = vec![1.0; n];
-    let mut y = vec![0.0; n];
-    bencher.bench_local(|| vbi::bench::matvec(&k, &x, &mut y));
+    common::bench_matvec(bencher, &deck_of(spans));
 }

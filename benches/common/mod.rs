@@ -111,3 +111,21 @@ seed = 7
     }
     s
 }
+
+/// Benchmarks one forward/back substitution with the factored Newmark effective matrix
+/// of a deck (Δt = 1e-4 s): the first half of the per-step floor.
+pub fn bench_substitution(bencher: divan::Bencher, d: &vbi::deck::Deck) {
+    let (mut fac, n) = vbi::bench::effective_factor(d, 1e-4);
+    let mut x = vec![1.0; n];
+    bencher.bench_local(|| {
+        fac.solve_in_place(faer::MatMut::from_column_major_slice_mut(&mut x, n, 1))
+    });
+}
+
+/// Benchmarks one sparse product y = K x of a deck: the second half of the floor.
+pub fn bench_matvec(bencher: divan::Bencher, d: &vbi::deck::Deck) {
+    let k = vbi::bench::stiffness(d);
+    let n = k.nrows();
+    let (x, mut y) = (vec![1.0; n], vec![0.0; n]);
+    bencher.bench_local(|| vbi::bench::matvec(&k, &x, &mut y));
+}

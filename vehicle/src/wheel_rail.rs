@@ -243,11 +243,14 @@ impl TrackGeometry {
         ))
     }
 
-    /// The contacts tabulated over y ∈ [−y_max, y_max] (m) every `step` (m).
+    /// The contacts tabulated over y ∈ [−y_max, y_max] (m) every `step` (m); the rows
+    /// are independent searches, solved in parallel (the same table on any thread count).
     pub fn table(&self, y_max: f64, step: f64) -> Result<ContactTable, String> {
+        use rayon::prelude::*;
         let rail = self.placed_rail();
         let n = (y_max / step).round() as usize;
         let rows = (0..=2 * n)
+            .into_par_iter()
             .map(|i| self.solve_on(&rail, -y_max + step * i as f64))
             .collect::<Result<Vec<_>, _>>()?;
         Ok(ContactTable {
