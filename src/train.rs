@@ -243,13 +243,16 @@ pub struct TrackCoupling {
     every: usize,
     dt: f64,
     frames: Option<crate::vtk::VehicleFrames>,
-    /// Work rows: body z, vz, az, x, pitch, level; contact x, uz; suspension forces.
+    /// Work rows: body z, vz, az, x, pitch, level, uy, ay; contact x, uz, y; suspension forces.
     z: Vec<f64>,
     bx: Vec<f64>,
     pitch: Vec<f64>,
     level: Vec<usize>,
     cx: Vec<f64>,
     cz: Vec<f64>,
+    cy: Vec<f64>,
+    uy: Vec<f64>,
+    ay: Vec<f64>,
     vz: Vec<f64>,
     az: Vec<f64>,
     fs: Vec<f64>,
@@ -402,6 +405,9 @@ impl TrackCoupling {
             level: vec![0; nb],
             cx: vec![0.0; nc],
             cz: vec![0.0; nc],
+            cy: vec![0.0; nc],
+            uy: vec![0.0; nb],
+            ay: vec![0.0; nb],
             z: vec![0.0; nb],
             vz: vec![0.0; nb],
             az: vec![0.0; nb],
@@ -446,6 +452,8 @@ impl TrackCoupling {
             self.fleet
                 .body_placement(t, &mut self.bx, &mut self.pitch, &mut self.level);
             self.fleet.contact_displacements(&mut self.cz);
+            self.fleet.contact_lateral(&mut self.cy);
+            self.fleet.body_lateral(&mut self.uy, &mut self.ay);
             for (j, x) in self.cx.iter_mut().enumerate() {
                 *x = self.fleet.contact_x(j, t);
             }
@@ -457,8 +465,11 @@ impl TrackCoupling {
                     body_uz: &self.z,
                     body_pitch: &self.pitch,
                     body_az: &self.az,
+                    body_uy: &self.uy,
+                    body_ay: &self.ay,
                     body_level: &self.level,
                     contact_x: &self.cx,
+                    contact_y: &self.cy,
                     contact_uz: &self.cz,
                     contact_p: self.fleet.forces(),
                 },

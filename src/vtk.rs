@@ -357,8 +357,10 @@ pub type SharedPvd = std::rc::Rc<std::cell::RefCell<Pvd>>;
 
 /// Moving vehicles as their own dataset (part 1 of the series' frames): a vertex per
 /// body centre (at a schematic height above the rail: 0.5 m plus 1 m per suspension
-/// level) and per contact, with point data `displacement` (0, 0, uz), `pitch` (rad),
-/// `acceleration` (0, 0, az) and `contact_force` (N, on the wheel; zero at bodies).
+/// level) and per contact (at its lateral position: the rail of a spatial car's wheel),
+/// with point data `displacement` (0, uy, uz), `pitch` (rad), `acceleration`
+/// (0, ay, az) and `contact_force` (N, on the wheel; zero at bodies); uy, ay are 0 for
+/// plane vehicles.
 pub struct VehicleFrames {
     pvd: SharedPvd,
     dir: PathBuf,
@@ -377,10 +379,16 @@ pub struct VehicleState<'a> {
     pub body_pitch: &'a [f64],
     /// Body vertical acceleration (m/s²).
     pub body_az: &'a [f64],
+    /// Body lateral displacement (m; 0 for plane vehicles).
+    pub body_uy: &'a [f64],
+    /// Body lateral acceleration (m/s²; 0 for plane vehicles).
+    pub body_ay: &'a [f64],
     /// Suspension level of each body (0: carries a contact).
     pub body_level: &'a [usize],
     /// Contact positions (m).
     pub contact_x: &'a [f64],
+    /// Lateral position of each contact (m; 0 for plane vehicles).
+    pub contact_y: &'a [f64],
     /// Displacement of each contact's body point (m).
     pub contact_uz: &'a [f64],
     /// Contact forces (N).
@@ -413,13 +421,13 @@ impl VehicleFrames {
         for i in 0..nb {
             let z = self.rail_z + 0.5 + s.body_level[i] as f64;
             points.extend_from_slice(&[s.body_x[i], 0.0, z]);
-            disp.extend_from_slice(&[0.0, 0.0, s.body_uz[i]]);
-            acc.extend_from_slice(&[0.0, 0.0, s.body_az[i]]);
+            disp.extend_from_slice(&[0.0, s.body_uy[i], s.body_uz[i]]);
+            acc.extend_from_slice(&[0.0, s.body_ay[i], s.body_az[i]]);
             pitch.push(s.body_pitch[i]);
             force.push(0.0);
         }
         for j in 0..s.contact_x.len() {
-            points.extend_from_slice(&[s.contact_x[j], 0.0, self.rail_z]);
+            points.extend_from_slice(&[s.contact_x[j], s.contact_y[j], self.rail_z]);
             disp.extend_from_slice(&[0.0, 0.0, s.contact_uz[j]]);
             acc.extend_from_slice(&[0.0, 0.0, 0.0]);
             pitch.push(0.0);

@@ -50,3 +50,44 @@ fn spatial_cars_on_the_spatial_bridge_give_the_vertical_models_response() {
     assert!(q.is_finite() && q > 0.0, "Y/Q {q}");
     assert!(v["ay_abs_max_m_s2"].as_f64().unwrap() > 0.0);
 }
+
+#[test]
+fn spatial_wheels_are_drawn_on_their_rails_in_the_vtk_frames() {
+    // the vehicle part of each VTK frame puts a spatial car's wheels at ±b (+ the
+    // wheelset's lateral displacement, under 12 mm; b = 0.74638 m from the contact table)
+    let text = passive_only(&common::example("ch7_v100_spatial.toml"), "0.02")
+        + "\n[output]\nvtk = true\nvtk_every = 100\n";
+    let (code, err, _) = common::run_text("spatial_track_vtk", &text);
+    assert_eq!(code, 0, "{err}");
+    let out = common::out_dir("spatial_track_vtk");
+    let dir = out.join("passive_vtk");
+    let mut checked = 0;
+    for e in std::fs::read_dir(&dir).unwrap() {
+        let file = e.unwrap().path();
+        if !file.to_string_lossy().contains("_vehicles_") {
+            continue;
+        }
+        let v = vtkio::Vtk::import(&file).unwrap();
+        let vtkio::model::DataSet::UnstructuredGrid { pieces, .. } = v.data else {
+            panic!("unstructured grid")
+        };
+        let vtkio::model::Piece::Inline(piece) = &pieces[0] else {
+            panic!("inline piece")
+        };
+        let pts: Vec<f64> = piece.points.cast_into().unwrap();
+        // 3 cars × 7 bodies, then 3 × 8 wheels alternating left, right
+        let wheels = &pts[3 * 21..];
+        assert_eq!(wheels.len(), 3 * 24);
+        for (w, p) in wheels.chunks(3).enumerate() {
+            let side = if w % 2 == 0 { 1.0 } else { -1.0 };
+            assert!(
+                (p[1] - side * 0.74638).abs() < 0.012,
+                "{}: wheel {w} at y = {}",
+                file.display(),
+                p[1]
+            );
+        }
+        checked += 1;
+    }
+    assert!(checked >= 2, "vehicle frames found: {checked}");
+}

@@ -401,6 +401,17 @@ impl Fleet {
         self.spatial = Some(s);
     }
 
+    /// Lateral position of each contact (m): a spatial wheel's nominal position ±b plus
+    /// its wheelset's lateral displacement; 0 for plane contacts.
+    pub fn contact_lateral(&self, out: &mut [f64]) {
+        out.fill(0.0);
+        for w in &self.wheelsets {
+            let y = self.u[w.dofs[0]];
+            out[w.wheels[0]] = w.half_spacing + y;
+            out[w.wheels[1]] = -w.half_spacing + y;
+        }
+    }
+
     /// Moves every wheelset laterally by y (m): the initial disturbance of a stability
     /// run.
     /// Each wheelset takes the lift and roll of its rigid contact there (so its wheels
