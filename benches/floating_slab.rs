@@ -25,28 +25,7 @@ const SPATIAL: &str = "examples/decks/ch7_v100_spatial.toml";
 
 fn main() {
     for path in [PLANE, SPATIAL] {
-        let d = deck(path);
-        let b = deck::build(&d, &Default::default());
-        let dofs = fe_core::DofMap::build(&b.model).unwrap();
-        let asm = fe_core::Assembler::new(&b.model, &dofs).unwrap();
-        if let Some(deck::Analysis::Transient {
-            dt,
-            duration,
-            trains,
-            ..
-        }) = d.analysis.iter().find(|a| a.name() == "passive")
-        {
-            let fleet = vehicle::Fleet::new(&vbi::train::trains(&d, trains, None)).unwrap();
-            eprintln!(
-                "{path}: structure {} nodes, {} DOFs, {} non-zeros of K; vehicles {} DOFs, {} wheel contacts; {} steps",
-                b.model.nodes.len(),
-                dofs.n_eq(),
-                asm.nnz(),
-                fleet.dofs(),
-                fleet.contacts(),
-                (duration / dt).round()
-            );
-        }
+        common::print_train_size(path, &deck(path), "passive");
     }
     divan::main();
 }

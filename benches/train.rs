@@ -53,28 +53,8 @@ const CASES: [&str; 2] = ["three_trains", "eight_car_unit"];
 fn main() {
     for c in CASES {
         let d = deck_of(c);
-        let b = deck::build(&d, &Default::default());
-        let dofs = fe_core::DofMap::build(&b.model).unwrap();
-        let asm = fe_core::Assembler::new(&b.model, &dofs).unwrap();
-        let deck::Analysis::Transient {
-            dt,
-            duration,
-            trains,
-            ..
-        } = &d.analysis[0]
-        else {
-            unreachable!()
-        };
-        let fleet = vehicle::Fleet::new(&vbi::train::trains(&d, trains, None)).unwrap();
-        eprintln!(
-            "{c}: structure {} nodes, {} DOFs, {} non-zeros of K; vehicles {} DOFs, {} contacts; {} steps",
-            b.model.nodes.len(),
-            dofs.n_eq(),
-            asm.nnz(),
-            fleet.dofs(),
-            fleet.contacts(),
-            (duration / dt).round()
-        );
+        let name = d.analysis[0].name().to_string();
+        common::print_train_size(c, &d, &name);
     }
     divan::main();
 }

@@ -12,23 +12,9 @@ mod common;
 
 const SPANS: [usize; 3] = [4, 39, 390];
 
+/// The viaduct of `vbi bench` with its 2 s transient (its first analysis).
 fn deck_of(spans: usize) -> deck::Deck {
-    let text = common::viaduct_text(spans)
-        + r#"
-[[load]]
-type = "moving"
-beam = "slab"
-fz = -1.7e5
-speed = 80.0
-[[analysis]]
-name = "t"
-type = "transient"
-dt = 1e-4
-duration = 2.0
-output_every = 100
-points = [{ name = "mid1", beam = "girder", x = 16.0 }]
-"#;
-    deck::parse(&text, "viaduct.toml").expect("valid benchmark deck")
+    vbi::bench::viaduct(spans, 20_000, 20)
 }
 
 fn main() {

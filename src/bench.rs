@@ -85,7 +85,7 @@ type = "modal"
 modes = {modes}
 method = "lanczos"
 "#,
-            steps as f64 * 1e-4
+            steps as f64 / 1e4
         );
     deck::parse(&text, "viaduct.toml").expect("valid benchmark deck")
 }

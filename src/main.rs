@@ -138,6 +138,18 @@ fn bench(spans: &[usize], steps: usize, modes: usize, out: Option<PathBuf>) -> E
     }
 }
 
+/// Writes OUT/summary.json (atomically); the I/O exit status after saying why.
+fn write_summary(out: &std::path::Path, summary: &serde_json::Value) -> Result<(), ExitCode> {
+    let text = serde_json::to_string_pretty(summary).expect("JSON of plain values");
+    output::write_atomic(&out.join("summary.json"), &text).map_err(|e| {
+        eprintln!(
+            "error: cannot write {}: {e}",
+            out.join("summary.json").display()
+        );
+        ExitCode::from(EXIT_IO)
+    })
+}
+
 const EXIT_DECK: u8 = 2;
 const EXIT_SOLVE: u8 = 3;
 const EXIT_IO: u8 = 4;
@@ -466,13 +478,8 @@ fn run(
             }
         }
     }
-    let text = serde_json::to_string_pretty(&summary).expect("JSON of plain values");
-    if let Err(e) = output::write_atomic(&out.join("summary.json"), &text) {
-        eprintln!(
-            "error: cannot write {}: {e}",
-            out.join("summary.json").display()
-        );
-        return ExitCode::from(EXIT_IO);
+    if let Err(code) = write_summary(out, &summary) {
+        return code;
     }
     let mut plots = Vec::new();
     if d.output.as_ref().is_some_and(|o| o.plots) {
@@ -625,13 +632,8 @@ fn merge(deck_path: &std::path::Path, out: &std::path::Path, shards: &[PathBuf])
     }
     let mut summary = summaries[first].clone();
     summary["analyses"] = serde_json::Value::Object(analyses);
-    let text = serde_json::to_string_pretty(&summary).expect("JSON of plain values");
-    if let Err(e) = output::write_atomic(&out.join("summary.json"), &text) {
-        eprintln!(
-            "error: cannot write {}: {e}",
-            out.join("summary.json").display()
-        );
-        return ExitCode::from(EXIT_IO);
+    if let Err(code) = write_summary(out, &summary) {
+        return code;
     }
     let _ = writeln!(
         std::io::stdout(),

@@ -129,3 +129,30 @@ pub fn bench_matvec(bencher: divan::Bencher, d: &vbi::deck::Deck) {
     let (x, mut y) = (vec![1.0; n], vec![0.0; n]);
     bencher.bench_local(|| vbi::bench::matvec(&k, &x, &mut y));
 }
+
+/// Prints the structure (nodes, DOFs, non-zeros of K) and vehicle (DOFs, contacts) sizes
+/// and the steps of a deck's transient train analysis `analysis`.
+pub fn print_train_size(label: &str, d: &vbi::deck::Deck, analysis: &str) {
+    let b = vbi::deck::build(d, &Default::default());
+    let dofs = fe_core::DofMap::build(&b.model).unwrap();
+    let asm = fe_core::Assembler::new(&b.model, &dofs).unwrap();
+    let Some(vbi::deck::Analysis::Transient {
+        dt,
+        duration,
+        trains,
+        ..
+    }) = d.analysis.iter().find(|a| a.name() == analysis)
+    else {
+        panic!("{label}: no transient analysis \"{analysis}\"")
+    };
+    let fleet = vehicle::Fleet::new(&vbi::train::trains(d, trains, None)).unwrap();
+    eprintln!(
+        "{label}: structure {} nodes, {} DOFs, {} non-zeros of K; vehicles {} DOFs, {} wheel contacts; {} steps",
+        b.model.nodes.len(),
+        dofs.n_eq(),
+        asm.nnz(),
+        fleet.dofs(),
+        fleet.contacts(),
+        (duration / dt).round()
+    );
+}
