@@ -1,9 +1,10 @@
 //! Benchmark (issues 9, 11): the seed's Chapter 7 run — three CRH5 trains at 100 m/s over
 //! the 32 m floating-slab bridge, Hertz contacts, FRA class 6 irregularity — passive and
 //! with the semi-active MRN layer: vertical-plane vehicles on the plane model
-//! (examples/decks/ch7_v100.toml: rail on pads, slab, MRN layer, girder, embankments) and
-//! spatial vehicles with creep on the spatial model (ch7_v100_spatial.toml: two rails,
-//! alignment and cross-level too). The whole analysis as `vbi run` does it, with its
+//! (examples/decks/ch7_v100.toml: rail on pads, slab, MRN layer, girder, embankments),
+//! spatial vehicles with creep on the same plane model (ch7_v100_spatial_cars.toml: a
+//! laterally rigid track, alignment and cross-level too) and on the spatial model
+//! (ch7_v100_spatial.toml: two rails with lateral and torsional slab and girder). The whole analysis as `vbi run` does it, with its
 //! history, vehicle and control CSVs but without VTK and plots. Run with
 //! `cargo bench --bench floating_slab`; the model sizes are printed first. The per-step
 //! floor of each structure: one forward/back substitution with its factored effective
@@ -21,10 +22,11 @@ fn deck(path: &str) -> deck::Deck {
 }
 
 const PLANE: &str = "examples/decks/ch7_v100.toml";
+const SPATIAL_CARS: &str = "examples/decks/ch7_v100_spatial_cars.toml";
 const SPATIAL: &str = "examples/decks/ch7_v100_spatial.toml";
 
 fn main() {
-    for path in [PLANE, SPATIAL] {
+    for path in [PLANE, SPATIAL_CARS, SPATIAL] {
         common::print_train_size(path, &deck(path), "passive");
     }
     divan::main();
@@ -45,6 +47,11 @@ fn run(path: &str, analysis: &str, bencher: divan::Bencher) {
 #[divan::bench(args = ["passive", "semi_active", "semi_active_lag"], sample_count = 5, sample_size = 1)]
 fn ch7_v100(bencher: divan::Bencher, analysis: &str) {
     run(PLANE, analysis, bencher);
+}
+
+#[divan::bench(args = ["passive", "semi_active"], sample_count = 5, sample_size = 1)]
+fn ch7_v100_spatial_cars(bencher: divan::Bencher, analysis: &str) {
+    run(SPATIAL_CARS, analysis, bencher);
 }
 
 #[divan::bench(args = ["passive", "semi_active"], sample_count = 3, sample_size = 1)]

@@ -81,11 +81,11 @@ pub fn planar_vehicle(v: &VehicleSpec) -> PlanarVehicle {
     }
 }
 
-/// The named trains of a validated deck, at speed `speed` when given; on a spatial
-/// track (`right_rail`) their preset cars are spatial ones with contact points
-/// ±`half_spacing` (m) apart.
+/// The named trains of a validated deck, at speed `speed` when given; with spatial cars
+/// (`right_rail` or `spatial_vehicles`) their preset cars are spatial ones with contact
+/// points ±`half_spacing` (m) apart.
 pub fn trains(d: &Deck, names: &[String], speed: Option<f64>) -> Vec<Train> {
-    let spatial = d.track.as_ref().is_some_and(|t| t.right_rail.is_some());
+    let spatial = d.track.as_ref().is_some_and(|t| t.spatial_cars());
     let half_spacing = spatial.then(|| {
         let (_, t, _) = crate::lateral::geometry(d).expect("validated wheel–rail geometry");
         half_spacing(&t)
@@ -214,10 +214,13 @@ pub struct VehicleResult {
     pub bodies_lateral: Vec<(String, f64)>,
 }
 
-/// The lateral wheel forces of spatial cars as channels after the vertical ones: the
-/// rails' lateral displacement and velocity under each wheel at the last balance point,
-/// and work rows of a step.
+/// The lateral wheel forces of spatial cars: on two rail beams channels after the
+/// vertical ones, with the rails' lateral displacement and velocity under each wheel at
+/// the last balance point; on the one rail beam of a plane deck the rails stand still
+/// laterally (no channels, both zero).
 struct LateralChannels {
+    /// Whether the rails move laterally (two rail beams with lateral DOFs).
+    coupled: bool,
     rail_y: Vec<f64>,
     rail_vy: Vec<f64>,
     w0v: Vec<f64>,
@@ -307,9 +310,9 @@ impl TrackCoupling {
                 ]
             })
             .collect();
-        let geometry = match track.right_rail {
-            Some(_) => Some(crate::lateral::geometry(d)?),
-            None => None,
+        let geometry = match track.spatial_cars() {
+            true => Some(crate::lateral::geometry(d)?),
+            false => None,
         };
         let spacing = geometry.as_ref().map(|(_, t, _)| half_spacing(t));
         let mut fleet =
@@ -382,6 +385,7 @@ impl TrackCoupling {
             bodies_lateral: Vec::new(),
         };
         let lateral = spatial.then(|| LateralChannels {
+            coupled: track.right_rail.is_some(),
             rail_y: vec![0.0; nc],
             rail_vy: vec![0.0; nc],
             w0v: vec![0.0; nc],
@@ -538,15 +542,17 @@ impl TrackCoupling {
 }
 
 impl PointCoupling for TrackCoupling {
-    /// The vertical channels, then on a spatial track one lateral channel per wheel.
+    /// The vertical channels, then on two rail beams one lateral channel per wheel.
     fn contacts(&self) -> usize {
-        self.fleet.contacts() * if self.lateral.is_some() { 2 } else { 1 }
+        let coupled = self.lateral.as_ref().is_some_and(|l| l.coupled);
+        self.fleet.contacts() * if coupled { 2 } else { 1 }
     }
 
     fn site(&self, j: usize, t: f64) -> Site {
         let nv = self.fleet.contacts();
         let (wheel, plane) = if j < nv { (j, 0) } else { (j - nv, 1) };
-        let rail = usize::from(self.fleet.contact_side(wheel) < 0.0);
+        let right = usize::from(self.fleet.contact_side(wheel) < 0.0);
+        let rail = right.min(self.rails.len() - 1);
         let mut s = Site::default();
         if let Some((e, xi)) = self.mesh.locate(self.fleet.contact_x(wheel, t)) {
             let n = hermite::shape(xi, self.mesh.x[e + 1] - self.mesh.x[e]);
@@ -576,7 +582,7 @@ impl PointCoupling for TrackCoupling {
         }
         p.fill(0.0);
         p[..nv].copy_from_slice(self.fleet.forces());
-        if let Some(l) = self.lateral.as_mut() {
+        if let Some(l) = self.lateral.as_mut().filter(|l| l.coupled) {
             // the rails' lateral displacement under the wheels at rest
             for j in 0..nv {
                 l.rail_y[j] = w0[nv + j] - (0..nv).map(|k| s[(nv + j, k)] * p[k]).sum::<f64>();
@@ -599,7 +605,13 @@ impl PointCoupling for TrackCoupling {
         p: &mut [f64],
     ) -> Result<(), String> {
         let nv = self.fleet.contacts();
-        let Some(l) = self.lateral.as_mut() else {
+        if let Some(l) = &self.lateral {
+            // lateral forces from the predicted motion (explicit in the step)
+            self.fleet
+                .lateral_forces(t_f, &l.rail_y, &l.rail_vy)
+                .map_err(|e| e.to_string())?;
+        }
+        let Some(l) = self.lateral.as_mut().filter(|l| l.coupled) else {
             p.copy_from_slice(
                 self.fleet
                     .advance(step, t_f, w0, s)
@@ -609,13 +621,8 @@ impl PointCoupling for TrackCoupling {
                 .record(step, step as f64 * self.dt)
                 .map_err(|e| format!("cannot write the vehicle history: {e}"));
         };
-        // lateral forces from the predicted motion (explicit in the step), then the
-        // vertical contacts with the rails' vertical response to them
-        let h = self
-            .fleet
-            .lateral_forces(t_f, &l.rail_y, &l.rail_vy)
-            .map_err(|e| e.to_string())?;
-        p[nv..].copy_from_slice(h);
+        // the vertical contacts with the rails' vertical response to the lateral forces
+        p[nv..].copy_from_slice(self.fleet.lateral());
         for j in 0..nv {
             l.w0v[j] = w0[j] - (0..nv).map(|k| s[(j, nv + k)] * p[nv + k]).sum::<f64>();
         }

@@ -1,6 +1,6 @@
 //! Spatial CRH5 cars on the spatial floating-slab bridge (examples/decks/
-//! ch7_v100_spatial.toml) against the vertical-plane model of the same bridge
-//! (ch7_v100.toml).
+//! ch7_v100_spatial.toml) and on the plane one (ch7_v100_spatial_cars.toml) against the
+//! vertical-plane model of the same bridge (ch7_v100.toml).
 
 mod common;
 
@@ -18,37 +18,46 @@ fn passive_only(text: &str, duration: &str) -> String {
 }
 
 #[test]
-fn spatial_cars_on_the_spatial_bridge_give_the_vertical_models_response() {
+fn spatial_cars_give_the_vertical_models_response_on_either_bridge() {
     // Consistency across models: the train's vertical loads are symmetric but for the
-    // cross-level irregularity and the cars' roll, so slab and girder midspan peaks of the
-    // spatial model (two rails, slab and girder with torsion, 34-DOF cars with creep,
-    // vertical + alignment + cross-level irregularity) lie within 2 % of the plane
-    // model's (one two-rail beam, 10-DOF cars, vertical irregularity). Found (0.4 s):
-    // within 0.5 %. The wheels' lateral forces and Y/Q reach summary.json, finite.
-    let spatial = passive_only(&common::example("ch7_v100_spatial.toml"), "0.4");
+    // cross-level irregularity and the cars' roll, so slab and girder midspan peaks with
+    // spatial cars (34 DOFs each, creep, vertical + alignment + cross-level irregularity)
+    // lie within 2 % of the plane model's (10-DOF cars, vertical irregularity), both on
+    // the spatial bridge (two rails, slab and girder with torsion; ch7_v100_spatial.toml)
+    // and on the plane bridge with a laterally rigid track (both wheels of a wheelset on
+    // the one two-rail beam; ch7_v100_spatial_cars.toml). Found (0.4 s): within 0.5 % on
+    // either. The wheels' lateral forces and Y/Q reach summary.json, finite.
     let plane = passive_only(&common::example("ch7_v100.toml"), "0.4");
-    let (c1, e1, s1) = common::run_text("spatial_track_3d", &spatial);
-    assert_eq!(c1, 0, "{e1}");
-    let (c2, e2, s2) = common::run_text("spatial_track_2d", &plane);
-    assert_eq!(c2, 0, "{e2}");
-    let (s1, s2) = (s1.unwrap(), s2.unwrap());
-    let (a, b) = (&s1["analyses"]["passive"], &s2["analyses"]["passive"]);
-    for point in ["slab_mid", "girder_mid"] {
-        let (x, y) = (
-            a["points"][point]["uz_abs_max_m"].as_f64().unwrap(),
-            b["points"][point]["uz_abs_max_m"].as_f64().unwrap(),
-        );
-        assert!(
-            (x / y - 1.0).abs() < 0.02,
-            "{point}: spatial {x} m vs plane {y} m"
-        );
+    let (c, e, s) = common::run_text("spatial_track_2d", &plane);
+    assert_eq!(c, 0, "{e}");
+    let s = s.unwrap();
+    let b = &s["analyses"]["passive"];
+    for (deck, out) in [
+        ("ch7_v100_spatial.toml", "spatial_track_3d"),
+        ("ch7_v100_spatial_cars.toml", "spatial_track_cars"),
+    ] {
+        let spatial = passive_only(&common::example(deck), "0.4");
+        let (c, e, s) = common::run_text(out, &spatial);
+        assert_eq!(c, 0, "{deck}: {e}");
+        let s = s.unwrap();
+        let a = &s["analyses"]["passive"];
+        for point in ["slab_mid", "girder_mid"] {
+            let (x, y) = (
+                a["points"][point]["uz_abs_max_m"].as_f64().unwrap(),
+                b["points"][point]["uz_abs_max_m"].as_f64().unwrap(),
+            );
+            assert!(
+                (x / y - 1.0).abs() < 0.02,
+                "{deck}, {point}: spatial cars {x} m vs plane {y} m"
+            );
+        }
+        let v = &a["vehicle"];
+        assert_eq!(v["dofs"].as_u64(), Some(3 * 34), "{deck}");
+        assert_eq!(v["wheels_lateral"].as_object().unwrap().len(), 24, "{deck}");
+        let q = v["Y_over_Q_max"].as_f64().unwrap();
+        assert!(q.is_finite() && q > 0.0, "{deck}: Y/Q {q}");
+        assert!(v["ay_abs_max_m_s2"].as_f64().unwrap() > 0.0, "{deck}");
     }
-    let v = &a["vehicle"];
-    assert_eq!(v["dofs"].as_u64(), Some(3 * 34));
-    assert_eq!(v["wheels_lateral"].as_object().unwrap().len(), 24);
-    let q = v["Y_over_Q_max"].as_f64().unwrap();
-    assert!(q.is_finite() && q > 0.0, "Y/Q {q}");
-    assert!(v["ay_abs_max_m_s2"].as_f64().unwrap() > 0.0);
 }
 
 #[test]

@@ -952,11 +952,24 @@ pub struct TrackSpec {
     /// Spatial decks: the right rail beam; `rail` is then the left one, and the trains'
     /// preset vehicles run as spatial cars with wheel–rail creep ([wheel_rail]).
     pub right_rail: Option<String>,
-    /// Spatial track: lateral alignment irregularity (m, to the left), default none.
+    /// Plane decks: `true` runs the trains' preset vehicles as spatial cars (lateral
+    /// dynamics, wheel–rail creep, [wheel_rail]) on a laterally rigid track, both wheels
+    /// of a wheelset bearing on the one rail beam; default `false`. Spatial decks with
+    /// `right_rail` always run spatial cars.
+    pub spatial_vehicles: Option<bool>,
+    /// Spatial cars: lateral alignment irregularity (m, to the left), default none.
     pub alignment: Option<IrregularitySpec>,
-    /// Spatial track: cross-level irregularity (m; the left rail half of it up, the
+    /// Spatial cars: cross-level irregularity (m; the left rail half of it up, the
     /// right one half down), default none.
     pub cross_level: Option<IrregularitySpec>,
+}
+
+impl TrackSpec {
+    /// Whether the trains run as spatial cars: on two rails (`right_rail`), or on the one
+    /// rail beam of a plane deck with `spatial_vehicles = true`.
+    pub fn spatial_cars(&self) -> bool {
+        self.right_rail.is_some() || self.spatial_vehicles == Some(true)
+    }
 }
 
 /// A vertical track irregularity.

@@ -95,9 +95,11 @@ struct Stepping {
     p: AlphaParams,
     dt: f64,
     /// H_v⁻¹ with H_v = (1 − αm) M + (1 − αf)γΔt C + (1 − αf)βΔt² K.
-    h_inv: Mat<f64>,
+    h_inv: Rows<1>,
     /// H_v⁻¹ Bᵀ (n × n_c).
-    g: Mat<f64>,
+    g: Rows<1>,
+    /// M, C, K over the union of their non-zeros.
+    mck: Rows<3>,
     /// (1 − αf)βΔt² B H_v⁻¹ Bᵀ (n_c × n_c).
     sv: Mat<f64>,
 }
@@ -204,15 +206,58 @@ pub struct Fleet {
     cand: Vec<f64>,
 }
 
-fn dot_row(row: &[(usize, f64)], x: &[f64]) -> f64 {
-    row.iter().map(|&(d, w)| w * x[d]).sum()
+/// The non-zeros of W dense n × m matrices of one shape, row by row over the union of
+/// their patterns (the cars of a fleet are uncoupled, so most entries are exact zeros;
+/// skipping them leaves every sum unchanged).
+#[derive(Clone, Debug)]
+struct Rows<const W: usize> {
+    start: Vec<usize>,
+    col: Vec<usize>,
+    val: Vec<[f64; W]>,
 }
 
-/// y = A x for a dense n×n matrix.
-fn matvec(a: MatRef<'_, f64>, x: &[f64], y: &mut [f64]) {
-    for (i, yi) in y.iter_mut().enumerate() {
-        *yi = (0..x.len()).map(|j| a[(i, j)] * x[j]).sum();
+impl<const W: usize> Rows<W> {
+    fn new(a: [MatRef<'_, f64>; W]) -> Self {
+        let mut r = Self {
+            start: vec![0],
+            col: Vec::new(),
+            val: Vec::new(),
+        };
+        for i in 0..a[0].nrows() {
+            for j in 0..a[0].ncols() {
+                let v = a.map(|m| m[(i, j)]);
+                if v.iter().any(|&x| x != 0.0) {
+                    r.col.push(j);
+                    r.val.push(v);
+                }
+            }
+            r.start.push(r.col.len());
+        }
+        r
     }
+
+    /// Row i: (column, values).
+    fn row(&self, i: usize) -> impl Iterator<Item = (usize, &[f64; W])> {
+        let span = self.start[i]..self.start[i + 1];
+        self.col[span.clone()].iter().copied().zip(&self.val[span])
+    }
+
+    fn all_finite(&self) -> bool {
+        self.val.iter().flatten().all(|v| v.is_finite())
+    }
+}
+
+impl Rows<1> {
+    /// y = A x.
+    fn mul(&self, x: &[f64], y: &mut [f64]) {
+        for (i, yi) in y.iter_mut().enumerate() {
+            *yi = self.row(i).map(|(j, v)| v[0] * x[j]).sum();
+        }
+    }
+}
+
+fn dot_row(row: &[(usize, f64)], x: &[f64]) -> f64 {
+    row.iter().map(|&(d, w)| w * x[d]).sum()
 }
 
 /// Solves A x = b in place (A n×n column-major, overwritten) by Gaussian elimination
@@ -874,7 +919,8 @@ impl Fleet {
                 .map(|&(d, w)| w * g[(d, j)])
                 .sum::<f64>()
         });
-        if !(h_inv.col_iter().all(|c| c.iter().all(|v| v.is_finite()))) {
+        let h_inv = Rows::new([h_inv.as_ref()]);
+        if !h_inv.all_finite() {
             return Err(FleetError::Static(
                 "the vehicles' mass matrix is singular".into(),
             ));
@@ -883,8 +929,9 @@ impl Fleet {
             p,
             dt,
             h_inv,
-            g,
+            g: Rows::new([g.as_ref()]),
             sv,
+            mck: Rows::new([self.m.as_ref(), self.c.as_ref(), self.k.as_ref()]),
         });
         Ok(())
     }
@@ -923,14 +970,12 @@ impl Fleet {
         self.predict(st);
         for i in 0..n {
             let mut r = self.fg[i] + self.qlat[i];
-            for j in 0..n {
-                r -= am * self.m[(i, j)] * self.a[j]
-                    + self.c[(i, j)] * self.vf[j]
-                    + self.k[(i, j)] * self.uf[j];
+            for (j, [m, c, k]) in st.mck.row(i) {
+                r -= am * m * self.a[j] + c * self.vf[j] + k * self.uf[j];
             }
             self.rhs[i] = r;
         }
-        matvec(st.h_inv.as_ref(), &self.rhs, &mut self.alin);
+        st.h_inv.mul(&self.rhs, &mut self.alin);
         for j in 0..nc {
             let row = &self.contacts[j].row;
             let z0 = row
@@ -946,7 +991,7 @@ impl Fleet {
         self.stats.iterations_max = self.stats.iterations_max.max(iterations);
         // a_{n+1} = a_lin + H_v⁻¹ Bᵀ P, then the Newmark updates
         for i in 0..n {
-            let an = self.alin[i] + (0..nc).map(|j| st.g[(i, j)] * self.p[j]).sum::<f64>();
+            let an = self.alin[i] + st.g.row(i).map(|(j, g)| g[0] * self.p[j]).sum::<f64>();
             self.u[i] += dt * self.v[i] + dt * dt * ((0.5 - p.beta) * self.a[i] + p.beta * an);
             self.v[i] += dt * ((1.0 - p.gamma) * self.a[i] + p.gamma * an);
             self.a[i] = an;

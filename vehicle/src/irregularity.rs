@@ -4,6 +4,7 @@
 
 use rand::{RngExt, SeedableRng};
 use rand_chacha::ChaCha8Rng;
+use rayon::prelude::*;
 
 /// An FRA track class (seed Table 6-3; A in cm²·rad/m, Ω in rad/m).
 #[derive(Copy, Clone, Debug, PartialEq)]
@@ -136,7 +137,26 @@ impl Sample {
             .map(|((w, a), p)| a * (w * x + p).cos())
             .sum()
     }
+
+    /// r(x₀ + i Δx) into `out[i]`: each term starts from its exact cosine at x₀ and
+    /// advances by the rotation (cos, sin)(θ + ΩΔx) = R(ΩΔx)(cos, sin)(θ), 6 flops per
+    /// term and point instead of a cosine; over n points the rounding grows like n ε Σ|a_k|.
+    pub fn sweep(&self, x0: f64, dx: f64, out: &mut [f64]) {
+        out.fill(0.0);
+        for ((w, a), p) in self.omega.iter().zip(&self.amplitude).zip(&self.phase) {
+            let (mut sn, mut c) = (w * x0 + p).sin_cos();
+            let (sd, cd) = (w * dx).sin_cos();
+            for r in out.iter_mut() {
+                *r += a * c;
+                (c, sn) = (c * cd - sn * sd, sn * cd + c * sd);
+            }
+        }
+    }
 }
+
+/// Points of a tabulated sample that [`Sample::sweep`] advances from one exact start
+/// (the chunks are fixed, so the table is the same on any number of threads).
+const SWEEP_CHUNK: usize = 256;
 
 /// A profile r(x) tabulated at increasing x, linear between points.
 #[derive(Clone, Debug, PartialEq)]
@@ -193,7 +213,11 @@ impl Profile {
         let x: Vec<f64> = (0..=n)
             .map(|i| from + (to - from) * i as f64 / n as f64)
             .collect();
-        let r = x.iter().map(|&x| sample.at(x)).collect();
+        let mut r = vec![0.0; x.len()];
+        let dx = (to - from) / n as f64;
+        r.par_chunks_mut(SWEEP_CHUNK)
+            .zip(x.par_chunks(SWEEP_CHUNK))
+            .for_each(|(r, x)| sample.sweep(x[0], dx, r));
         Self { x, r }
     }
 
@@ -264,6 +288,34 @@ mod tests {
             err < 2e-3 * rms,
             "interpolation error {err:e} vs rms {rms:e}"
         );
+    }
+
+    #[test]
+    fn the_rotation_sweep_equals_the_series() {
+        // 256 rotations (one tabulation chunk): the rounding bound n ε Σ|a_k| with n = 256
+        // is 5.7e-14 Σ|a_k|
+        let s = Sample::generate(
+            &Spectrum {
+                class: FraClass::new(6).unwrap(),
+                component: Component::Alignment,
+                k: 0.25,
+            },
+            1.0,
+            80.0,
+            1000,
+            3,
+        );
+        let (x0, dx) = (-41.3, 1.0 / 64.0);
+        let mut out = vec![0.0; SWEEP_CHUNK];
+        s.sweep(x0, dx, &mut out);
+        let bound = SWEEP_CHUNK as f64 * f64::EPSILON * s.amplitude.iter().sum::<f64>();
+        for (i, r) in out.iter().enumerate() {
+            let e = s.at(x0 + i as f64 * dx);
+            assert!(
+                (r - e).abs() < bound,
+                "point {i}: {r:e} vs {e:e} (bound {bound:e})"
+            );
+        }
     }
 
     #[test]

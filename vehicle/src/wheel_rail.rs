@@ -65,27 +65,60 @@ pub struct WheelsetContact {
     pub right: ContactPoint,
 }
 
-/// The rail head canted and placed, sampled across: (y, z) with y increasing outward.
+/// The rail head canted and placed, sampled across: (y, z) with y strictly increasing
+/// outward.
 struct PlacedRail {
     y: Vec<f64>,
     z: Vec<f64>,
     s: Vec<f64>,
+    /// Lookup of the samples: `first[k]` is the first sample with y ≥ y₀ + k h.
+    first: Vec<usize>,
+    h: f64,
 }
 
 impl PlacedRail {
+    fn new(y: Vec<f64>, z: Vec<f64>, s: Vec<f64>) -> Self {
+        assert!(
+            y.windows(2).all(|w| w[0] < w[1]),
+            "the placed rail's samples must increase in y"
+        );
+        let n = y.len();
+        let h = (y[n - 1] - y[0]) / n as f64;
+        let first = (0..=n)
+            .map(|k| y.partition_point(|&v| v < y[0] + k as f64 * h))
+            .collect();
+        Self { y, z, s, first, h }
+    }
+
+    /// The first sample with y ≥ `y` (the samples' partition point), searched between
+    /// the lookup's neighbouring cells only.
+    fn partition(&self, y: f64) -> usize {
+        let nb = self.first.len() - 1;
+        let k = (((y - self.y[0]) / self.h) as usize).min(nb - 1);
+        let (lo, hi) = (self.first[k.saturating_sub(1)], self.first[(k + 2).min(nb)]);
+        lo + self.y[lo..hi].partition_point(|&v| v < y)
+    }
+
     /// Height (m) and profile s of the rail surface at lateral offset y (interpolated).
     fn at(&self, y: f64) -> Option<(f64, f64)> {
         let n = self.y.len();
         if !(self.y[0]..=self.y[n - 1]).contains(&y) {
             return None;
         }
-        let i = self.y.partition_point(|&v| v < y).clamp(1, n - 1);
+        let i = self.partition(y).clamp(1, n - 1);
         let t = (y - self.y[i - 1]) / (self.y[i] - self.y[i - 1]);
         Some((
             self.z[i - 1] + t * (self.z[i] - self.z[i - 1]),
             self.s[i - 1] + t * (self.s[i] - self.s[i - 1]),
         ))
     }
+}
+
+/// The wheel profile sampled for the gap search: s every [`WHEEL_STEP`] across its range
+/// and the height ζ(s) = −(r₀ + z(s)) of each point under the axle (m).
+struct WheelSamples {
+    s: Vec<f64>,
+    zeta: Vec<f64>,
 }
 
 /// Steps of the wheel profile sampling in the gap search (m).
@@ -142,34 +175,59 @@ impl TrackGeometry {
             p.0 += shift;
             p.1 -= top;
         }
-        PlacedRail {
-            y: pts.iter().map(|p| p.0).collect(),
-            z: pts.iter().map(|p| p.1).collect(),
-            s: pts.iter().map(|p| p.2).collect(),
-        }
+        PlacedRail::new(
+            pts.iter().map(|p| p.0).collect(),
+            pts.iter().map(|p| p.1).collect(),
+            pts.iter().map(|p| p.2).collect(),
+        )
+    }
+
+    /// The wheel profile sampled every [`WHEEL_STEP`] (points outside its range skipped).
+    fn wheel_samples(&self) -> WheelSamples {
+        let (lo, hi) = self.wheel.range();
+        let n = ((hi - lo) / WHEEL_STEP).ceil() as usize;
+        let r0 = self.r0();
+        let (s, zeta) = (0..=n)
+            .map(|i| lo + (hi - lo) * i as f64 / n as f64)
+            .filter_map(|s| Some((s, -(r0 + self.wheel.at(s)?.z))))
+            .unzip();
+        WheelSamples { s, zeta }
+    }
+
+    /// The axle height over the wheel profile's origin (m).
+    fn r0(&self) -> f64 {
+        self.wheel_radius - self.wheel.at(self.nominal_s).map_or(0.0, |p| p.z)
     }
 
     /// The smallest vertical gap (m) between the left wheel and the left rail for the
     /// wheelset at (y, z, φ), and where it is (wheel s, track y); `side` = +1 left, −1
     /// right (mirrored).
-    fn min_gap(&self, rail: &PlacedRail, y: f64, z: f64, roll: f64, side: f64) -> (f64, f64, f64) {
+    fn min_gap(
+        &self,
+        rail: &PlacedRail,
+        wheel: &WheelSamples,
+        y: f64,
+        z: f64,
+        roll: f64,
+        side: f64,
+    ) -> (f64, f64, f64) {
         let (lo, hi) = self.wheel.range();
         let (c, sn) = (roll.cos(), roll.sin());
         let n = ((hi - lo) / WHEEL_STEP).ceil() as usize;
-        let r0 = self.wheel_radius - self.wheel.at(self.nominal_s).map_or(0.0, |p| p.z);
-        let gap = |s: f64| -> Option<(f64, f64)> {
+        let r0 = self.r0();
+        // the gap at a wheel point (s, ζ); the right rail is the left one mirrored: look
+        // it up at −y
+        let gap_at = |s: f64, zeta: f64| -> Option<(f64, f64)> {
             let eta = side * (self.back_to_back / 2.0 + s);
-            let zeta = -(r0 + self.wheel.at(s)?.z);
             let ty = y + eta * c - zeta * sn;
             let tz = z + eta * sn + zeta * c;
-            // the right rail is the left one mirrored: look it up at −y
             let (rz, _) = rail.at(side * ty)?;
             Some((tz - rz, ty))
         };
+        let gap = |s: f64| gap_at(s, -(r0 + self.wheel.at(s)?.z));
         let mut best = (f64::INFINITY, lo, 0.0);
-        for i in 0..=n {
-            let s = lo + (hi - lo) * i as f64 / n as f64;
-            if let Some((g, ty)) = gap(s) {
+        for (&s, &zeta) in wheel.s.iter().zip(&wheel.zeta) {
+            if let Some((g, ty)) = gap_at(s, zeta) {
                 if g < best.0 {
                     best = (g, s, ty);
                 }
@@ -196,14 +254,19 @@ impl TrackGeometry {
     /// The contact of the wheelset displaced laterally by y (m), by the left–right
     /// iteration: roll and lift until both minimum gaps vanish (seed Eqs. 6-16, 6-17).
     pub fn solve(&self, y: f64) -> Result<WheelsetContact, String> {
-        self.solve_on(&self.placed_rail(), y)
+        self.solve_on(&self.placed_rail(), &self.wheel_samples(), y)
     }
 
-    fn solve_on(&self, rail: &PlacedRail, y: f64) -> Result<WheelsetContact, String> {
+    fn solve_on(
+        &self,
+        rail: &PlacedRail,
+        wheel: &WheelSamples,
+        y: f64,
+    ) -> Result<WheelsetContact, String> {
         let (mut z, mut roll) = (0.0, 0.0);
         for _ in 0..100 {
-            let (gl, sl, yl) = self.min_gap(rail, y, z, roll, 1.0);
-            let (gr, sr, yr) = self.min_gap(rail, y, z, roll, -1.0);
+            let (gl, sl, yl) = self.min_gap(rail, wheel, y, z, roll, 1.0);
+            let (gr, sr, yr) = self.min_gap(rail, wheel, y, z, roll, -1.0);
             if !(gl.is_finite() && gr.is_finite()) {
                 return Err(format!(
                     "no wheel–rail contact for the wheelset displaced by {y} m (beyond the profiles)"
@@ -247,11 +310,11 @@ impl TrackGeometry {
     /// are independent searches, solved in parallel (the same table on any thread count).
     pub fn table(&self, y_max: f64, step: f64) -> Result<ContactTable, String> {
         use rayon::prelude::*;
-        let rail = self.placed_rail();
+        let (rail, wheel) = (self.placed_rail(), self.wheel_samples());
         let n = (y_max / step).round() as usize;
         let rows = (0..=2 * n)
             .into_par_iter()
-            .map(|i| self.solve_on(&rail, -y_max + step * i as f64))
+            .map(|i| self.solve_on(&rail, &wheel, -y_max + step * i as f64))
             .collect::<Result<Vec<_>, _>>()?;
         Ok(ContactTable {
             y0: -y_max,
@@ -351,6 +414,19 @@ mod tests {
             "{}",
             c.left.angle
         );
+    }
+
+    #[test]
+    fn the_rail_lookup_finds_the_partition_point() {
+        let rail = TrackGeometry::seed().placed_rail();
+        let (a, b) = (rail.y[0], rail.y[rail.y.len() - 1]);
+        for k in 0..=20_000 {
+            let y = a + (b - a) * k as f64 / 20_000.0;
+            assert_eq!(rail.partition(y), rail.y.partition_point(|&v| v < y), "{y}");
+        }
+        for &y in &rail.y {
+            assert_eq!(rail.partition(y), rail.y.partition_point(|&v| v < y), "{y}");
+        }
     }
 
     #[test]

@@ -214,7 +214,7 @@ impl Checker<'_> {
             if d.space != Space::Spatial {
                 self.fail(
                     kr,
-                    "two rails need `space = \"spatial\"` at the top of the deck".into(),
+                    "two rails need `space = \"spatial\"` at the top of the deck; a plane deck runs spatial cars on its one rail with `spatial_vehicles = true`".into(),
                 );
             } else {
                 match (meshes.get(t.rail.as_str()), meshes.get(r.as_str())) {
@@ -223,18 +223,26 @@ impl Checker<'_> {
                     _ if r == &t.rail => self.fail(kr, "expected a beam other than `rail` (the left one)".into()),
                     _ => {}
                 }
-                for v in &d.vehicle {
-                    if v.preset.as_deref() != Some("crh5") {
-                        self.fail(KeyPath::default().key("vehicle"), format!("vehicle \"{}\": spatial tracks run the spatial models of presets only (preset = \"crh5\")", v.name));
-                    }
+            }
+            if t.spatial_vehicles == Some(false) {
+                self.fail(
+                    k.key("spatial_vehicles"),
+                    "two rails always carry spatial cars: drop `spatial_vehicles = false` or `right_rail`".into(),
+                );
+            }
+        }
+        if t.spatial_cars() {
+            for v in &d.vehicle {
+                if v.preset.as_deref() != Some("crh5") {
+                    self.fail(KeyPath::default().key("vehicle"), format!("vehicle \"{}\": spatial cars are the spatial models of presets only (preset = \"crh5\")", v.name));
                 }
             }
         }
         for (key, spec) in [("alignment", &t.alignment), ("cross_level", &t.cross_level)] {
-            if spec.is_some() && t.right_rail.is_none() {
+            if spec.is_some() && !t.spatial_cars() {
                 self.fail(
                     k.key(key),
-                    format!("`{key}` acts on a spatial track: give `right_rail`"),
+                    format!("`{key}` acts on spatial cars: give `right_rail` (spatial deck) or `spatial_vehicles = true`"),
                 );
             }
         }
