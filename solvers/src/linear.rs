@@ -30,6 +30,8 @@ pub struct SymmetricFactor {
     symbolic: SymbolicCholesky<usize>,
     values: Vec<f64>,
     mem: MemBuffer,
+    /// Right-hand sides per solve that `mem` has room for.
+    rhs_room: usize,
     par: Par,
     factored: bool,
 }
@@ -42,6 +44,18 @@ impl std::fmt::Debug for SymmetricFactor {
             .field("factored", &self.factored)
             .finish()
     }
+}
+
+/// Workspace for the numeric factorisation and for solves with `rhs` right-hand sides.
+fn scratch(
+    symbolic: &SymbolicCholesky<usize>,
+    par: Par,
+    rhs: usize,
+) -> Result<MemBuffer, SolveError> {
+    let req = symbolic
+        .factorize_numeric_ldlt_scratch::<f64>(par, Default::default())
+        .or(symbolic.solve_in_place_scratch::<f64>(rhs, par));
+    MemBuffer::try_new(req).map_err(|_| SolveError::LinAlg("out of memory".into()))
 }
 
 impl SymmetricFactor {
@@ -63,15 +77,12 @@ impl SymmetricFactor {
             factorize_symbolic_cholesky(pattern, Side::Lower, Default::default(), params)
                 .map_err(|e| SolveError::LinAlg(format!("{e:?}")))?;
         let par = faer::get_global_parallelism();
-        let req = symbolic
-            .factorize_numeric_ldlt_scratch::<f64>(par, Default::default())
-            .or(symbolic.solve_in_place_scratch::<f64>(1, par));
-        let mem =
-            MemBuffer::try_new(req).map_err(|_| SolveError::LinAlg("out of memory".into()))?;
+        let mem = scratch(&symbolic, par, 1)?;
         Ok(Self {
             values: vec![0.0; symbolic.len_val()],
             symbolic,
             mem,
+            rhs_room: 1,
             par,
             factored: false,
         })
@@ -122,6 +133,11 @@ impl SymmetricFactor {
     /// Solves A x = b in place for every column of `rhs` with the last factorisation.
     pub fn solve_in_place(&mut self, rhs: MatMut<'_, f64>) {
         assert!(self.factored, "solve before a successful factorisation");
+        if rhs.ncols() > self.rhs_room {
+            self.mem = scratch(&self.symbolic, self.par, rhs.ncols())
+                .expect("memory for the right-hand sides");
+            self.rhs_room = rhs.ncols();
+        }
         LdltRef::new(&self.symbolic, &self.values).solve_in_place_with_conj(
             Conj::No,
             rhs,

@@ -1,22 +1,28 @@
-//! Shift-invert Lanczos in the M-inner product for the lowest modes of K φ = λ M φ.
+//! Block shift-invert Lanczos in the M-inner product for the lowest modes of
+//! K φ = λ M φ.
 //!
 //! The operator OP = (K − σM)⁻¹ M is self-adjoint in the M-inner product and has the
 //! eigenvalues θ = 1/(λ − σ), so the lowest λ above σ become the dominant θ (Ericsson and
-//! Ruhe 1980; ARPACK mode 3, Lehoucq, Sorensen and Yang 1998). Each run builds an
-//! M-orthonormal Krylov basis Q with full re-orthogonalisation (two Gram–Schmidt passes),
-//! the tridiagonal T = QᵀM OP Q, and accepts Ritz pairs whose residual estimate
-//! |β_m s_{m,i}| ≤ tol·θ_i. Converged modes are locked: later runs are kept M-orthogonal
-//! to them, so a run finds the next modes, including the second member of a repeated or
-//! nearly coincident pair.
+//! Ruhe 1980; ARPACK mode 3, Lehoucq, Sorensen and Yang 1998). The shift is placed just
+//! below λ₁ (a short probe run, then Sturm bisection). Each run builds an M-orthonormal
+//! block Krylov basis Q, b vectors per step (Grimes, Lewis and Simon 1994), with full
+//! re-orthogonalisation (two block Gram–Schmidt passes, then Cholesky QR twice within the
+//! block), the block tridiagonal T = QᵀM OP Q, and stops once the wanted Ritz pairs have
+//! residual estimates ‖R_m s_{m,i}‖ ≤ tol·θ_i. Converged modes are locked: later runs are
+//! kept M-orthogonal to them, so a run finds the next modes, including the second member
+//! of a repeated or nearly coincident pair.
 //!
 //! Completeness is proved, not assumed: after convergence K − σ_c M is factored at a cut
 //! σ_c just above the wanted modes and the number of negative pivots (Sturm sequence
 //! property, Sylvester's law of inertia; Bathe 2014, §11.4.3) must equal the number of
 //! modes found below σ_c. If it is larger, the missing modes are sought by further runs.
+//! M must be symmetric with both triangles stored (as assembled).
 
+use super::kernels::{add_product, gram, symmetric_product};
 use super::{EigenOptions, ModeRequest, Modes, SturmCheck};
 use crate::{SolveError, SymmetricFactor};
-use faer::{Col, Mat, MatMut, Side};
+use faer::reborrow::{Reborrow, ReborrowMut};
+use faer::{Col, Mat, MatMut, MatRef, Side};
 use fe_core::SpMat;
 
 /// Upper limit on the number of Lanczos runs (restarts with locking).
@@ -71,14 +77,14 @@ pub fn solve(
             if room == 0 {
                 break;
             }
-            let steps = ((2 * need + 20) * growth).min(room);
+            let cols = ((4 * need + 40) * growth).min(room);
             let (pairs, done) =
-                lanczos_run(&mut fac, m, &found, steps, opts.tol, run as u64, sigma);
+                lanczos_run(&mut fac, m, &found, need, cols, opts.tol, run as u64, sigma);
             total_steps += done;
             if pairs.is_empty() {
-                if steps == room {
+                if cols == room {
                     return Err(SolveError::NoConvergence(format!(
-                        "no Ritz pair converged in a full {steps}-step Lanczos run (tolerance {})",
+                        "no Ritz pair converged in a full {cols}-vector Lanczos run (tolerance {})",
                         opts.tol
                     )));
                 }
@@ -163,13 +169,14 @@ fn factor_below_spectrum(
     }
 }
 
-/// Steps of the short run that estimates ω₁² for the automatic shift.
-const PROBE_STEPS: usize = 30;
+/// Vectors of the short run that estimates ω₁² for the automatic shift.
+const PROBE_STEPS: usize = 16;
 
 /// Automatic shift: a short run at the base shift σ₀ (`opts.shift`) gives an upper bound
 /// λ̂ ≥ λ₁ (the Ritz value of the dominant θ); σ is then the largest of
 /// λ̂(1 − 10⁻ᵏ), k = 4, 3, 2, 1, and λ̂/2 at which K − σM is still positive definite
-/// (Sturm count 0), else σ₀. A shift just below λ₁ separates a cluster of close modes, such as
+/// (Sturm count 0), refined by bisection between it and λ̂ (count 0 kept), else σ₀.
+/// A shift just below λ₁ separates a cluster of close modes, such as
 /// the span modes of a long viaduct, that a shift far below it would leave bunched
 /// (θ = 1/(λ − σ)). Leaves `fac` factored at the returned shift.
 fn auto_shift(
@@ -188,30 +195,64 @@ fn auto_shift(
         return Ok(base);
     };
     let est = base + 1.0 / theta;
+    let mut below = |sigma: f64| {
+        refill(a, k, m, sigma);
+        fac.factor(a.as_ref()).is_ok() && fac.inertia().negative == 0
+    };
     for frac in [1e-4, 1e-3, 1e-2, 1e-1, 0.5] {
         let sigma = est * (1.0 - frac);
         if sigma <= base {
             break;
         }
-        refill(a, k, m, sigma);
-        if fac.factor(a.as_ref()).is_ok() && fac.inertia().negative == 0 {
-            return Ok(sigma);
+        if below(sigma) {
+            // Sturm bisection towards λ₁ ∈ (σ, λ̂]
+            let (mut lo, mut hi, mut at_lo) = (sigma, est, true);
+            for _ in 0..SHIFT_BISECTIONS {
+                if hi - lo <= SHIFT_GAP * hi.abs() {
+                    break;
+                }
+                let mid = 0.5 * (lo + hi);
+                at_lo = below(mid);
+                if at_lo {
+                    lo = mid;
+                } else {
+                    hi = mid;
+                }
+            }
+            if !at_lo && !below(lo) {
+                break;
+            }
+            return Ok(lo);
         }
     }
     factor_below_spectrum(a, fac, k, m, base)?;
     Ok(base)
 }
 
+/// The automatic shift is refined until it lies within this fraction of λ₁ (Sturm
+/// bisection, at most [`SHIFT_BISECTIONS`] factorisations): for a cluster of modes
+/// λ_k = λ₁ + d_k the gap ratio (λ_{k+1} − λ_k)/(λ_k − σ) that sets Lanczos' convergence
+/// then no longer depends on the shift.
+const SHIFT_GAP: f64 = 1e-5;
+const SHIFT_BISECTIONS: usize = 20;
+
 /// The largest Ritz value θ of a short Lanczos run (no locking, no convergence test).
 fn dominant_ritz_value(fac: &mut SymmetricFactor, m: &SpMat, steps: usize) -> (Option<f64>, usize) {
-    let basis = krylov(fac, m, &[], steps, u64::MAX);
-    let done = basis.steps();
-    let t = basis.tridiagonal();
-    let top = t
+    let locked = Locked::new(m.nrows(), &[]);
+    let mut op = Operator {
+        fac,
+        m,
+        locked: &locked,
+        seed: u64::MAX,
+        work: Vec::new(),
+    };
+    let basis = krylov(&mut op, 1, steps, |_| false);
+    let top = basis
+        .projection()
         .self_adjoint_eigenvalues(Side::Lower)
         .ok()
         .and_then(|v| v.last().copied());
-    (top, done)
+    (top, basis.cols())
 }
 
 fn empty(n: usize) -> Modes {
@@ -270,143 +311,416 @@ fn start_vector(n: usize, seed: u64) -> Col<f64> {
     })
 }
 
-/// w ← w − X (MXᵀ w) over the locked pairs.
-fn deflate(w: &mut Col<f64>, locked: &[Pair]) {
-    for p in locked {
-        let c = p.mx.transpose() * &*w;
-        *w -= &p.x * faer::Scale(c);
+/// Lanczos vectors added per step (the block size): one per six modes still wanted,
+/// 1 … 4. A block of b vectors converges on a cluster of close modes at the rate set by
+/// the gap to the b-th next mode rather than to the next one (the span modes of a long
+/// viaduct form clusters of hundreds), and its products (b solves, M W, the
+/// re-orthogonalisation) stream the factor, M and the basis once per block instead of
+/// once per vector (block shift-invert Lanczos: Grimes, Lewis and Simon 1994). Larger
+/// blocks need more vectors to converge: on the 996 033-DOF viaduct of the benchmarks
+/// b = 4 found the lowest 20 modes in 19.7 s, b = 6 in 22.3 s, b = 1 in 40 s.
+fn block_size(need: usize) -> usize {
+    need.div_ceil(6).clamp(1, 4)
+}
+
+/// Deficiency of a new Lanczos direction: it is dropped when its M-norm after
+/// orthogonalisation falls below this fraction of the block's largest diagonal entry
+/// of T (an invariant subspace; every Ritz pair in it is exact).
+const INVARIANT: f64 = 1e-13;
+
+/// Smallest pivot² / largest diagonal of the Gram matrix for a Cholesky QR pass, i.e.
+/// κ(W) ≲ 1e7: CholQR twice is then orthogonal to working precision (Yamamoto et al.
+/// 2015); a worse-conditioned block is orthogonalised column by column.
+const CHOLQR_PIVOT: f64 = 1e-14;
+
+/// The locked pairs as X and MX (n × L), for deflation by two products.
+struct Locked {
+    x: Mat<f64>,
+    mx: Mat<f64>,
+}
+
+impl Locked {
+    fn new(n: usize, pairs: &[Pair]) -> Self {
+        Self {
+            x: Mat::from_fn(n, pairs.len(), |i, j| pairs[j].x[i]),
+            mx: Mat::from_fn(n, pairs.len(), |i, j| pairs[j].mx[i]),
+        }
+    }
+
+    /// W ← W − X (MXᵀ W).
+    fn deflate(&self, w: MatMut<'_, f64>) {
+        if self.x.ncols() == 0 {
+            return;
+        }
+        let c = gram(self.mx.as_ref(), w.rb());
+        add_product(w, -1.0, self.x.as_ref(), c.as_ref());
     }
 }
 
-fn apply_op(fac: &mut SymmetricFactor, w: &mut Col<f64>) {
-    let n = w.nrows();
-    let s = w
-        .as_mut()
-        .try_as_col_major_mut()
-        .expect("contiguous column")
-        .as_slice_mut();
-    fac.solve_in_place(MatMut::from_column_major_slice_mut(s, n, 1));
+/// What a Lanczos run applies: OP = (K − σM)⁻¹ M through the factor, M, the locked
+/// pairs, and the seeds of new directions.
+struct Operator<'a> {
+    fac: &'a mut SymmetricFactor,
+    m: &'a SpMat,
+    locked: &'a Locked,
+    seed: u64,
+    /// Buffers of the products with M.
+    work: Vec<f64>,
 }
 
-/// An M-orthonormal Krylov basis of OP and its tridiagonal projection.
+impl Operator<'_> {
+    /// Y ← M X.
+    fn mass(&mut self, x: MatRef<'_, f64>, y: MatMut<'_, f64>) {
+        symmetric_product(self.m, x, y, &mut self.work);
+    }
+
+    /// W ← OP W deflated, for W holding M times the vectors: (K − σM)⁻¹ W, then
+    /// M-orthogonal to the locked pairs.
+    fn apply(&mut self, mut w: MatMut<'_, f64>) {
+        self.fac.solve_in_place(w.rb_mut());
+        self.locked.deflate(w);
+    }
+
+    /// A block of deterministic vectors in the range of OP (which purges components of
+    /// massless DOFs), deflated.
+    fn fresh(&mut self, cols: usize) -> Mat<f64> {
+        let n = self.m.nrows();
+        let mut s = Mat::zeros(n, cols);
+        for k in 0..cols {
+            let v = start_vector(n, self.seed);
+            self.seed = self.seed.wrapping_add(1 << 32);
+            s.col_mut(k).copy_from(&v);
+        }
+        let mut w = Mat::zeros(n, cols);
+        self.mass(s.as_ref(), w.as_mut());
+        self.apply(w.as_mut());
+        w
+    }
+}
+
+/// An M-orthonormal block Krylov basis Q of OP (n × m, grown a block at a time) and its
+/// projection T = QᵀM OP Q (block tridiagonal, bandwidth b).
 struct Basis {
     q: Mat<f64>,
     mq: Mat<f64>,
-    alpha: Vec<f64>,
-    beta: Vec<f64>,
-    /// Whether the last β vanished (an invariant subspace: every Ritz pair is exact).
-    invariant: bool,
+    t: Mat<f64>,
+    b: usize,
+    /// R of OP Q_last − Q Qᵀ M OP Q_last = Q_next R (b × b): the residual of every Ritz
+    /// pair is ‖R s_last‖ for its coefficients s.
+    r: Mat<f64>,
 }
 
 impl Basis {
-    fn steps(&self) -> usize {
-        self.alpha.len()
+    fn new(n: usize, b: usize, max_cols: usize) -> Self {
+        Self {
+            q: Mat::with_capacity(n, max_cols),
+            mq: Mat::with_capacity(n, max_cols),
+            t: Mat::zeros(max_cols, max_cols),
+            b,
+            r: Mat::zeros(b, b),
+        }
     }
 
-    /// T = QᵀM OP Q (symmetric tridiagonal).
-    fn tridiagonal(&self) -> Mat<f64> {
-        let (a, b) = (&self.alpha, &self.beta);
-        Mat::from_fn(a.len(), a.len(), |i, j| match i.abs_diff(j) {
-            0 => a[i],
-            1 => b[i.min(j)],
-            _ => 0.0,
-        })
+    fn cols(&self) -> usize {
+        self.q.ncols()
+    }
+
+    /// T of the vectors so far (symmetric).
+    fn projection(&self) -> MatRef<'_, f64> {
+        let m = self.cols();
+        self.t.as_ref().submatrix(0, 0, m, m)
+    }
+
+    /// The residual estimate ‖OP x − θ x‖_M = ‖R s_last‖₂ of the Ritz vector x = Q s.
+    fn residual(&self, s: faer::ColRef<'_, f64>) -> f64 {
+        let (m, b) = (self.cols(), self.b);
+        (0..b)
+            .map(|i| {
+                (0..b)
+                    .map(|k| self.r[(i, k)] * s[m - b + k])
+                    .sum::<f64>()
+                    .powi(2)
+            })
+            .sum::<f64>()
+            .sqrt()
+    }
+
+    fn append(&mut self, w: MatRef<'_, f64>, mw: MatRef<'_, f64>) {
+        let (n, m, b) = (w.nrows(), self.cols(), w.ncols());
+        self.q.resize_with(n, m + b, |i, j| w[(i, j - m)]);
+        self.mq.resize_with(n, m + b, |i, j| mw[(i, j - m)]);
     }
 }
 
-/// At most `steps` Lanczos steps from a deterministic start vector, M-orthogonal to the
-/// locked pairs (fewer when an invariant subspace is reached; none for a zero start).
-fn krylov(fac: &mut SymmetricFactor, m: &SpMat, locked: &[Pair], steps: usize, seed: u64) -> Basis {
-    let n = m.nrows();
-    // start in the range of OP (purges components of massless DOFs), deflated
-    let mut r = m * start_vector(n, seed);
-    apply_op(fac, &mut r);
-    deflate(&mut r, locked);
-    let mut basis = Basis {
-        q: Mat::zeros(n, steps + 1),
-        mq: Mat::zeros(n, steps + 1),
-        alpha: Vec::with_capacity(steps),
-        beta: Vec::with_capacity(steps),
-        invariant: false,
-    };
-    let mr = m * &r;
-    let nrm = (r.transpose() * &mr).max(0.0).sqrt();
-    if nrm == 0.0 {
+/// One Cholesky QR pass in the M-inner product: W = W' U with U upper triangular from
+/// G = WᵀMW = UᵀU, W ← W', MW ← MW' (`tmp` n × b); `None` (nothing changed) when G is too
+/// ill-conditioned.
+fn chol_qr(w: &mut Mat<f64>, mw: &mut Mat<f64>, tmp: &mut Mat<f64>) -> Option<Mat<f64>> {
+    let b = w.ncols();
+    let g = gram(w.as_ref(), mw.as_ref());
+    let gmax = (0..b).map(|i| g[(i, i)]).fold(0.0, f64::max);
+    let mut u = Mat::<f64>::zeros(b, b);
+    for j in 0..b {
+        for i in 0..=j {
+            let mut v = 0.5 * (g[(i, j)] + g[(j, i)]);
+            for k in 0..i {
+                v -= u[(k, i)] * u[(k, j)];
+            }
+            if i < j {
+                u[(i, j)] = v / u[(i, i)];
+            } else if v > CHOLQR_PIVOT * gmax {
+                u[(j, j)] = v.sqrt();
+            } else {
+                return None;
+            }
+        }
+    }
+    // U⁻¹ (upper triangular)
+    let mut ui = Mat::<f64>::zeros(b, b);
+    for j in 0..b {
+        ui[(j, j)] = 1.0 / u[(j, j)];
+        for i in (0..j).rev() {
+            let v: f64 = (i + 1..=j).map(|k| u[(i, k)] * ui[(k, j)]).sum();
+            ui[(i, j)] = -v / u[(i, i)];
+        }
+    }
+    for x in [w, mw] {
+        tmp.fill(0.0);
+        add_product(tmp.as_mut(), 1.0, x.as_ref(), ui.as_ref());
+        std::mem::swap(x, tmp);
+    }
+    Some(u)
+}
+
+/// Column c of W and MW times f.
+fn scale_col(w: &mut Mat<f64>, mw: &mut Mat<f64>, c: usize, f: f64) {
+    let mut wc = w.col_mut(c);
+    wc *= faer::Scale(f);
+    let mut mwc = mw.col_mut(c);
+    mwc *= faer::Scale(f);
+}
+
+/// Column-by-column M-orthonormalisation of W (twice per column against the block's
+/// earlier columns; the basis is already orthogonalised against): W = W' R. A column
+/// whose M-norm falls below INVARIANT·`scale` gets R_cc = 0 and, when `renew`, a fresh
+/// direction orthogonal to the basis and the block; false when none is found.
+fn mgs(
+    op: &mut Operator<'_>,
+    basis: &Basis,
+    w: &mut Mat<f64>,
+    mw: &mut Mat<f64>,
+    scale: f64,
+    renew: bool,
+) -> Option<Mat<f64>> {
+    let b = w.ncols();
+    let mut r = Mat::<f64>::zeros(b, b);
+    let against_block =
+        |w: &mut Mat<f64>, mw: &mut Mat<f64>, c: usize, r: Option<&mut Mat<f64>>| {
+            let mut acc = vec![0.0; c];
+            for _ in 0..2 {
+                for (k, a) in acc.iter_mut().enumerate() {
+                    let coef = mw.col(k).transpose() * w.col(c);
+                    let (wk, mwk) = (w.col(k).to_owned(), mw.col(k).to_owned());
+                    let mut wc = w.col_mut(c);
+                    wc -= &wk * faer::Scale(coef);
+                    let mut mwc = mw.col_mut(c);
+                    mwc -= &mwk * faer::Scale(coef);
+                    *a += coef;
+                }
+            }
+            if let Some(r) = r {
+                for (k, a) in acc.into_iter().enumerate() {
+                    r[(k, c)] = a;
+                }
+            }
+        };
+    for c in 0..b {
+        against_block(w, mw, c, Some(&mut r));
+        let nrm = (w.col(c).transpose() * mw.col(c)).max(0.0).sqrt();
+        if nrm > INVARIANT * scale && nrm > 0.0 {
+            r[(c, c)] = nrm;
+            scale_col(w, mw, c, 1.0 / nrm);
+            continue;
+        }
+        w.col_mut(c).fill(0.0);
+        mw.col_mut(c).fill(0.0);
+        if !renew {
+            continue;
+        }
+        // a fresh direction, M-orthogonal to the basis (twice) and to the block
+        let mut v = op.fresh(1);
+        let mq = basis.mq.as_ref();
+        for _ in 0..2 {
+            let coef = gram(mq, v.as_ref());
+            add_product(v.as_mut(), -1.0, basis.q.as_ref(), coef.as_ref());
+        }
+        w.col_mut(c).copy_from(v.col(0));
+        let mut mv = Mat::zeros(w.nrows(), 1);
+        op.mass(v.as_ref(), mv.as_mut());
+        mw.col_mut(c).copy_from(mv.col(0));
+        against_block(w, mw, c, None);
+        let nrm = (w.col(c).transpose() * mw.col(c)).max(0.0).sqrt();
+        if nrm.is_nan() || nrm <= 0.0 {
+            return None;
+        }
+        scale_col(w, mw, c, 1.0 / nrm);
+    }
+    Some(r)
+}
+
+/// M-orthonormalises the block W (MW = M W), already M-orthogonal to the basis:
+/// W = W' R, W ← W', MW ← MW'. Cholesky QR twice, column by column where W is
+/// ill-conditioned (see [`mgs`]); `None` when no fresh direction is found. `tmp`: n × b
+/// work space.
+#[allow(clippy::too_many_arguments)]
+fn orthonormalize(
+    op: &mut Operator<'_>,
+    basis: &Basis,
+    w: &mut Mat<f64>,
+    mw: &mut Mat<f64>,
+    tmp: &mut Mat<f64>,
+    scale: f64,
+    renew: bool,
+) -> Option<Mat<f64>> {
+    let b = w.ncols();
+    let mut r = Mat::<f64>::identity(b, b);
+    for _ in 0..2 {
+        match chol_qr(w, mw, tmp) {
+            Some(u) => r = &u * &r,
+            None => return mgs(op, basis, w, mw, scale, renew).map(|u| &u * &r),
+        }
+    }
+    Some(r)
+}
+
+/// A block Lanczos run from deterministic start vectors, M-orthogonal to the locked
+/// pairs: blocks of `b` vectors until `max_cols` vectors, an exhausted space, or `done`
+/// (called after each block with the basis and its residual block R).
+fn krylov(
+    op: &mut Operator<'_>,
+    b: usize,
+    max_cols: usize,
+    mut done: impl FnMut(&Basis) -> bool,
+) -> Basis {
+    let n = op.m.nrows();
+    let mut basis = Basis::new(n, b, max_cols);
+    let mut w = op.fresh(b);
+    let (mut mw, mut tmp) = (Mat::zeros(n, b), Mat::zeros(n, b));
+    op.mass(w.as_ref(), mw.as_mut());
+    if orthonormalize(op, &basis, &mut w, &mut mw, &mut tmp, 0.0, true).is_none() {
         return basis;
     }
-    basis.q.col_mut(0).copy_from(&r * faer::Scale(1.0 / nrm));
-    basis.mq.col_mut(0).copy_from(&mr * faer::Scale(1.0 / nrm));
-    for j in 0..steps {
-        let (q, mq) = (&mut basis.q, &mut basis.mq);
-        let mut w = mq.col(j).to_owned();
-        apply_op(fac, &mut w);
-        deflate(&mut w, locked);
-        let mut a_j = 0.0;
+    basis.append(w.as_ref(), mw.as_ref());
+    loop {
+        let (cols, s) = (basis.cols(), basis.cols() - b);
+        w.copy_from(basis.mq.subcols(s, b));
+        op.apply(w.as_mut());
+        // two block Gram–Schmidt passes against the whole basis; their coefficients sum
+        // to Qᵀ M OP Q_j, whose block j is T's diagonal block
+        let mut sum = Mat::<f64>::zeros(cols, b);
         for _ in 0..2 {
-            let c = mq.subcols(0, j + 1).transpose() * &w;
-            w -= q.subcols(0, j + 1) * &c;
-            a_j += c[j];
+            let c = gram(basis.mq.as_ref(), w.as_ref());
+            add_product(w.as_mut(), -1.0, basis.q.as_ref(), c.as_ref());
+            sum += &c;
         }
-        let mw = m * &w;
-        let b = (w.transpose() * &mw).max(0.0).sqrt();
-        basis.alpha.push(a_j);
-        basis.beta.push(b);
-        if b <= 1e-13 * a_j.abs() {
-            basis.invariant = true;
+        for i in 0..b {
+            for j in 0..b {
+                basis.t[(s + i, s + j)] = 0.5 * (sum[(s + i, j)] + sum[(s + j, i)]);
+            }
+        }
+        let scale = (0..b)
+            .map(|i| basis.t[(s + i, s + i)].abs())
+            .fold(0.0, f64::max);
+        op.mass(w.as_ref(), mw.as_mut());
+        let room = cols + b <= max_cols;
+        let r = orthonormalize(op, &basis, &mut w, &mut mw, &mut tmp, scale, room);
+        basis.r = r.clone().unwrap_or_else(|| Mat::zeros(b, b));
+        if !room || r.is_none() || done(&basis) {
             break;
         }
-        q.col_mut(j + 1).copy_from(&w * faer::Scale(1.0 / b));
-        mq.col_mut(j + 1).copy_from(&mw * faer::Scale(1.0 / b));
+        for i in 0..b {
+            for j in 0..b {
+                basis.t[(cols + i, s + j)] = basis.r[(i, j)];
+                basis.t[(s + j, cols + i)] = basis.r[(i, j)];
+            }
+        }
+        basis.append(w.as_ref(), mw.as_ref());
     }
     basis
 }
 
-/// One Lanczos run of at most `steps` steps; returns the converged Ritz pairs (as
-/// eigenpairs λ = σ + 1/θ, M-normalised) and the number of steps taken.
+/// Whether the `need` largest Ritz values θ of the basis have converged (residual
+/// ≤ tol·θ).
+fn top_converged(basis: &Basis, need: usize, tol: f64) -> bool {
+    let m = basis.cols();
+    if m < need {
+        return false;
+    }
+    let Ok(e) = basis.projection().self_adjoint_eigen(Side::Lower) else {
+        return false;
+    };
+    (m - need..m).all(|i| {
+        let theta = e.S()[i];
+        theta > 0.0 && basis.residual(e.U().col(i)) <= tol * theta
+    })
+}
+
+/// One block Lanczos run of at most `max_cols` vectors that stops once the `need`
+/// largest Ritz values have converged; returns every converged Ritz pair (as eigenpairs
+/// λ = σ + 1/θ, M-normalised) and the number of vectors built.
+#[allow(clippy::too_many_arguments)]
 fn lanczos_run(
     fac: &mut SymmetricFactor,
     m: &SpMat,
     locked: &[Pair],
-    steps: usize,
+    need: usize,
+    max_cols: usize,
     tol: f64,
     seed: u64,
     sigma: f64,
 ) -> (Vec<Pair>, usize) {
-    let basis = krylov(fac, m, locked, steps, seed);
-    let done = basis.steps();
+    let locked = Locked::new(m.nrows(), locked);
+    let b = block_size(need).min(max_cols);
+    let mut op = Operator {
+        fac,
+        m,
+        locked: &locked,
+        seed,
+        work: Vec::new(),
+    };
+    let basis = krylov(&mut op, b, max_cols / b * b, |bs| {
+        top_converged(bs, need, tol)
+    });
+    let done = basis.cols();
     if done == 0 {
         return (Vec::new(), 0);
     }
-    let Ok(e) = basis.tridiagonal().self_adjoint_eigen(Side::Lower) else {
+    let Ok(e) = basis.projection().self_adjoint_eigen(Side::Lower) else {
         return (Vec::new(), done);
     };
-    let b_last = if basis.invariant {
-        0.0
-    } else {
-        basis.beta[done - 1]
-    };
+    let accepted: Vec<usize> = (0..done)
+        .rev()
+        .filter(|&i| {
+            let theta = e.S()[i];
+            theta > 0.0 && basis.residual(e.U().col(i)) <= tol * theta
+        })
+        .collect();
+    // the Ritz vectors X = Q S and M X = (MQ) S by two products (the basis read once)
+    let coef = Mat::from_fn(done, accepted.len(), |r, c| e.U()[(r, accepted[c])]);
+    let n = m.nrows();
+    let (mut x, mut mx) = (Mat::zeros(n, accepted.len()), Mat::zeros(n, accepted.len()));
+    add_product(x.as_mut(), 1.0, basis.q.as_ref(), coef.as_ref());
+    add_product(mx.as_mut(), 1.0, basis.mq.as_ref(), coef.as_ref());
     let mut out = Vec::new();
-    for i in (0..done).rev() {
-        let theta = e.S()[i];
-        if theta <= 0.0 {
-            continue;
-        }
-        let est = (b_last * e.U()[(done - 1, i)]).abs();
-        if est > tol * theta {
-            continue;
-        }
-        let mut x = basis.q.subcols(0, done) * e.U().col(i);
-        let mut mx = basis.mq.subcols(0, done) * e.U().col(i);
-        let nrm = (x.transpose() * &mx).max(0.0).sqrt();
+    for (c, &i) in accepted.iter().enumerate() {
+        let nrm = (x.col(c).transpose() * mx.col(c)).max(0.0).sqrt();
         if nrm == 0.0 {
             continue;
         }
-        x *= faer::Scale(1.0 / nrm);
-        mx *= faer::Scale(1.0 / nrm);
         out.push(Pair {
-            lam: sigma + 1.0 / theta,
-            x,
-            mx,
+            lam: sigma + 1.0 / e.S()[i],
+            x: x.col(c) * faer::Scale(1.0 / nrm),
+            mx: mx.col(c) * faer::Scale(1.0 / nrm),
         });
     }
     (out, done)
@@ -470,6 +784,46 @@ mod tests {
                 modes.omega2[i]
             );
         }
+    }
+
+    #[test]
+    fn a_block_run_through_the_whole_space_finds_every_mode() {
+        // all 40 modes of a 40-DOF bar, found in blocks until the Krylov space is exhausted
+        // (the last block is rank-deficient: an invariant subspace). Round-off in OP is
+        // ε θ₁ against θ_i = 1/(λ_i − σ), so with the shift within SHIFT_GAP of λ₁ the
+        // relative error bound is ε (λ_n/λ₁)/SHIFT_GAP = 1.4e-8 (found 4.1e-11; with the
+        // shift σ₀ = −1 far below λ₁, 2.3e-14)
+        let (k, m, exact) = bar(40);
+        let bound = f64::EPSILON * exact[39] / exact[0] / SHIFT_GAP;
+        for auto_shift in [true, false] {
+            let o = EigenOptions {
+                auto_shift,
+                ..opts()
+            };
+            let modes = super::super::solve(&k, &m, ModeRequest::Lowest(40), &o).unwrap();
+            assert_eq!(modes.len(), 40);
+            for (l, e) in modes.omega2.iter().zip(&exact) {
+                assert!((l - e).abs() < bound * e, "{l} vs {e} (bound {bound:.1e})");
+            }
+            let s = modes.sturm.unwrap();
+            assert_eq!(s.count, s.found);
+        }
+    }
+
+    #[test]
+    fn the_automatic_shift_lies_just_below_the_lowest_mode() {
+        // Sturm bisection leaves σ within SHIFT_GAP of λ₁ and below it
+        let (k, m, exact) = bar(3000);
+        let mut a = shifted(&k, &m, -1.0).unwrap();
+        let mut fac = SymmetricFactor::analyze(a.symbolic()).unwrap();
+        let sigma = auto_shift(&mut a, &mut fac, &k, &m, &opts(), &mut 0).unwrap();
+        assert!(sigma < exact[0], "σ = {sigma} above λ₁ = {}", exact[0]);
+        assert!(
+            exact[0] - sigma <= 2.0 * SHIFT_GAP * exact[0],
+            "σ = {sigma}, λ₁ = {}",
+            exact[0]
+        );
+        assert_eq!(fac.inertia().negative, 0);
     }
 
     #[test]

@@ -3,7 +3,7 @@
 //! Two methods, one result type:
 //! * [`dense`]: Cholesky reduction of the shift-inverted pencil, C = Lᵀ(K − σM)⁻¹L with
 //!   M = LLᵀ, and a full symmetric eigen decomposition; every mode of the model.
-//! * [`lanczos`]: shift-invert Lanczos in the M-inner product on the sparse LDLᵀ of
+//! * [`lanczos`]: block shift-invert Lanczos in the M-inner product on the sparse LDLᵀ of
 //!   K − σM (Ericsson and Ruhe 1980; Grimes, Lewis and Simon 1994), with full
 //!   re-orthogonalisation, locking of converged modes, and a Sturm-sequence check
 //!   (inertia of K − σ_c M) that proves no mode below the cut was missed.
@@ -13,6 +13,7 @@
 
 pub mod damped;
 pub mod dense;
+mod kernels;
 pub mod lanczos;
 
 use crate::SolveError;
@@ -104,7 +105,8 @@ pub struct Modes {
     /// eigenvalue found. Round-off limits the relative accuracy of ω²_min to about
     /// this number times 1e-16.
     pub condition_estimate: f64,
-    /// Total Lanczos steps (0 for dense).
+    /// Total Lanczos vectors built, i.e. applications of (K − σM)⁻¹M (a block step
+    /// builds several; 0 for dense).
     pub lanczos_steps: usize,
 }
 
