@@ -1,4 +1,4 @@
-//! Benchmark (issue 2): assembly and the first 20 modes of double-beam viaducts of about
+//! Benchmark (issues 2, 11): assembly and the first 20 and 50 modes of double-beam viaducts of about
 //! 1e4, 1e5 and 1e6 DOFs, at a realistic element size.
 //!
 //! Model: a floating slab (E = 34.5 GPa, I = 0.0093 m⁴, ρA = 2275 kg/m) on a layer
@@ -49,9 +49,8 @@ fn reassemble_values(bencher: divan::Bencher, spans: usize) {
     bencher.bench_local(|| asm.assemble_into(&built.model, Coeffs::STIFFNESS, &mut k));
 }
 
-/// Assembly plus the first 20 modes (shift-invert Lanczos, Sturm-checked).
-#[divan::bench(args = SPANS, sample_count = 2, sample_size = 1)]
-fn assemble_and_first_20_modes(bencher: divan::Bencher, spans: usize) {
+/// Assembly plus the first `count` modes (block shift-invert Lanczos, Sturm-checked).
+fn assemble_and_modes(bencher: divan::Bencher, spans: usize, count: usize) {
     let built = deck::build(&viaduct(spans), &Default::default());
     let opts = EigenOptions {
         method: EigenMethod::Lanczos,
@@ -62,8 +61,18 @@ fn assemble_and_first_20_modes(bencher: divan::Bencher, spans: usize) {
         let asm = Assembler::new(&built.model, &dofs).unwrap();
         let k = asm.assemble(&built.model, Coeffs::STIFFNESS);
         let m = asm.assemble(&built.model, Coeffs::MASS);
-        let modes = eigen::solve(&k, &m, ModeRequest::Lowest(20), &opts).unwrap();
+        let modes = eigen::solve(&k, &m, ModeRequest::Lowest(count), &opts).unwrap();
         assert_eq!(modes.sturm.map(|s| s.count == s.found), Some(true));
         modes
     });
+}
+
+#[divan::bench(args = SPANS, sample_count = 2, sample_size = 1)]
+fn assemble_and_first_20_modes(bencher: divan::Bencher, spans: usize) {
+    assemble_and_modes(bencher, spans, 20);
+}
+
+#[divan::bench(args = SPANS, sample_count = 2, sample_size = 1)]
+fn assemble_and_first_50_modes(bencher: divan::Bencher, spans: usize) {
+    assemble_and_modes(bencher, spans, 50);
 }
