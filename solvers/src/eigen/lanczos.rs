@@ -324,14 +324,20 @@ fn block_size(need: usize) -> usize {
 }
 
 /// Deficiency of a new Lanczos direction: it is dropped when its M-norm after
-/// orthogonalisation falls below this fraction of the block's largest diagonal entry
-/// of T (an invariant subspace; every Ritz pair in it is exact).
+/// orthogonalisation falls below this fraction of the largest diagonal entry of T so far
+/// (≈ ‖OP‖; an invariant subspace: every Ritz pair in it is exact).
 const INVARIANT: f64 = 1e-13;
 
 /// Smallest pivot² / largest diagonal of the Gram matrix for a Cholesky QR pass, i.e.
 /// κ(W) ≲ 1e7: CholQR twice is then orthogonal to working precision (Yamamoto et al.
 /// 2015); a worse-conditioned block is orthogonalised column by column.
 const CHOLQR_PIVOT: f64 = 1e-14;
+
+/// A new direction whose M-norm fell below this fraction of the block's scale in the
+/// Gram–Schmidt passes keeps a rounding error of ε/REORTH relative to the basis, so it
+/// is orthogonalised against the basis once more (the DGKS criterion, Daniel et al.
+/// 1976) before it is normalised.
+const REORTH: f64 = 1e-8;
 
 /// The locked pairs as X and MX (n × L), for deflation by two products.
 struct Locked {
@@ -454,11 +460,17 @@ impl Basis {
 
 /// One Cholesky QR pass in the M-inner product: W = W' U with U upper triangular from
 /// G = WᵀMW = UᵀU, W ← W', MW ← MW' (`tmp` n × b); `None` (nothing changed) when G is too
-/// ill-conditioned.
-fn chol_qr(w: &mut Mat<f64>, mw: &mut Mat<f64>, tmp: &mut Mat<f64>) -> Option<Mat<f64>> {
+/// ill-conditioned or a pivot (the M-norm of a direction) falls below REORTH·`scale`.
+fn chol_qr(
+    w: &mut Mat<f64>,
+    mw: &mut Mat<f64>,
+    tmp: &mut Mat<f64>,
+    scale: f64,
+) -> Option<Mat<f64>> {
     let b = w.ncols();
     let g = gram(w.as_ref(), mw.as_ref());
     let gmax = (0..b).map(|i| g[(i, i)]).fold(0.0, f64::max);
+    let floor = (CHOLQR_PIVOT * gmax).max((REORTH * scale).powi(2));
     let mut u = Mat::<f64>::zeros(b, b);
     for j in 0..b {
         for i in 0..=j {
@@ -468,7 +480,7 @@ fn chol_qr(w: &mut Mat<f64>, mw: &mut Mat<f64>, tmp: &mut Mat<f64>) -> Option<Ma
             }
             if i < j {
                 u[(i, j)] = v / u[(i, i)];
-            } else if v > CHOLQR_PIVOT * gmax {
+            } else if v > floor {
                 u[(j, j)] = v.sqrt();
             } else {
                 return None;
@@ -503,7 +515,7 @@ fn scale_col(w: &mut Mat<f64>, mw: &mut Mat<f64>, c: usize, f: f64) {
 /// Column-by-column M-orthonormalisation of W (twice per column against the block's
 /// earlier columns; the basis is already orthogonalised against): W = W' R. A column
 /// whose M-norm falls below INVARIANT·`scale` gets R_cc = 0 and, when `renew`, a fresh
-/// direction orthogonal to the basis and the block; false when none is found.
+/// direction orthogonal to the basis and the block; `None` when none is found.
 fn mgs(
     op: &mut Operator<'_>,
     basis: &Basis,
@@ -536,7 +548,15 @@ fn mgs(
         };
     for c in 0..b {
         against_block(w, mw, c, Some(&mut r));
-        let nrm = (w.col(c).transpose() * mw.col(c)).max(0.0).sqrt();
+        let mut nrm = (w.col(c).transpose() * mw.col(c)).max(0.0).sqrt();
+        if nrm > INVARIANT * scale && nrm <= REORTH * scale {
+            // once more against the basis (M W follows through MQ) and the block
+            let coef = gram(basis.mq.as_ref(), w.subcols(c, 1));
+            add_product(w.subcols_mut(c, 1), -1.0, basis.q.as_ref(), coef.as_ref());
+            add_product(mw.subcols_mut(c, 1), -1.0, basis.mq.as_ref(), coef.as_ref());
+            against_block(w, mw, c, None);
+            nrm = (w.col(c).transpose() * mw.col(c)).max(0.0).sqrt();
+        }
         if nrm > INVARIANT * scale && nrm > 0.0 {
             r[(c, c)] = nrm;
             scale_col(w, mw, c, 1.0 / nrm);
@@ -584,8 +604,10 @@ fn orthonormalize(
 ) -> Option<Mat<f64>> {
     let b = w.ncols();
     let mut r = Mat::<f64>::identity(b, b);
-    for _ in 0..2 {
-        match chol_qr(w, mw, tmp) {
+    for pass in 0..2 {
+        // the second pass works on unit columns
+        let scale = if pass == 0 { scale } else { 1.0 };
+        match chol_qr(w, mw, tmp, if pass == 0 { scale } else { 0.0 }) {
             Some(u) => r = &u * &r,
             None => return mgs(op, basis, w, mw, scale, renew).map(|u| &u * &r),
         }
@@ -611,6 +633,7 @@ fn krylov(
         return basis;
     }
     basis.append(w.as_ref(), mw.as_ref());
+    let mut scale: f64 = 0.0;
     loop {
         let (cols, s) = (basis.cols(), basis.cols() - b);
         w.copy_from(basis.mq.subcols(s, b));
@@ -628,9 +651,8 @@ fn krylov(
                 basis.t[(s + i, s + j)] = 0.5 * (sum[(s + i, j)] + sum[(s + j, i)]);
             }
         }
-        let scale = (0..b)
-            .map(|i| basis.t[(s + i, s + i)].abs())
-            .fold(0.0, f64::max);
+        // rounding in OP W scales with ‖OP‖ ≈ the largest |T_ii| so far
+        scale = (0..b).fold(scale, |m, i| m.max(basis.t[(s + i, s + i)].abs()));
         op.mass(w.as_ref(), mw.as_mut());
         let room = cols + b <= max_cols;
         let r = orthonormalize(op, &basis, &mut w, &mut mw, &mut tmp, scale, room);
@@ -808,6 +830,40 @@ mod tests {
             let s = modes.sturm.unwrap();
             assert_eq!(s.count, s.found);
         }
+    }
+
+    #[test]
+    fn a_sixfold_eigenvalue_exhausts_the_block_krylov_space_and_is_found() {
+        // six uncoupled copies of a 10-DOF bar: every eigenvalue is sixfold, so a block of
+        // b start vectors spans an invariant subspace of only b copies of each; the run
+        // must bring in fresh directions (and later runs the rest) until the Sturm count
+        // is met. Exact to the bound of the whole-space test, ε (λ_i/λ₁)/SHIFT_GAP per mode
+        // (found 1.7e-10 at λ₅ = 25 λ₁, whose bound is 5.6e-10)
+        let (k1, m1, exact) = bar(10);
+        let copies = |a: &SpMat| {
+            let mut t = Vec::new();
+            for c in 0..6 {
+                for j in 0..10 {
+                    for (i, &v) in a.row_idx_of_col(j).zip(a.val_of_col(j)) {
+                        t.push(faer::sparse::Triplet::new(i + 10 * c, j + 10 * c, v));
+                    }
+                }
+            }
+            SpMat::try_new_from_triplets(60, 60, &t).unwrap()
+        };
+        let (k, m) = (copies(&k1), copies(&m1));
+        let modes = super::super::solve(&k, &m, ModeRequest::Lowest(36), &opts()).unwrap();
+        assert_eq!(modes.len(), 36);
+        for (i, l) in modes.omega2.iter().enumerate() {
+            let e = exact[i / 6];
+            let bound = f64::EPSILON * e / exact[0] / SHIFT_GAP;
+            assert!(
+                (l - e).abs() < bound * e,
+                "mode {i}: {l} vs {e} (bound {bound:.1e})"
+            );
+        }
+        let s = modes.sturm.unwrap();
+        assert_eq!(s.count, s.found);
     }
 
     #[test]
