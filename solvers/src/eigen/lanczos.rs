@@ -317,8 +317,8 @@ fn start_vector(n: usize, seed: u64) -> Col<f64> {
 /// viaduct form clusters of hundreds), and its products (b solves, M W, the
 /// re-orthogonalisation) stream the factor, M and the basis once per block instead of
 /// once per vector (block shift-invert Lanczos: Grimes, Lewis and Simon 1994). Larger
-/// blocks need more vectors to converge: on the 996 033-DOF viaduct of the benchmarks
-/// b = 4 found the lowest 20 modes in 19.7 s, b = 6 in 22.3 s, b = 1 in 40 s.
+/// blocks need more vectors to converge; on the benchmark viaducts (10⁵ and 10⁶ DOFs,
+/// 20 modes) b = 4 was the fastest of 1, 2, 4, 6 and 8.
 fn block_size(need: usize) -> usize {
     need.div_ceil(6).clamp(1, 4)
 }
@@ -333,8 +333,8 @@ const INVARIANT: f64 = 1e-13;
 /// 2015); a worse-conditioned block is orthogonalised column by column.
 const CHOLQR_PIVOT: f64 = 1e-14;
 
-/// A new direction whose M-norm fell below this fraction of the block's scale in the
-/// Gram–Schmidt passes keeps a rounding error of ε/REORTH relative to the basis, so it
+/// A new direction whose M-norm fell below this fraction of the largest |T_ii| so far in
+/// the Gram–Schmidt passes keeps a rounding error of ε/REORTH relative to the basis, so it
 /// is orthogonalised against the basis once more (the DGKS criterion, Daniel et al.
 /// 1976) before it is normalised.
 const REORTH: f64 = 1e-8;
