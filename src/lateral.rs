@@ -67,7 +67,9 @@ pub fn geometry(d: &Deck) -> Result<(TrackGeometry, ContactTable, f64), String> 
         range = w.table_range.unwrap_or(range);
         step = w.table_step.unwrap_or(step);
     }
-    let table = g.table(range, step)?;
+    let table = g
+        .table(range, step)
+        .map_err(|e| format!("[wheel_rail]: {e}"))?;
     Ok((g, table, mu))
 }
 

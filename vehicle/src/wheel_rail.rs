@@ -77,17 +77,21 @@ struct PlacedRail {
 }
 
 impl PlacedRail {
-    fn new(y: Vec<f64>, z: Vec<f64>, s: Vec<f64>) -> Self {
-        assert!(
-            y.windows(2).all(|w| w[0] < w[1]),
-            "the placed rail's samples must increase in y"
-        );
+    /// The samples, which must increase in y (a rail head seen from above).
+    fn new(y: Vec<f64>, z: Vec<f64>, s: Vec<f64>) -> Result<Self, String> {
+        if let Some(i) = (1..y.len()).find(|&i| y[i] <= y[i - 1]) {
+            return Err(format!(
+                "the rail profile, canted, folds back across the track at s = {:.3} mm: its \
+                 points must advance laterally (an overhanging flank cannot be searched)",
+                s[i] * 1e3
+            ));
+        }
         let n = y.len();
         let h = (y[n - 1] - y[0]) / n as f64;
         let first = (0..=n)
             .map(|k| y.partition_point(|&v| v < y[0] + k as f64 * h))
             .collect();
-        Self { y, z, s, first, h }
+        Ok(Self { y, z, s, first, h })
     }
 
     /// The first sample with y ≥ `y` (the samples' partition point), searched between
@@ -151,8 +155,8 @@ impl TrackGeometry {
     }
 
     /// The left rail, canted and placed at its gauge position: points relative to the
-    /// track centre.
-    fn placed_rail(&self) -> PlacedRail {
+    /// track centre.; an error when the canted profile folds back across the track.
+    fn placed_rail(&self) -> Result<PlacedRail, String> {
         let (lo, hi) = self.rail.range();
         let (c, sn) = (self.inclination.cos(), self.inclination.sin());
         let n = ((hi - lo) / RAIL_STEP).ceil() as usize;
@@ -254,7 +258,7 @@ impl TrackGeometry {
     /// The contact of the wheelset displaced laterally by y (m), by the left–right
     /// iteration: roll and lift until both minimum gaps vanish (seed Eqs. 6-16, 6-17).
     pub fn solve(&self, y: f64) -> Result<WheelsetContact, String> {
-        self.solve_on(&self.placed_rail(), &self.wheel_samples(), y)
+        self.solve_on(&self.placed_rail()?, &self.wheel_samples(), y)
     }
 
     fn solve_on(
@@ -310,7 +314,7 @@ impl TrackGeometry {
     /// are independent searches, solved in parallel (the same table on any thread count).
     pub fn table(&self, y_max: f64, step: f64) -> Result<ContactTable, String> {
         use rayon::prelude::*;
-        let (rail, wheel) = (self.placed_rail(), self.wheel_samples());
+        let (rail, wheel) = (self.placed_rail()?, self.wheel_samples());
         let n = (y_max / step).round() as usize;
         let rows = (0..=2 * n)
             .into_par_iter()
@@ -418,7 +422,7 @@ mod tests {
 
     #[test]
     fn the_rail_lookup_finds_the_partition_point() {
-        let rail = TrackGeometry::seed().placed_rail();
+        let rail = TrackGeometry::seed().placed_rail().unwrap();
         let (a, b) = (rail.y[0], rail.y[rail.y.len() - 1]);
         for k in 0..=20_000 {
             let y = a + (b - a) * k as f64 / 20_000.0;

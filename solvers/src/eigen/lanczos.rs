@@ -345,6 +345,14 @@ struct Locked {
     mx: Mat<f64>,
 }
 
+/// W ← W − X (MXᵀ W), for X M-orthonormal with MX = M X; returns the coefficients
+/// MXᵀ W (one classical Gram–Schmidt pass in the M-inner product).
+fn project_out(w: MatMut<'_, f64>, x: MatRef<'_, f64>, mx: MatRef<'_, f64>) -> Mat<f64> {
+    let c = gram(mx, w.rb());
+    add_product(w, -1.0, x, c.as_ref());
+    c
+}
+
 impl Locked {
     fn new(n: usize, pairs: &[Pair]) -> Self {
         Self {
@@ -355,11 +363,9 @@ impl Locked {
 
     /// W ← W − X (MXᵀ W).
     fn deflate(&self, w: MatMut<'_, f64>) {
-        if self.x.ncols() == 0 {
-            return;
+        if self.x.ncols() > 0 {
+            project_out(w, self.x.as_ref(), self.mx.as_ref());
         }
-        let c = gram(self.mx.as_ref(), w.rb());
-        add_product(w, -1.0, self.x.as_ref(), c.as_ref());
     }
 }
 
@@ -451,6 +457,12 @@ impl Basis {
             .sqrt()
     }
 
+    /// W ← W − Q (MQᵀ W); the coefficients MQᵀ W.
+    fn project_out(&self, w: MatMut<'_, f64>) -> Mat<f64> {
+        project_out(w, self.q.as_ref(), self.mq.as_ref())
+    }
+
+    /// Q ← [Q W], MQ ← [MQ MW].
     fn append(&mut self, w: MatRef<'_, f64>, mw: MatRef<'_, f64>) {
         let (n, m, b) = (w.nrows(), self.cols(), w.ncols());
         self.q.resize_with(n, m + b, |i, j| w[(i, j - m)]);
@@ -551,8 +563,7 @@ fn mgs(
         let mut nrm = (w.col(c).transpose() * mw.col(c)).max(0.0).sqrt();
         if nrm > INVARIANT * scale && nrm <= REORTH * scale {
             // once more against the basis (M W follows through MQ) and the block
-            let coef = gram(basis.mq.as_ref(), w.subcols(c, 1));
-            add_product(w.subcols_mut(c, 1), -1.0, basis.q.as_ref(), coef.as_ref());
+            let coef = basis.project_out(w.subcols_mut(c, 1));
             add_product(mw.subcols_mut(c, 1), -1.0, basis.mq.as_ref(), coef.as_ref());
             against_block(w, mw, c, None);
             nrm = (w.col(c).transpose() * mw.col(c)).max(0.0).sqrt();
@@ -569,10 +580,8 @@ fn mgs(
         }
         // a fresh direction, M-orthogonal to the basis (twice) and to the block
         let mut v = op.fresh(1);
-        let mq = basis.mq.as_ref();
         for _ in 0..2 {
-            let coef = gram(mq, v.as_ref());
-            add_product(v.as_mut(), -1.0, basis.q.as_ref(), coef.as_ref());
+            basis.project_out(v.as_mut());
         }
         w.col_mut(c).copy_from(v.col(0));
         let mut mv = Mat::zeros(w.nrows(), 1);
@@ -604,10 +613,9 @@ fn orthonormalize(
 ) -> Option<Mat<f64>> {
     let b = w.ncols();
     let mut r = Mat::<f64>::identity(b, b);
-    for pass in 0..2 {
-        // the second pass works on unit columns
-        let scale = if pass == 0 { scale } else { 1.0 };
-        match chol_qr(w, mw, tmp, if pass == 0 { scale } else { 0.0 }) {
+    // the second pass works on unit columns, with no floor on their norms
+    for (floor, scale) in [(scale, scale), (0.0, 1.0)] {
+        match chol_qr(w, mw, tmp, floor) {
             Some(u) => r = &u * &r,
             None => return mgs(op, basis, w, mw, scale, renew).map(|u| &u * &r),
         }
@@ -642,9 +650,7 @@ fn krylov(
         // to Qᵀ M OP Q_j, whose block j is T's diagonal block
         let mut sum = Mat::<f64>::zeros(cols, b);
         for _ in 0..2 {
-            let c = gram(basis.mq.as_ref(), w.as_ref());
-            add_product(w.as_mut(), -1.0, basis.q.as_ref(), c.as_ref());
-            sum += &c;
+            sum += &basis.project_out(w.as_mut());
         }
         for i in 0..b {
             for j in 0..b {
@@ -656,8 +662,9 @@ fn krylov(
         op.mass(w.as_ref(), mw.as_mut());
         let room = cols + b <= max_cols;
         let r = orthonormalize(op, &basis, &mut w, &mut mw, &mut tmp, scale, room);
-        basis.r = r.clone().unwrap_or_else(|| Mat::zeros(b, b));
-        if !room || r.is_none() || done(&basis) {
+        let exhausted = r.is_none();
+        basis.r = r.unwrap_or_else(|| Mat::zeros(b, b));
+        if !room || exhausted || done(&basis) {
             break;
         }
         for i in 0..b {
