@@ -22,7 +22,7 @@ fn profile(d: &Deck, p: &ProfileSpec) -> Result<TransverseProfile, String> {
         )),
         ProfileSpec::Csv { csv } => {
             let path = d.dir.join(csv);
-            let text = std::fs::read_to_string(&path)
+            let text = crate::files::read_input(&path)
                 .map_err(|e| format!("cannot read {}: {e}", path.display()))?;
             let mut pts = Vec::new();
             for (i, line) in text.lines().enumerate().skip(1) {

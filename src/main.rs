@@ -208,7 +208,9 @@ fn main() -> ExitCode {
             out,
         } => bench(&spans, steps as usize, modes as usize, out),
         Cmd::Verify { deck, out } => verify(&deck, &out),
-        Cmd::Plot { dir } => match vbi::plot::plot_folder(&dir) {
+        Cmd::Plot { dir } => match lock(&dir).map(|_lock| vbi::plot::plot_folder(&dir)) {
+            Err(code) => code,
+            Ok(r) => match r {
             Ok(files) => {
                 let _ = writeln!(
                     std::io::stdout(),
@@ -222,8 +224,17 @@ fn main() -> ExitCode {
                 eprintln!("error: {e}");
                 ExitCode::from(EXIT_IO)
             }
-        },
+        }},
     }
+}
+
+/// The lock of output folder `dir` (see [`vbi::files::FolderLock`]); exit status 4 when
+/// another command holds it.
+fn lock(dir: &std::path::Path) -> Result<vbi::files::FolderLock, ExitCode> {
+    vbi::files::FolderLock::take(dir).map_err(|e| {
+        eprintln!("error: {e}");
+        ExitCode::from(EXIT_IO)
+    })
 }
 
 /// Loads a deck, printing its errors; the exit code on failure.
@@ -352,7 +363,7 @@ fn run(
         Ok(d) => d,
         Err(code) => return code,
     };
-    let deck_text = std::fs::read_to_string(deck_path).unwrap_or_default();
+    let deck_text = vbi::files::read_input(deck_path).unwrap_or_default();
     opts.deck_hash = vbi::checkpoint::deck_hash(&deck_text);
     if let Err(e) = std::fs::create_dir_all(out) {
         eprintln!(
@@ -361,6 +372,10 @@ fn run(
         );
         return ExitCode::from(EXIT_IO);
     }
+    let _lock = match lock(out) {
+        Ok(l) => l,
+        Err(code) => return code,
+    };
     let mut analyses = serde_json::Map::new();
     let mut code = ExitCode::SUCCESS;
     let mut ran = Vec::new();
@@ -474,7 +489,12 @@ fn run(
             Err(e) => {
                 eprintln!("error: {}: study: {e}", deck_path.display());
                 summary["study"] = serde_json::json!({ "error": e });
-                code = ExitCode::from(EXIT_SOLVE);
+                // a Ctrl-C during the study's reruns is an interruption, not a model fault
+                code = ExitCode::from(if vbi::interrupt::requested() {
+                    exit_status(analysis::Failure::Interrupted)
+                } else {
+                    EXIT_SOLVE
+                });
             }
         }
     }
@@ -544,9 +564,15 @@ fn copy_outputs(
             .unwrap_or_default()
             .to_string_lossy()
             .to_string();
-        if p.is_file() && name != "summary.json" && name != "report.md" {
-            std::fs::copy(&p, to.join(&name))?;
+        let skip = ["summary.json", "report.md", ".vbi.lock"];
+        if p.is_file() && !skip.contains(&name.as_str()) {
+            vbi::files::refuse_link(&p)?;
+            std::io::copy(
+                &mut std::fs::File::open(&p)?,
+                &mut vbi::files::create(&to.join(&name))?,
+            )?;
         } else if p.is_dir() && folders.contains(&name) {
+            vbi::files::refuse_link(&to.join(&name))?;
             copy_outputs(&p, &to.join(&name), &[])?;
         }
     }
@@ -558,13 +584,30 @@ fn merge(deck_path: &std::path::Path, out: &std::path::Path, shards: &[PathBuf])
         Ok(d) => d,
         Err(code) => return code,
     };
+    if let Err(e) = std::fs::create_dir_all(out) {
+        eprintln!("error: cannot create the output folder {}: {e}", out.display());
+        return ExitCode::from(EXIT_IO);
+    }
+    let _lock = match lock(out) {
+        Ok(l) => l,
+        Err(code) => return code,
+    };
+    let hash = vbi::checkpoint::deck_hash(&vbi::files::read_input(deck_path).unwrap_or_default());
     let mut summaries = Vec::new();
     for dir in shards {
         let path = dir.join("summary.json");
-        match std::fs::read_to_string(&path)
-            .map_err(|e| e.to_string())
+        match vbi::files::read_input(&path)
             .and_then(|t| serde_json::from_str::<serde_json::Value>(&t).map_err(|e| e.to_string()))
         {
+            Ok(s) if s["deck_sha256"] != hash.as_str() => {
+                eprintln!(
+                    "error: the shard {} was run from another deck (deck_sha256 {} differs from {hash} of {}); merge only the shards of this deck",
+                    dir.display(),
+                    s["deck_sha256"],
+                    deck_path.display()
+                );
+                return ExitCode::from(EXIT_DECK);
+            }
             Ok(s) => summaries.push(s),
             Err(e) => {
                 eprintln!(

@@ -11,9 +11,7 @@ use std::path::Path;
 
 /// Writes `text` to `path` atomically (temporary file + rename).
 pub fn write_atomic(path: &Path, text: &str) -> std::io::Result<()> {
-    let tmp = path.with_extension("tmp");
-    std::fs::write(&tmp, text)?;
-    std::fs::rename(&tmp, path)
+    crate::files::write_atomic_at(path, &path.with_extension("tmp"), text.as_bytes())
 }
 
 /// The random seeds a deck's results depend on, by the key that sets them.

@@ -150,6 +150,9 @@ pub fn write_chart(base: &Path, c: &Chart) -> Result<PathBuf, String> {
         PathBuf::from(name)
     };
     let (png, svg) = (with(".png"), with(".svg"));
+    for p in [&png, &svg] {
+        crate::files::refuse_link(p).map_err(|e| e.to_string())?;
+    }
     draw(BitMapBackend::new(&png, (900, 560)).into_drawing_area(), c)
         .map_err(|e| format!("{}: {e}", png.display()))?;
     draw(SVGBackend::new(&svg, (900, 560)).into_drawing_area(), c)
@@ -157,9 +160,26 @@ pub fn write_chart(base: &Path, c: &Chart) -> Result<PathBuf, String> {
     Ok(png)
 }
 
-/// A CSV's header and columns (non-numeric cells become NaN).
+/// Fails unless analysis `name` and the files its summary entry `a` names are plain names.
+fn plain_names(name: &str, a: &Value) -> Result<(), String> {
+    let files = a.as_object().into_iter().flatten().filter_map(|(k, v)| {
+        (k.ends_with("_csv") || k.ends_with("_folder") || k.ends_with("_pvd"))
+            .then(|| v.as_str())
+            .flatten()
+            .map(|f| (k.as_str(), f))
+    });
+    for (key, f) in std::iter::once(("analysis name", name)).chain(files) {
+        if let Some(why) = crate::files::plain_name_problem(f) {
+            return Err(format!("{key} of analysis \"{}\": {why}", name.escape_default()));
+        }
+    }
+    Ok(())
+}
+
+/// A CSV's header and columns (non-numeric cells become NaN; a row with fewer cells than
+/// the header is an error naming it).
 pub fn read_csv(path: &Path) -> Result<(Vec<String>, Vec<Vec<f64>>), String> {
-    let text = std::fs::read_to_string(path)
+    let text = crate::files::read_input(path)
         .map_err(|e| format!("cannot read {}: {e}", path.display()))?;
     let mut lines = text.lines();
     let header: Vec<String> = lines
@@ -169,7 +189,16 @@ pub fn read_csv(path: &Path) -> Result<(Vec<String>, Vec<Vec<f64>>), String> {
         .map(str::to_string)
         .collect();
     let mut cols = vec![Vec::new(); header.len()];
-    for l in lines {
+    for (row, l) in lines.enumerate() {
+        let cells = l.split(',').count();
+        if cells < header.len() {
+            return Err(format!(
+                "{}: row {} has {cells} cells, the header {}",
+                path.display(),
+                row + 2,
+                header.len()
+            ));
+        }
         for (c, v) in l.split(',').enumerate().take(header.len()) {
             cols[c].push(v.trim().parse().unwrap_or(f64::NAN));
         }
@@ -207,12 +236,12 @@ fn columns_ending(
 /// returns the PNG files written, by analysis.
 pub fn plot_folder(dir: &Path) -> Result<Vec<(String, PathBuf)>, String> {
     let summary: Value = serde_json::from_str(
-        &std::fs::read_to_string(dir.join("summary.json"))
+        &crate::files::read_input(&dir.join("summary.json"))
             .map_err(|e| format!("cannot read {}: {e}", dir.join("summary.json").display()))?,
     )
     .map_err(|e| format!("{}: {e}", dir.join("summary.json").display()))?;
     let out = dir.join("plots");
-    std::fs::create_dir_all(&out).map_err(|e| format!("cannot create {}: {e}", out.display()))?;
+    crate::files::create_dir(&out, true).map_err(|e| format!("cannot create {}: {e}", out.display()))?;
     let mut written = Vec::new();
     let empty = serde_json::Map::new();
     let analyses = summary["analyses"].as_object().unwrap_or(&empty);
@@ -221,6 +250,8 @@ pub fn plot_folder(dir: &Path) -> Result<Vec<(String, PathBuf)>, String> {
         Ok(())
     };
     for (name, a) in analyses {
+        // names and files read from summary.json become paths: plain names only
+        plain_names(name, a).map_err(|e| format!("{}: {e}", dir.join("summary.json").display()))?;
         let csv = |key: &str| a[key].as_str().map(|f| dir.join(f));
         match a["type"].as_str() {
             Some("transient") => {
@@ -434,10 +465,12 @@ pub fn plot_folder(dir: &Path) -> Result<Vec<(String, PathBuf)>, String> {
                         };
                         // one curve per beam (the first column names it)
                         let mut beams: BTreeMap<String, Vec<(f64, f64)>> = BTreeMap::new();
-                        let text = std::fs::read_to_string(&p).map_err(|e| e.to_string())?;
+                        let text = crate::files::read_input(&p)?;
                         for (row, line) in text.lines().skip(1).enumerate() {
                             let beam = line.split(',').next().unwrap_or("").to_string();
-                            beams.entry(beam).or_default().push((x[row], uz[row]));
+                            if let (Some(&xv), Some(&u)) = (x.get(row), uz.get(row)) {
+                                beams.entry(beam).or_default().push((xv, u));
+                            }
                         }
                         put(
                             name,

@@ -1,10 +1,12 @@
 //! Output files written while an analysis runs, made to survive a kill and a restart:
 //! CSV rows reach the file whole (a killed run leaves complete rows only), and each
-//! stream's length is part of a checkpoint. Before a restart the interrupted run's files
-//! are set aside (`<file>.resume`); the fresh writers then take back the part written up
-//! to the checkpoint and append from there.
+//! stream's length and the SHA-256 of its content up to there are part of a checkpoint.
+//! Before a restart the interrupted run's files are set aside (`<file>.resume`); the
+//! fresh writers then take back the part written up to the checkpoint, after checking
+//! its digest (a file edited since is refused), and append from there.
 
 use fe_core::{StateReader, StateWriter};
+use sha2::{Digest, Sha256};
 use std::io::{Seek, SeekFrom, Write};
 use std::path::{Path, PathBuf};
 
@@ -16,8 +18,18 @@ fn aside(path: &Path) -> PathBuf {
 }
 
 /// Sets an interrupted run's output file aside for a restart (nothing when it is missing).
+/// A copy already set aside is kept: it is what an earlier restart, failed or killed
+/// before it took the copy back, set aside, and the file beside it is that restart's stub.
 pub fn set_aside(path: &Path) -> std::io::Result<()> {
-    match std::fs::rename(path, aside(path)) {
+    let old = aside(path);
+    crate::files::refuse_link(&old)?;
+    if std::fs::symlink_metadata(&old).is_ok() {
+        return match std::fs::remove_file(path) {
+            Err(e) if e.kind() == std::io::ErrorKind::NotFound => Ok(()),
+            r => r,
+        };
+    }
+    match std::fs::rename(path, old) {
         Err(e) if e.kind() == std::io::ErrorKind::NotFound => Ok(()),
         r => r,
     }
@@ -28,11 +40,25 @@ pub fn drop_aside(path: &Path) {
     let _ = std::fs::remove_file(aside(path));
 }
 
-/// Replaces the content of `file` (at `path`) by the first `len` bytes of its set-aside
-/// copy, leaving the position at the end.
-pub fn take_back(file: &mut std::fs::File, path: &Path, len: usize) -> Result<(), String> {
+/// The length and SHA-256 of an output file's content, as a checkpoint holds them.
+pub fn save_prefix(w: &mut StateWriter, len: u64, digest: Sha256) {
+    w.usize(len as usize);
+    w.str(&crate::checkpoint::hex(&digest.finalize()));
+}
+
+/// Replaces the content of `file` (at `path`) by the first bytes of its set-aside copy,
+/// as many as the checkpoint `r` recorded, after checking their SHA-256 against the
+/// checkpoint's; leaves the position at the end and returns the digest state of the
+/// content kept.
+pub fn take_back(
+    file: &mut std::fs::File,
+    path: &Path,
+    r: &mut StateReader<'_>,
+) -> Result<Sha256, String> {
+    let len = r.usize()?;
+    let digest = r.str()?;
     let old = aside(path);
-    let bytes = std::fs::read(&old).map_err(|e| {
+    let bytes = crate::files::read_output(&old).map_err(|e| {
         format!(
             "cannot restart: the interrupted run's {} is missing ({e})",
             path.display()
@@ -45,13 +71,21 @@ pub fn take_back(file: &mut std::fs::File, path: &Path, len: usize) -> Result<()
             bytes.len()
         ));
     }
+    let mut kept = Sha256::new();
+    kept.update(&bytes[..len]);
+    if crate::checkpoint::hex(&kept.clone().finalize()) != digest {
+        return Err(format!(
+            "cannot restart: {} was changed after the checkpoint (its first {len} bytes differ from those the checkpoint recorded)",
+            aside(path).display()
+        ));
+    }
     let io = |e: std::io::Error| format!("cannot write {}: {e}", path.display());
     file.set_len(0).map_err(io)?;
     file.seek(SeekFrom::Start(0)).map_err(io)?;
     file.write_all(&bytes[..len]).map_err(io)?;
     file.flush().map_err(io)?;
     let _ = std::fs::remove_file(old);
-    Ok(())
+    Ok(kept)
 }
 
 /// A CSV file written row by row: each row is formatted in [`CsvStream::row`] and handed
@@ -59,6 +93,8 @@ pub fn take_back(file: &mut std::fs::File, path: &Path, len: usize) -> Result<()
 pub struct CsvStream {
     out: std::io::BufWriter<std::fs::File>,
     path: PathBuf,
+    /// The bytes written so far and their SHA-256 state.
+    written: (u64, Sha256),
     /// The row being formatted.
     pub row: String,
 }
@@ -75,8 +111,9 @@ impl CsvStream {
     /// Creates the file empty (the header is its first row).
     pub fn empty(path: &Path) -> std::io::Result<Self> {
         Ok(Self {
-            out: std::io::BufWriter::new(std::fs::File::create(path)?),
+            out: std::io::BufWriter::new(crate::files::create(path)?),
             path: path.to_path_buf(),
+            written: (0, Sha256::new()),
             row: String::new(),
         })
     }
@@ -85,6 +122,8 @@ impl CsvStream {
     pub fn end_row(&mut self) -> std::io::Result<()> {
         self.row.push('\n');
         let r = self.out.write_all(self.row.as_bytes());
+        self.written.0 += self.row.len() as u64;
+        self.written.1.update(self.row.as_bytes());
         self.row.clear();
         r
     }
@@ -99,21 +138,27 @@ impl CsvStream {
         &self.path
     }
 
-    /// Flushes and appends the file's length to a checkpoint.
+    /// Flushes and appends the file's length and digest to a checkpoint.
     pub fn save_state(&mut self, w: &mut StateWriter) -> Result<(), String> {
         let io = |e: std::io::Error| format!("cannot write {}: {e}", self.path.display());
         self.out.flush().map_err(io)?;
-        let len = self.out.get_ref().metadata().map_err(io)?.len();
-        w.usize(len as usize);
+        save_prefix(w, self.written.0, self.written.1.clone());
         Ok(())
     }
 
     /// Takes back the interrupted run's rows up to the checkpoint.
     pub fn restore_state(&mut self, r: &mut StateReader<'_>) -> Result<(), String> {
-        let len = r.usize()?;
         self.out
             .flush()
             .map_err(|e| format!("cannot write {}: {e}", self.path.display()))?;
-        take_back(self.out.get_mut(), &self.path, len)
+        let kept = take_back(self.out.get_mut(), &self.path, r)?;
+        let len = self
+            .out
+            .get_ref()
+            .metadata()
+            .map_err(|e| format!("cannot read {}: {e}", self.path.display()))?
+            .len();
+        self.written = (len, kept);
+        Ok(())
     }
 }

@@ -282,7 +282,7 @@ fn refine(v: &mut Deck, name: &str) -> Result<(f64, f64), String> {
 
 /// Runs analysis `name` of deck `v` with its outputs in `dir`: its peaks and DOFs.
 fn rerun(v: &Deck, name: &str, dir: &Path) -> Result<(Vec<Peaks>, usize), String> {
-    std::fs::create_dir_all(dir).map_err(|e| format!("cannot create {}: {e}", dir.display()))?;
+    crate::files::create_dir(dir, true).map_err(|e| format!("cannot create {}: {e}", dir.display()))?;
     let a = v
         .analysis
         .iter()
@@ -466,7 +466,7 @@ fn moving_load_check(
             _ => None,
         })
         .ok_or_else(|| format!("no transient analysis \"{name}\""))?;
-    std::fs::create_dir_all(dir.join("constant_force")).map_err(|e| e.to_string())?;
+    crate::files::create_dir(&dir.join("constant_force"), true).map_err(|e| e.to_string())?;
     let a = held
         .analysis
         .iter()

@@ -163,7 +163,7 @@ fn run_cases(
     };
     let fail = |message: String| failed(Failure::Model, message);
     let dir = out.join(format!("{name}_sweep"));
-    std::fs::create_dir_all(&dir).map_err(|e| {
+    crate::files::create_dir(&dir, true).map_err(|e| {
         failed(
             Failure::Output,
             format!("cannot create {}: {e}", dir.display()),

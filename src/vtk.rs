@@ -238,7 +238,7 @@ pub fn write_vtu(vtk: Vtk, path: &Path, field: &[(&str, f64)]) -> std::io::Resul
             &format!("<UnstructuredGrid>{block}"),
             1,
         );
-        std::fs::write(&tmp, text)?;
+        return crate::files::write_atomic_at(path, &tmp, text.as_bytes());
     }
     std::fs::rename(&tmp, path)
 }
@@ -255,7 +255,7 @@ const PVD_CLOSE: &str = "  </Collection>\n</VTKFile>\n";
 impl Pvd {
     /// Creates an empty collection.
     pub fn create(path: &Path) -> std::io::Result<Self> {
-        let mut file = std::fs::File::create(path)?;
+        let mut file = crate::files::create(path)?;
         write!(
             file,
             "<?xml version=\"1.0\"?>\n<VTKFile type=\"Collection\" version=\"0.1\" byte_order=\"LittleEndian\">\n  <Collection>\n{PVD_CLOSE}"
@@ -298,7 +298,7 @@ impl Series {
         every: usize,
     ) -> std::io::Result<Self> {
         let dir = out.join(format!("{name}_vtk"));
-        std::fs::create_dir_all(&dir)?;
+        crate::files::create_dir(&dir, true)?;
         Ok(Self {
             pvd: std::rc::Rc::new(std::cell::RefCell::new(Pvd::create(
                 &out.join(format!("{name}.pvd")),
@@ -483,7 +483,7 @@ pub fn write_modes(
     modes: &[(f64, Vec<f64>)],
 ) -> std::io::Result<()> {
     let dir = out.join(format!("{name}_modes"));
-    std::fs::create_dir_all(&dir)?;
+    crate::files::create_dir(&dir, true)?;
     let mut pvd = Pvd::create(&out.join(format!("{name}_modes.pvd")))?;
     for (i, (omega, phi)) in modes.iter().enumerate() {
         let zeros = vec![0.0; phi.len()];
@@ -514,22 +514,20 @@ impl solvers::transient::StepObserver for Series {
 
     /// The frame count and the collection's length (frames already written stay).
     fn save_state(&mut self, w: &mut fe_core::StateWriter) -> Result<(), String> {
+        use sha2::Digest;
         let pvd = self.pvd.borrow();
-        let len = pvd
-            .file
-            .metadata()
-            .map_err(|e| format!("cannot read {}: {e}", pvd.path.display()))?
-            .len();
+        // the collection is small (a line per frame): read back and digested whole
+        let bytes = crate::files::read_output(&pvd.path)
+            .map_err(|e| format!("cannot read {}: {e}", pvd.path.display()))?;
         w.usize(self.frames);
-        w.usize(len as usize);
+        crate::stream::save_prefix(w, bytes.len() as u64, sha2::Sha256::new_with_prefix(&bytes));
         Ok(())
     }
 
     fn restore_state(&mut self, r: &mut fe_core::StateReader<'_>) -> Result<(), String> {
         self.frames = r.usize()?;
-        let len = r.usize()?;
         let mut pvd = self.pvd.borrow_mut();
         let path = pvd.path.clone();
-        crate::stream::take_back(&mut pvd.file, &path, len)
+        crate::stream::take_back(&mut pvd.file, &path, r).map(|_| ())
     }
 }

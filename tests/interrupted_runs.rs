@@ -230,3 +230,93 @@ fn results_record_version_deck_hash_and_seeds_and_repeat_bit_for_bit() {
     assert_eq!(s["deck_sha256"], hex.split_whitespace().next().unwrap());
     assert_eq!(s["seeds"]["track.irregularity.seed"], 2015);
 }
+
+/// Kills a checkpointed run of the test deck in `out` after its first checkpoint.
+fn killed_after_checkpoint(deck: &Path, out: &Path) {
+    let mut child = start_checkpointed(deck, out);
+    child.kill().unwrap();
+    child.wait().unwrap();
+}
+
+#[test]
+fn a_damaged_checkpoint_is_refused() {
+    // issue 25, D3: one flipped bit in the state data was resumed from (other results,
+    // exit 0); the checkpoint's SHA-256 now covers its whole content
+    let dir = scratch("damaged_checkpoint");
+    let deck = deck(&dir);
+    let out = dir.join("out");
+    killed_after_checkpoint(&deck, &out);
+    let ckpt = out.join("semi_active.checkpoint");
+    let mut bytes = std::fs::read(&ckpt).unwrap();
+    let at = bytes.len() / 2;
+    bytes[at] ^= 0x10;
+    std::fs::write(&ckpt, &bytes).unwrap();
+    let d = deck.to_str().unwrap();
+    let (code, _, err) = vbi(&["run", d, "--out", out.to_str().unwrap(), "--restart"]);
+    assert_eq!(code, 4, "{err}");
+    assert!(err.contains("does not match its SHA-256 checksum"), "{err}");
+    assert!(!err.contains("resumed"), "{err}");
+}
+
+#[test]
+fn an_edited_history_is_refused_and_a_second_restart_keeps_the_results() {
+    // issue 25, D23: a same-length edit of a history CSV survived a restart; D4: a second
+    // restart after a failed one replaced the set-aside results by empty stubs
+    let dir = scratch("edited_history");
+    let deck = deck(&dir);
+    let d = deck.to_str().unwrap();
+    let (full, out) = (dir.join("full"), dir.join("out"));
+    let (code, _, err) = vbi(&["run", d, "--out", full.to_str().unwrap()]);
+    assert_eq!(code, 0, "{err}");
+    killed_after_checkpoint(&deck, &out);
+    let history = out.join("semi_active_history.csv");
+    let text = std::fs::read_to_string(&history).unwrap();
+    // one digit of the second row changed, the length kept
+    let second = text.find('\n').unwrap() + 1;
+    let digit = second + text[second..].find(|c: char| c.is_ascii_digit()).unwrap();
+    let mut edited = text.clone().into_bytes();
+    edited[digit] = if edited[digit] == b'7' { b'8' } else { b'7' };
+    std::fs::write(&history, &edited).unwrap();
+    let restart = || vbi(&["run", d, "--out", out.to_str().unwrap(), "--restart"]);
+    let (code, _, err) = restart();
+    assert_eq!(code, 4, "{err}");
+    assert!(err.contains("was changed after the checkpoint"), "{err}");
+    // the failed restart left the interrupted run's history aside; a second restart
+    // refuses it again rather than setting its empty stub aside over it
+    let aside = out.join("semi_active_history.csv.resume");
+    assert_eq!(std::fs::read(&aside).unwrap(), edited);
+    let (code, _, err) = restart();
+    assert_eq!(code, 4, "{err}");
+    assert_eq!(std::fs::read(&aside).unwrap(), edited, "the results set aside are kept");
+    // with the edit undone the restart completes as the uninterrupted run
+    std::fs::write(&aside, &text).unwrap();
+    let (code, _, err) = restart();
+    assert_eq!(code, 0, "{err}");
+    assert!(same_files(&full, &out) > 40);
+}
+
+#[test]
+fn ctrl_c_during_the_study_exits_130() {
+    // issue 25, D14: a Ctrl-C during the [study] reruns exited 3 (a model fault)
+    let dir = scratch("ctrl_c_study");
+    let base = std::fs::read_to_string(
+        Path::new(env!("CARGO_MANIFEST_DIR")).join("tests/bad_decks/nan_value.toml"),
+    )
+    .unwrap()
+    .replace("k = nan ", "k = 1e7 ");
+    let deck = dir.join("study.toml");
+    std::fs::write(&deck, base).unwrap();
+    let out = dir.join("out");
+    let mut child = spawn(&["run", deck.to_str().unwrap(), "--out", out.to_str().unwrap()]);
+    wait_for(&out.join("study").join("crossing_refined"), &mut child);
+    let pid = child.id().to_string();
+    assert!(Command::new("kill")
+        .args(["-INT", &pid])
+        .status()
+        .unwrap()
+        .success());
+    let res = child.wait_with_output().unwrap();
+    let err = String::from_utf8_lossy(&res.stderr);
+    assert_eq!(res.status.code(), Some(130), "{err}");
+    assert!(out.join("summary.json").exists() && out.join("report.md").exists());
+}

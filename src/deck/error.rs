@@ -125,6 +125,11 @@ impl<'a> Locator<'a> {
         }
     }
 
+    /// The parsed deck with the spans of its values (none after a syntax error).
+    pub(crate) fn root(&self) -> Option<&toml::Spanned<toml::de::DeTable<'a>>> {
+        self.table.as_ref()
+    }
+
     /// The span of the value at `path`, or of its deepest existing ancestor.
     pub fn span(&self, path: &KeyPath) -> Option<Range<usize>> {
         let root = self.table.as_ref()?;

@@ -24,7 +24,7 @@ pub fn hslm(name: &str) -> Option<vehicle::axles::Hslm> {
 /// Reads and validates a deck file.
 pub fn load(path: &Path) -> Result<Deck, DeckError> {
     let file = path.display().to_string();
-    let text = std::fs::read_to_string(path)
+    let text = crate::files::read_input(path)
         .map_err(|e| DeckError::plain(&file, format!("cannot read the deck: {e}")))?;
     parse(&text, &file)
 }

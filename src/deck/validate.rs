@@ -6,6 +6,7 @@ use meshes::LineMesh;
 use std::collections::{BTreeMap, HashSet};
 
 mod controllers;
+mod raw;
 mod study;
 mod vehicles;
 pub(crate) use vehicles::{read_axles, read_profile, vehicle_length};
@@ -225,6 +226,7 @@ pub(super) fn validate(d: &Deck, loc: &Locator) -> Vec<Issue> {
         issues: Vec::new(),
     };
     let root = KeyPath::default();
+    c.issues.extend(raw::issues(loc));
     c.unique("section", d.section.iter().map(|s| s.name.as_str()));
     c.unique("beam", d.beam.iter().map(|s| s.name.as_str()));
     c.unique("layer", d.layer.iter().map(|s| s.name.as_str()));

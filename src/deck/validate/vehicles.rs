@@ -70,7 +70,7 @@ pub(crate) fn read_axles(path: &std::path::Path) -> Result<Vec<(f64, f64)>, Stri
 
 /// Two-column numeric CSV rows after a header line.
 fn read_two_columns(path: &std::path::Path, columns: &str) -> Result<Vec<(f64, f64)>, String> {
-    let text = std::fs::read_to_string(path)
+    let text = crate::files::read_input(path)
         .map_err(|e| format!("cannot read {}: {e}", path.display()))?;
     let mut rows = Vec::new();
     for (i, line) in text.lines().enumerate().skip(1) {
