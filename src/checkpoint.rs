@@ -46,7 +46,12 @@ pub fn read(path: &Path, deck: &str, name: &str) -> Result<Option<(usize, Vec<u8
         Err(e) if e.kind() == std::io::ErrorKind::NotFound => return Ok(None),
         Err(e) => return Err(format!("cannot read {}: {e}", path.display())),
     };
-    let bad = |why: &str| format!("{} is not usable: {why}; remove it to run from the start", path.display());
+    let bad = |why: &str| {
+        format!(
+            "{} is not usable: {why}; remove it to run from the start",
+            path.display()
+        )
+    };
     let (magic, rest) = line(&bytes).ok_or_else(|| bad("no checkpoint header"))?;
     if magic != MAGIC.as_bytes() {
         return Err(bad(if magic.starts_with(b"vbi checkpoint") {
@@ -106,7 +111,10 @@ mod tests {
         std::fs::create_dir_all(&dir).unwrap();
         let p = path(&dir, "a");
         write(&p, "hash", "a", 200, &[1, 2, 3, 4, 5, 6, 7, 8]).unwrap();
-        assert_eq!(read(&p, "hash", "a").unwrap(), Some((200, vec![1, 2, 3, 4, 5, 6, 7, 8])));
+        assert_eq!(
+            read(&p, "hash", "a").unwrap(),
+            Some((200, vec![1, 2, 3, 4, 5, 6, 7, 8]))
+        );
         let good = std::fs::read(&p).unwrap();
         for byte in 0..good.len() {
             for bit in 0..8 {

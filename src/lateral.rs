@@ -13,7 +13,7 @@ use vehicle::profile::TransverseProfile;
 use vehicle::wheel_rail::{ContactTable, TrackGeometry};
 
 /// A profile of the deck (built-in or measured).
-fn profile(d: &Deck, p: &ProfileSpec) -> Result<TransverseProfile, String> {
+pub(crate) fn profile(d: &Deck, p: &ProfileSpec) -> Result<TransverseProfile, String> {
     match p {
         ProfileSpec::Named(n) if n == "lm" => Ok(TransverseProfile::lm_wheel()),
         ProfileSpec::Named(n) if n == "seed_rail" => Ok(TransverseProfile::seed_rail()),
@@ -36,12 +36,13 @@ fn profile(d: &Deck, p: &ProfileSpec) -> Result<TransverseProfile, String> {
                     .map_err(|e| {
                         format!("{}:{}: expected \"s_m, z_m\": {e}", path.display(), i + 1)
                     })?;
-                if v.len() != 2 {
+                if v.len() != 2 || !v.iter().all(|x| x.is_finite()) {
                     return Err(format!(
-                        "{}:{}: expected two numbers \"s_m, z_m\", found {}",
+                        "{}:{}: expected two finite numbers \"s_m, z_m\", found {} cells{}",
                         path.display(),
                         i + 1,
-                        v.len()
+                        v.len(),
+                        if v.len() == 2 { " not both finite" } else { "" }
                     ));
                 }
                 pts.push((v[0], v[1]));

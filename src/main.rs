@@ -211,20 +211,21 @@ fn main() -> ExitCode {
         Cmd::Plot { dir } => match lock(&dir).map(|_lock| vbi::plot::plot_folder(&dir)) {
             Err(code) => code,
             Ok(r) => match r {
-            Ok(files) => {
-                let _ = writeln!(
-                    std::io::stdout(),
-                    "{} plots in {}",
-                    files.len(),
-                    dir.join("plots").display()
-                );
-                ExitCode::SUCCESS
-            }
-            Err(e) => {
-                eprintln!("error: {e}");
-                ExitCode::from(EXIT_IO)
-            }
-        }},
+                Ok(files) => {
+                    let _ = writeln!(
+                        std::io::stdout(),
+                        "{} plots in {}",
+                        files.len(),
+                        dir.join("plots").display()
+                    );
+                    ExitCode::SUCCESS
+                }
+                Err(e) => {
+                    eprintln!("error: {e}");
+                    ExitCode::from(EXIT_IO)
+                }
+            },
+        },
     }
 }
 
@@ -383,7 +384,8 @@ fn run(
     // the run must stop (Ctrl-C)
     let failed = |analyses: &mut serde_json::Map<String, serde_json::Value>,
                   code: &mut ExitCode,
-                  e: analysis::RunError| {
+                  mut e: analysis::RunError| {
+        e.message = deck::compact_numbers(&e.message);
         eprintln!("error: {}: {e}", deck_path.display());
         analyses.insert(e.analysis.clone(), serde_json::json!({"error": e.message}));
         *code = ExitCode::from(exit_status(e.kind));
@@ -437,6 +439,7 @@ fn run(
                 // a closed stdout (vbi run ... | head) must not abort the run
                 let _ = std::io::stdout().write_all(table.as_bytes());
                 for w in &r.warnings {
+                    let w = deck::compact_numbers(w);
                     eprintln!("warning: analysis \"{}\": {w}", r.name);
                 }
                 match output::write_analysis(out, &r) {
@@ -585,7 +588,10 @@ fn merge(deck_path: &std::path::Path, out: &std::path::Path, shards: &[PathBuf])
         Err(code) => return code,
     };
     if let Err(e) = std::fs::create_dir_all(out) {
-        eprintln!("error: cannot create the output folder {}: {e}", out.display());
+        eprintln!(
+            "error: cannot create the output folder {}: {e}",
+            out.display()
+        );
         return ExitCode::from(EXIT_IO);
     }
     let _lock = match lock(out) {

@@ -170,7 +170,10 @@ fn plain_names(name: &str, a: &Value) -> Result<(), String> {
     });
     for (key, f) in std::iter::once(("analysis name", name)).chain(files) {
         if let Some(why) = crate::files::plain_name_problem(f) {
-            return Err(format!("{key} of analysis \"{}\": {why}", name.escape_default()));
+            return Err(format!(
+                "{key} of analysis \"{}\": {why}",
+                name.escape_default()
+            ));
         }
     }
     Ok(())
@@ -241,7 +244,8 @@ pub fn plot_folder(dir: &Path) -> Result<Vec<(String, PathBuf)>, String> {
     )
     .map_err(|e| format!("{}: {e}", dir.join("summary.json").display()))?;
     let out = dir.join("plots");
-    crate::files::create_dir(&out, true).map_err(|e| format!("cannot create {}: {e}", out.display()))?;
+    crate::files::create_dir(&out, true)
+        .map_err(|e| format!("cannot create {}: {e}", out.display()))?;
     let mut written = Vec::new();
     let empty = serde_json::Map::new();
     let analyses = summary["analyses"].as_object().unwrap_or(&empty);

@@ -88,13 +88,22 @@ pub fn take_back(
     Ok(kept)
 }
 
-/// A CSV file written row by row: each row is formatted in [`CsvStream::row`] and handed
-/// to the file whole by [`CsvStream::end_row`].
+/// Bytes of whole rows gathered before they are handed to the file.
+const BUFFER: usize = 64 * 1024;
+
+/// A CSV file written row by row: each row is formatted in [`CsvStream::row`] and
+/// gathered whole by [`CsvStream::end_row`]; gathered rows go to the file in one write,
+/// and a write that fails (a full disk) is cut back to the rows before it, so the file
+/// always ends with a whole row.
 pub struct CsvStream {
-    out: std::io::BufWriter<std::fs::File>,
+    file: std::fs::File,
     path: PathBuf,
-    /// The bytes written so far and their SHA-256 state.
-    written: (u64, Sha256),
+    /// Whole rows not yet in the file.
+    pending: Vec<u8>,
+    /// The bytes in the file (a row boundary).
+    on_disk: u64,
+    /// The SHA-256 state of the rows so far, in the file and pending.
+    digest: Sha256,
     /// The row being formatted.
     pub row: String,
 }
@@ -111,26 +120,45 @@ impl CsvStream {
     /// Creates the file empty (the header is its first row).
     pub fn empty(path: &Path) -> std::io::Result<Self> {
         Ok(Self {
-            out: std::io::BufWriter::new(crate::files::create(path)?),
+            file: crate::files::create(path)?,
             path: path.to_path_buf(),
-            written: (0, Sha256::new()),
+            pending: Vec::with_capacity(BUFFER),
+            on_disk: 0,
+            digest: Sha256::new(),
             row: String::new(),
         })
     }
 
-    /// Ends the row being formatted and queues it for the file.
+    /// Ends the row being formatted and gathers it for the file.
     pub fn end_row(&mut self) -> std::io::Result<()> {
         self.row.push('\n');
-        let r = self.out.write_all(self.row.as_bytes());
-        self.written.0 += self.row.len() as u64;
-        self.written.1.update(self.row.as_bytes());
+        self.pending.extend_from_slice(self.row.as_bytes());
+        self.digest.update(self.row.as_bytes());
         self.row.clear();
-        r
+        if self.pending.len() >= BUFFER {
+            self.flush()?;
+        }
+        Ok(())
     }
 
-    /// Writes everything queued.
+    /// Writes the gathered rows; after a failed write the file is cut back to the rows
+    /// that were in it before (and the error returned).
     pub fn flush(&mut self) -> std::io::Result<()> {
-        self.out.flush()
+        if self.pending.is_empty() {
+            return Ok(());
+        }
+        match self.file.write_all(&self.pending) {
+            Ok(()) => {
+                self.on_disk += self.pending.len() as u64;
+                self.pending.clear();
+                Ok(())
+            }
+            Err(e) => {
+                let _ = self.file.set_len(self.on_disk);
+                let _ = self.file.seek(SeekFrom::Start(self.on_disk));
+                Err(e)
+            }
+        }
     }
 
     /// The file's path.
@@ -140,25 +168,30 @@ impl CsvStream {
 
     /// Flushes and appends the file's length and digest to a checkpoint.
     pub fn save_state(&mut self, w: &mut StateWriter) -> Result<(), String> {
-        let io = |e: std::io::Error| format!("cannot write {}: {e}", self.path.display());
-        self.out.flush().map_err(io)?;
-        save_prefix(w, self.written.0, self.written.1.clone());
+        if let Err(e) = self.flush() {
+            return Err(format!("cannot write {}: {e}", self.path.display()));
+        }
+        save_prefix(w, self.on_disk, self.digest.clone());
         Ok(())
     }
 
     /// Takes back the interrupted run's rows up to the checkpoint.
     pub fn restore_state(&mut self, r: &mut StateReader<'_>) -> Result<(), String> {
-        self.out
-            .flush()
+        self.flush()
             .map_err(|e| format!("cannot write {}: {e}", self.path.display()))?;
-        let kept = take_back(self.out.get_mut(), &self.path, r)?;
-        let len = self
-            .out
-            .get_ref()
+        self.digest = take_back(&mut self.file, &self.path, r)?;
+        self.on_disk = self
+            .file
             .metadata()
             .map_err(|e| format!("cannot read {}: {e}", self.path.display()))?
             .len();
-        self.written = (len, kept);
         Ok(())
+    }
+}
+
+impl Drop for CsvStream {
+    /// The gathered rows reach the file when the stream ends, whatever ends it.
+    fn drop(&mut self) {
+        let _ = self.flush();
     }
 }

@@ -282,7 +282,8 @@ fn refine(v: &mut Deck, name: &str) -> Result<(f64, f64), String> {
 
 /// Runs analysis `name` of deck `v` with its outputs in `dir`: its peaks and DOFs.
 fn rerun(v: &Deck, name: &str, dir: &Path) -> Result<(Vec<Peaks>, usize), String> {
-    crate::files::create_dir(dir, true).map_err(|e| format!("cannot create {}: {e}", dir.display()))?;
+    crate::files::create_dir(dir, true)
+        .map_err(|e| format!("cannot create {}: {e}", dir.display()))?;
     let a = v
         .analysis
         .iter()

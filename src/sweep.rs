@@ -188,6 +188,16 @@ fn run_cases(
     let built = crate::deck::build(d, a.layers());
     let dofs = fe_core::DofMap::build(&built.model).map_err(|e| fail(e.to_string()))?;
     let cutoff = acceleration_cutoff_hz.or(checks.map(|_| 30f64.max(1.5 * f1).max(f3)));
+    if let (Some(fc), Analysis::Transient { dt, .. }) = (cutoff, a) {
+        // the filtered accelerations need the response sampled above 2 fc
+        if fc * dt >= 0.5 {
+            return Err(fail(format!(
+                "the EN deck-acceleration check filters at max(30 Hz, 1.5 f1, f3) = {fc:.4} Hz (f1 = {f1:.4} Hz, f3 = {f3:.4} Hz), above the Nyquist frequency 1/(2 dt) = {:.4} Hz of dt = {dt} s: use dt < {:.4e} s",
+                0.5 / dt,
+                0.5 / fc
+            )));
+        }
+    }
     let results: Vec<Result<Case, RunError>> = kmh
         .par_iter()
         .map(|&v| {
@@ -203,7 +213,8 @@ fn run_cases(
             else {
                 unreachable!("validated: sweeps are transient")
             };
-            *n = format!("{name}_v{v}");
+            // a plain, short file name whatever the speed (1e300 km/h is not 301 digits)
+            *n = crate::deck::compact_numbers(&format!("{name}_v{v}"));
             *speed = Some(v / 3.6);
             *speeds_kmh = None;
             *c = cutoff;
@@ -331,15 +342,17 @@ fn envelope(
             let phi2 = (1.44 / (l_phi.sqrt() - 0.2) + 0.82).clamp(1.0, 1.67);
             let phi3 = (2.16 / (l_phi.sqrt() - 0.2) + 0.73).clamp(1.0, 2.0);
             let limit = track.acceleration_limit();
+            // no finite filtered peak: no verdict (never a pass on -inf)
+            let verdict = azf.0.is_finite().then_some(azf.0 <= limit);
             entry["checks"] = json!({
                 "acceleration_limit_m_s2": limit,
-                "acceleration_pass": azf.0 <= limit,
+                "acceleration_pass": verdict,
                 "phi2": phi2,
                 "phi3": phi3,
                 "daf_within_phi2": if daf.0.is_finite() { json!(daf.0 <= phi2) } else { Value::Null },
                 "daf_within_phi3": if daf.0.is_finite() { json!(daf.0 <= phi3) } else { Value::Null },
             });
-            let _ = writeln!(table, "    EN 1990 A2: max filtered |az| = {:.4} m/s² (limit {limit}): {}; DAF {:.4} against Φ₂ = {phi2:.4}, Φ₃ = {phi3:.4}", azf.0, if azf.0 <= limit { "pass" } else { "FAIL" }, daf.0);
+            let _ = writeln!(table, "    EN 1990 A2: max filtered |az| = {:.4} m/s² (limit {limit}): {}; DAF {:.4} against Φ₂ = {phi2:.4}, Φ₃ = {phi3:.4}", azf.0, match verdict { Some(true) => "pass", Some(false) => "FAIL", None => "not evaluated (no filtered peak)" }, daf.0);
         }
         pts.insert(p.clone(), entry);
     }

@@ -256,10 +256,15 @@ impl Pvd {
     /// Creates an empty collection.
     pub fn create(path: &Path) -> std::io::Result<Self> {
         let mut file = crate::files::create(path)?;
-        write!(
+        if let Err(e) = write!(
             file,
             "<?xml version=\"1.0\"?>\n<VTKFile type=\"Collection\" version=\"0.1\" byte_order=\"LittleEndian\">\n  <Collection>\n{PVD_CLOSE}"
-        )?;
+        ) {
+            // no empty or cut collection left behind (a full disk)
+            drop(file);
+            let _ = std::fs::remove_file(path);
+            return Err(e);
+        }
         Ok(Self {
             file,
             path: path.to_path_buf(),
@@ -268,11 +273,20 @@ impl Pvd {
 
     /// Adds a dataset file (relative to the .pvd) at time `t` (s) as part `part`.
     pub fn add(&mut self, t: f64, part: usize, file: &str) -> std::io::Result<()> {
-        self.file.seek(SeekFrom::End(-(PVD_CLOSE.len() as i64)))?;
-        write!(
-            self.file,
+        let len = self.file.seek(SeekFrom::End(0))?;
+        let at = len - PVD_CLOSE.len() as u64;
+        self.file.seek(SeekFrom::Start(at))?;
+        let entry = format!(
             "    <DataSet timestep=\"{t:e}\" group=\"\" part=\"{part}\" file=\"{file}\"/>\n{PVD_CLOSE}"
-        )?;
+        );
+        if let Err(e) = self.file.write_all(entry.as_bytes()) {
+            // back to the collection as it was: its closing tags in place of a cut entry
+            // (the same bytes as before, so they fit on a full disk)
+            let _ = self.file.seek(SeekFrom::Start(at));
+            let _ = self.file.write_all(PVD_CLOSE.as_bytes());
+            let _ = self.file.set_len(len);
+            return Err(e);
+        }
         self.file.flush()
     }
 }

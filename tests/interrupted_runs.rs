@@ -287,7 +287,11 @@ fn an_edited_history_is_refused_and_a_second_restart_keeps_the_results() {
     assert_eq!(std::fs::read(&aside).unwrap(), edited);
     let (code, _, err) = restart();
     assert_eq!(code, 4, "{err}");
-    assert_eq!(std::fs::read(&aside).unwrap(), edited, "the results set aside are kept");
+    assert_eq!(
+        std::fs::read(&aside).unwrap(),
+        edited,
+        "the results set aside are kept"
+    );
     // with the edit undone the restart completes as the uninterrupted run
     std::fs::write(&aside, &text).unwrap();
     let (code, _, err) = restart();
@@ -307,7 +311,12 @@ fn ctrl_c_during_the_study_exits_130() {
     let deck = dir.join("study.toml");
     std::fs::write(&deck, base).unwrap();
     let out = dir.join("out");
-    let mut child = spawn(&["run", deck.to_str().unwrap(), "--out", out.to_str().unwrap()]);
+    let mut child = spawn(&[
+        "run",
+        deck.to_str().unwrap(),
+        "--out",
+        out.to_str().unwrap(),
+    ]);
     wait_for(&out.join("study").join("crossing_refined"), &mut child);
     let pid = child.id().to_string();
     assert!(Command::new("kill")

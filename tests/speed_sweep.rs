@@ -293,4 +293,28 @@ fn three_shards_merge_into_the_unsharded_run_exactly() {
     let (code, _, err) = vbi(&["run", d, "--out", &out("bad"), "--shard", "4/3"]);
     assert_eq!(code, 2, "{err}");
     assert!(err.contains("1 ≤ I ≤ N"), "{err}");
+    // issue 25, D13: a shard of another deck (here one more modal analysis) is refused
+    let other = dir.join("other.toml");
+    let text = std::fs::read_to_string(&deck).unwrap();
+    std::fs::write(&other, text.replace("modes = 3", "modes = 4")).unwrap();
+    let (code, _, err) = vbi(&[
+        "run",
+        other.to_str().unwrap(),
+        "--out",
+        &out("s2x"),
+        "--shard",
+        "2/3",
+    ]);
+    assert_eq!(code, 0, "{err}");
+    let (code, _, err) = vbi(&[
+        "merge",
+        d,
+        "--out",
+        &out("mixed"),
+        &out("s1"),
+        &out("s2x"),
+        &out("s3"),
+    ]);
+    assert_eq!(code, 2, "{err}");
+    assert!(err.contains("was run from another deck"), "{err}");
 }

@@ -69,8 +69,20 @@ pub fn modal_gains(omega: f64, alpha: f64, beta: f64) -> Result<(f64, f64), Solv
     let q = faer::mat![[alpha * omega * omega, 0.0], [0.0, alpha]];
     let r = faer::mat![[2.0 * beta]];
     let k0 = faer::mat![[0.0, omega]];
+    let weight = alpha * omega.powi(4) / (2.0 * beta);
+    if !weight.is_finite() {
+        return Err(SolveError::BadRequest(format!(
+            "modal LQR weights α = {alpha:e}, β = {beta:e} at ω = {omega:e} rad/s overflow (α ω⁴/(2β) = {weight:e}): no finite gains; choose α/β within the range of numbers"
+        )));
+    }
     let (k, _) = lqr(a.as_ref(), b.as_ref(), q.as_ref(), r.as_ref(), k0.as_ref())?;
-    Ok((k[(0, 0)], k[(0, 1)]))
+    let g = (k[(0, 0)], k[(0, 1)]);
+    if !(g.0.is_finite() && g.1.is_finite()) {
+        return Err(SolveError::BadRequest(format!(
+            "modal LQR weights α = {alpha:e}, β = {beta:e} at ω = {omega:e} rad/s give no finite gains"
+        )));
+    }
+    Ok(g)
 }
 
 #[cfg(test)]
@@ -81,6 +93,15 @@ mod tests {
     fn closed_form(w: f64, alpha: f64, beta: f64) -> (f64, f64) {
         let g1 = -w * w + (w.powi(4) + alpha * w * w / (2.0 * beta)).sqrt();
         (g1, (alpha / (2.0 * beta) + 2.0 * g1).sqrt())
+    }
+
+    #[test]
+    fn overflowing_weights_are_refused_not_zero_gains() {
+        // issue 25, D16: α/β overflowing gave null gains, a controller doing nothing
+        for (alpha, beta) in [(1e300, 1e-300), (1e3, 1e-308), (1.0, f64::MIN_POSITIVE)] {
+            let e = modal_gains(62.22, alpha, beta).unwrap_err().to_string();
+            assert!(e.contains("no finite gains"), "{e}");
+        }
     }
 
     #[test]

@@ -95,8 +95,11 @@ impl fmt::Display for DeckError {
                 Some((l, c)) => write!(f, "{}:{}:{}: ", self.file, l, c)?,
                 None => write!(f, "{}: ", self.file)?,
             }
-            write!(f, "key `{}`: {}", i.key, i.message)?;
+            write!(f, "key `{}`: {}", i.key, compact_numbers(&i.message))?;
             if let (Some(src), Some((l, c))) = (&i.source_line, i.line_col) {
+                // the deck's own line, cut to a screen
+                let src: String = src.chars().take(160).collect();
+                let c = c.min(161);
                 write!(
                     f,
                     "\n  {l:>4} | {src}\n       | {}^",
@@ -109,6 +112,35 @@ impl fmt::Display for DeckError {
 }
 
 impl std::error::Error for DeckError {}
+
+/// `text` with every number written out in more than 15 digits (as Rust writes 1e300 or
+/// 1e-300 in full) in scientific notation: messages stay readable whatever the input.
+pub fn compact_numbers(text: &str) -> String {
+    let mut out = String::with_capacity(text.len());
+    let mut rest = text;
+    while let Some(start) = rest.find(|c: char| c.is_ascii_digit()) {
+        let (head, tail) = rest.split_at(start);
+        let len = tail
+            .find(|c: char| !(c.is_ascii_digit() || c == '.'))
+            .unwrap_or(tail.len());
+        let (number, after) = tail.split_at(len);
+        let digits = number.chars().filter(char::is_ascii_digit).count();
+        out.push_str(head);
+        match number.trim_end_matches('.').parse::<f64>() {
+            Ok(v) if digits > 15 => {
+                out.push_str(&format!("{v:e}"));
+                // a trailing full stop ends the sentence
+                if number.ends_with('.') {
+                    out.push('.');
+                }
+            }
+            _ => out.push_str(number),
+        }
+        rest = after;
+    }
+    out.push_str(rest);
+    out
+}
 
 /// Maps byte offsets of the deck text to lines and key paths to spans.
 pub struct Locator<'a> {
@@ -175,5 +207,16 @@ impl<'a> Locator<'a> {
             line_col,
             source_line,
         }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    #[test]
+    fn long_numbers_are_compacted() {
+        let big = format!("found {} and {}.", 1e300, 1e-300);
+        assert_eq!(super::compact_numbers(&big), "found 1e300 and 1e-300.");
+        let plain = "beam[2].x = 12.5, 1e5 N/m, 0.0001 s, 123456789012345";
+        assert_eq!(super::compact_numbers(plain), plain);
     }
 }

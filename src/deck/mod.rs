@@ -7,7 +7,7 @@ mod schema;
 mod validate;
 
 pub use build::{build, element_dofs, BeamInfo, Built, LayerCell};
-pub use error::{DeckError, Issue, KeyPath, Locator, Seg};
+pub use error::{compact_numbers, DeckError, Issue, KeyPath, Locator, Seg};
 pub use schema::*;
 pub(crate) use validate::{read_axles, read_profile, vehicle_length};
 

@@ -216,6 +216,181 @@ fn space(c: &mut Checker, d: &Deck, root: &KeyPath) {
     }
 }
 
+/// Largest number of DOFs of a model (docs/deck.md), whatever the machine.
+pub(super) const MAX_DOFS: f64 = 5e7;
+
+/// Memory a model takes per DOF (bytes), for the estimate against the machine: K, M and C
+/// (about 12 non-zeros per DOF each), the factor, and the Lanczos basis of a modal
+/// analysis (about 100 vectors).
+const BYTES_PER_DOF: f64 = 2048.0;
+
+/// The machine's memory (bytes), where the system says (Linux: /proc/meminfo MemTotal).
+fn machine_memory() -> Option<f64> {
+    let text = std::fs::read_to_string("/proc/meminfo").ok()?;
+    let kb: f64 = text
+        .lines()
+        .find_map(|l| l.strip_prefix("MemTotal:"))?
+        .trim()
+        .trim_end_matches("kB")
+        .trim()
+        .parse()
+        .ok()?;
+    Some(kb * 1024.0)
+}
+
+impl Checker<'_> {
+    /// The model's size estimated from its beams before anything is built: at most
+    /// [`MAX_DOFS`] DOFs and an estimated memory within the machine's. The number of DOFs
+    /// of the beams' nodes (an upper bound of the free DOFs), or None (and an issue with
+    /// the estimate) when it is too large.
+    fn model_size(&mut self, d: &Deck) -> Option<f64> {
+        let per_node = if d.space == Space::Spatial { 6.0 } else { 2.0 };
+        let nodes: f64 = d
+            .beam
+            .iter()
+            .map(|b| {
+                let spans = b.spans.as_ref().map_or(1, Vec::len) as f64;
+                (b.elements.clamp(0, MAX_ELEMENTS) as f64) * spans + 1.0
+            })
+            .sum();
+        let dofs = nodes * per_node;
+        let bytes = dofs * BYTES_PER_DOF;
+        let memory = machine_memory();
+        let too_big = if dofs > MAX_DOFS {
+            Some(format!("more than the {MAX_DOFS:e} DOFs vbi takes"))
+        } else {
+            memory
+                .filter(|&m| bytes > m)
+                .map(|m| format!("more than this machine's {:.1} GiB", m / GIB))
+        };
+        if let Some(why) = &too_big {
+            self.fail(
+                KeyPath::default().key("beam"),
+                format!("the beams make a model of about {dofs:.3e} DOFs ({nodes:.3e} nodes), which needs about {:.1} GiB: {why}; use fewer `elements`", bytes / GIB),
+            );
+        }
+        too_big.is_none().then_some(dofs)
+    }
+}
+
+const GIB: f64 = 1024.0 * 1024.0 * 1024.0;
+
+/// Largest number of time steps of one run (docs/deck.md).
+pub(super) const MAX_STEPS: f64 = 1e8;
+
+impl Checker<'_> {
+    /// At most [`MAX_STEPS`] steps per run of a transient analysis: duration / dt, and for
+    /// each speed of a sweep (the crossing time at the lowest speed + duration) / dt.
+    fn step_count(
+        &mut self,
+        d: &Deck,
+        meshes: &BTreeMap<&str, LineMesh>,
+        k: &KeyPath,
+        a: &Analysis,
+    ) {
+        let Analysis::Transient {
+            dt,
+            duration,
+            speeds_kmh,
+            ..
+        } = a
+        else {
+            return;
+        };
+        if !(*dt > 0.0 && *duration > 0.0) {
+            return;
+        }
+        let lowest = speeds_kmh
+            .map(|[from, _, _]| from / 3.6)
+            .filter(|v| *v > 0.0);
+        let crossing = lowest.map_or(0.0, |v| crossing_distance(d, meshes) / v);
+        let steps = (duration + crossing) / dt;
+        if !(steps <= MAX_STEPS) {
+            let what = match lowest {
+                Some(v) => format!(
+                    "the crossing at the lowest speed ({v:.4e} m/s) and `duration`, over `dt`"
+                ),
+                None => "duration / dt".to_string(),
+            };
+            self.fail(
+                k.key(if lowest.is_some() {
+                    "speeds_kmh"
+                } else {
+                    "duration"
+                }),
+                format!("expected at most {MAX_STEPS:e} steps per run, found {steps:.3e} ({what})"),
+            );
+        }
+    }
+}
+
+impl Checker<'_> {
+    /// Rayleigh damping C = a₀M + a₁K: either a₀ (1/s) and a₁ (s), both ≥ 0, or two
+    /// frequencies f₁ < f₂ (Hz) with damping ratios ζ ≥ 0 that give a₀, a₁ ≥ 0 (a negative
+    /// coefficient makes C indefinite: energy would be fed in).
+    fn rayleigh(&mut self, k: KeyPath, r: &RayleighSpec) {
+        let direct = [r.alpha, r.beta];
+        let modal = [r.f1_hz, r.zeta1, r.f2_hz, r.zeta2];
+        if modal.iter().all(Option::is_some) && direct.iter().all(Option::is_none) {
+            let [f1, z1, f2, z2] = modal.map(Option::unwrap_or_default);
+            self.positive(k.key("f1_hz"), f1, "Hz");
+            self.positive(k.key("f2_hz"), f2, "Hz");
+            self.non_negative(k.key("zeta1"), z1, "damping ratio");
+            self.non_negative(k.key("zeta2"), z2, "damping ratio");
+            if f1 > 0.0 && f2 > 0.0 && z1 >= 0.0 && z2 >= 0.0 {
+                let (a0, a1) = r.coefficients();
+                if !(f2 > f1) {
+                    self.fail(
+                        k.key("f2_hz"),
+                        format!("expected f2_hz > f1_hz, found {f2} ≤ {f1}"),
+                    );
+                } else if !(a0 >= 0.0 && a1 >= 0.0) {
+                    self.fail(k.clone(), format!("these ratios give a₀ = {a0:.4e} 1/s, a₁ = {a1:.4e} s: a negative coefficient makes the damping feed energy in; expected ζ₁ f₂/f₁ ≥ ζ₂ ≥ ζ₁ f₁/f₂"));
+                }
+            }
+        } else if modal.iter().all(Option::is_none) && direct.iter().any(Option::is_some) {
+            if let Some(a) = r.alpha {
+                self.non_negative(k.key("alpha"), a, "1/s");
+            }
+            if let Some(b) = r.beta {
+                self.non_negative(k.key("beta"), b, "s");
+            }
+        } else {
+            self.fail(k, "expected `alpha` (1/s) and `beta` (s), or all of `f1_hz`, `zeta1`, `f2_hz`, `zeta2`".into());
+        }
+    }
+}
+
+/// The longest distance a moving load of the deck travels until its last axle leaves its
+/// beam (m), as [`crate::transient::DeckLoads::crossing_time`] times the speed.
+fn crossing_distance(d: &Deck, meshes: &BTreeMap<&str, LineMesh>) -> f64 {
+    d.load
+        .iter()
+        .filter_map(|l| match l {
+            Load::Moving {
+                beam,
+                train,
+                axles_csv,
+                x0,
+                axles,
+                ..
+            } => {
+                let m = meshes.get(beam.as_str())?;
+                let last = match (train, axles_csv) {
+                    (Some(t), _) => {
+                        super::hslm(t).map_or(0.0, |h| h.axles().into_iter().fold(0.0, f64::max))
+                    }
+                    (_, Some(f)) => read_axles(&d.dir.join(f))
+                        .map_or(0.0, |p| p.iter().map(|a| a.0).fold(0.0, f64::max)),
+                    _ => axles.iter().copied().fold(0.0, f64::max),
+                };
+                Some(m.x[m.x.len() - 1] - x0.unwrap_or(m.x[0]) + last)
+            }
+            _ => None,
+        })
+        .fold(0.0, f64::max)
+}
+
 /// Largest number of elements per span accepted.
 const MAX_ELEMENTS: i64 = 10_000_000;
 
@@ -298,15 +473,15 @@ pub(super) fn validate(d: &Deck, loc: &Locator) -> Vec<Issue> {
                 );
             }
         }
-        if let (Some(r), Some(s)) = (w.table_range, w.table_step) {
-            if s > 0.0 && r / s > 1e5 {
-                c.fail(
-                    k.key("table_step"),
-                    format!(
-                        "expected at most 1e5 table rows, found a range of {r} m in steps of {s} m"
-                    ),
-                );
-            }
+        // the defaults of crate::lateral::geometry when a key is left out
+        let (r, s) = (w.table_range.unwrap_or(0.012), w.table_step.unwrap_or(1e-4));
+        if s > 0.0 && r / s > 1e5 {
+            c.fail(
+                k.key("table_step"),
+                format!(
+                    "expected at most 1e5 table rows, found a range of {r} m in steps of {s} m"
+                ),
+            );
         }
         for (key, p) in [("wheel", &w.wheel), ("rail", &w.rail)] {
             match p {
@@ -323,7 +498,18 @@ pub(super) fn validate(d: &Deck, loc: &Locator) -> Vec<Issue> {
                         d.dir.join(csv).display()
                     ),
                 ),
+                ProfileSpec::Csv { .. } => {
+                    if let Err(e) = crate::lateral::profile(d, p) {
+                        c.fail(k.key(key).key("csv"), e);
+                    }
+                }
                 _ => {}
+            }
+        }
+        // the contact table of these profiles, as the run builds it (on valid values only)
+        if c.issues.is_empty() {
+            if let Err(e) = crate::lateral::geometry(d) {
+                c.fail(k.clone(), e);
             }
         }
     }
@@ -376,6 +562,9 @@ pub(super) fn validate(d: &Deck, loc: &Locator) -> Vec<Issue> {
             _ => {}
         }
     }
+    let max_dofs = c.model_size(d);
+    let sized = max_dofs.is_some();
+    let max_dofs = max_dofs.unwrap_or(f64::INFINITY);
     for (i, b) in d.beam.iter().enumerate() {
         let k = root.key("beam").index(i);
         if !sections.contains(b.section.as_str()) {
@@ -417,7 +606,7 @@ pub(super) fn validate(d: &Deck, loc: &Locator) -> Vec<Issue> {
         c.end(k.key("start"), &b.start, &layers);
         c.end(k.key("end"), &b.end, &layers);
         c.end(k.key("supports"), &b.supports, &layers);
-        if let Some(m) = beam_mesh(b) {
+        if let Some(m) = beam_mesh(b).filter(|_| sized) {
             meshes.insert(b.name.as_str(), m);
         }
     }
@@ -694,7 +883,6 @@ pub(super) fn validate(d: &Deck, loc: &Locator) -> Vec<Issue> {
             trains,
             speed,
             integrator,
-            contact,
             daf,
             controller,
             speeds_kmh,
@@ -718,6 +906,9 @@ pub(super) fn validate(d: &Deck, loc: &Locator) -> Vec<Issue> {
                     c.fail(k.key("acceleration_cutoff_hz"), format!("expected a cut-off (Hz) between 0 and the Nyquist frequency 1/(2 dt) = {}, found {fc}", 0.5 / dt));
                 }
             }
+            if checks.is_some() && 30.0 * dt >= 0.5 {
+                c.fail(k.key("dt"), format!("the EN deck-acceleration check filters at 30 Hz or more (EN 1990 A2.4.4.2.1): expected dt < 1/60 s, found {dt}"));
+            }
             if checks.is_some() && speeds_kmh.is_none() {
                 c.fail(
                     k.key("checks"),
@@ -739,6 +930,9 @@ pub(super) fn validate(d: &Deck, loc: &Locator) -> Vec<Issue> {
                 }
             }
             c.positive(k.key("dt"), *dt, "s");
+            if dt > duration {
+                c.fail(k.key("dt"), format!("expected a time step no longer than the duration ({duration} s), found {dt}"));
+            }
             if *daf && !trains.is_empty() {
                 c.fail(k.key("daf"), "the DAF's quasi-static reference covers the deck's moving loads, not trains: run the trains' axle loads as a moving load for the DAF".into());
             }
@@ -746,6 +940,26 @@ pub(super) fn validate(d: &Deck, loc: &Locator) -> Vec<Issue> {
             if let Some(v) = speed {
                 c.positive(k.key("speed"), *v, "m/s");
             }
+            c.step_count(d, &meshes, &k, a);
+        }
+        if let Analysis::Transient {
+            rayleigh: Some(r), ..
+        }
+        | Analysis::FrequencyResponse {
+            rayleigh: Some(r), ..
+        } = a
+        {
+            c.rayleigh(k.key("rayleigh"), r);
+        }
+        if let Analysis::Transient {
+            trains,
+            speed,
+            duration,
+            integrator,
+            contact,
+            ..
+        } = a
+        {
             c.train_run(
                 d,
                 k.clone(),
@@ -858,6 +1072,10 @@ pub(super) fn validate(d: &Deck, loc: &Locator) -> Vec<Issue> {
         } = a
         {
             match (modes, band_hz) {
+                (Some(n), None) if *n as f64 > max_dofs => c.fail(
+                    k.key("modes"),
+                    format!("expected at most as many modes as the model has DOFs (at most {max_dofs}), found {n}"),
+                ),
                 (Some(n), None) if *n < 1 => c.fail(
                     k.key("modes"),
                     format!("expected a number of modes ≥ 1, found {n}"),

@@ -348,6 +348,10 @@ struct Locked {
 /// W ← W − X (MXᵀ W), for X M-orthonormal with MX = M X; returns the coefficients
 /// MXᵀ W (one classical Gram–Schmidt pass in the M-inner product).
 fn project_out(w: MatMut<'_, f64>, x: MatRef<'_, f64>, mx: MatRef<'_, f64>) -> Mat<f64> {
+    if x.ncols() == 0 {
+        // nothing to project out of (an empty basis has no rows either)
+        return Mat::zeros(0, w.ncols());
+    }
     let c = gram(mx, w.rb());
     add_product(w, -1.0, x, c.as_ref());
     c

@@ -169,11 +169,41 @@ pub fn solve(
         EigenMethod::Lanczos => false,
         EigenMethod::Auto => n <= opts.dense_limit,
     };
-    let mut modes = if use_dense {
-        dense::solve(k, m, req, opts.shift)?
-    } else {
-        lanczos::solve(k, m, req, opts)?
+    // solved as K/c_k φ' = λ' M/c_m φ' (λ = λ' c_k/c_m, φ = φ'/√c_m): the same problem
+    // whatever the units or the scale of the data
+    let (ck, cm) = (even_power_of_two(k), even_power_of_two(m));
+    let r = ck / cm;
+    let (ks, ms) = (scaled(k, 1.0 / ck), scaled(m, 1.0 / cm));
+    let req_s = match req {
+        ModeRequest::Band { f_lo, f_hi } => ModeRequest::Band {
+            f_lo: f_lo / r.sqrt(),
+            f_hi: f_hi / r.sqrt(),
+        },
+        lowest => lowest,
     };
+    let opts_s = EigenOptions {
+        shift: opts.shift / r,
+        ..opts.clone()
+    };
+    let mut modes = if use_dense {
+        dense::solve(&ks, &ms, req_s, opts_s.shift)?
+    } else {
+        lanczos::solve(&ks, &ms, req_s, &opts_s)?
+    };
+    modes.omega2.iter_mut().for_each(|l| *l *= r);
+    if let Some(st) = &mut modes.sturm {
+        st.shift *= r;
+    }
+    let s = 1.0 / cm.sqrt();
+    modes
+        .shapes
+        .col_iter_mut()
+        .for_each(|c| c.iter_mut().for_each(|v| *v *= s));
+    if !(modes.omega2.iter().all(|l| l.is_finite())) {
+        return Err(SolveError::BadRequest(format!(
+            "the eigenvalues overflow: K and M differ by a factor {r:.1e}, beyond the range of numbers (check the units of the stiffness and mass data)"
+        )));
+    }
     finish(k, m, &mut modes);
     if modes.max_backward_error.is_nan() || modes.max_backward_error > BACKWARD_ERROR_LIMIT {
         return Err(SolveError::NoConvergence(format!(
@@ -188,6 +218,33 @@ pub fn solve(
 /// whatever the conditioning; the faer eigenvector defect described in [`dense`] gave
 /// 3.5e-4. Above this limit the modes are wrong and the solve fails.
 pub const BACKWARD_ERROR_LIMIT: f64 = 1e-8;
+
+/// The even power of two 4^j nearest the largest |a_ii| (1 when the diagonal is zero or
+/// not finite): scaling by it is exact, and so is its square root.
+fn even_power_of_two(a: &SpMat) -> f64 {
+    let d = (0..a.ncols())
+        .map(|j| {
+            let rows = a.row_idx_of_col_raw(j);
+            let vals = a.val_of_col(j);
+            rows.iter()
+                .zip(vals)
+                .find(|(i, _)| **i == j)
+                .map_or(0.0, |(_, v)| v.abs())
+        })
+        .fold(0.0, f64::max);
+    if !(d.is_finite() && d > 0.0) {
+        return 1.0;
+    }
+    let e = (d.log2() / 2.0).round() as i32;
+    4f64.powi(e)
+}
+
+/// `a` times `s`, on its pattern.
+fn scaled(a: &SpMat, s: f64) -> SpMat {
+    let mut b = a.clone();
+    b.val_mut().iter_mut().for_each(|v| *v *= s);
+    b
+}
 
 /// 1-norm (largest absolute column sum) of a sparse matrix.
 fn norm1(a: &SpMat) -> f64 {

@@ -28,6 +28,11 @@ pub(super) fn check(c: &mut Checker, d: &Deck) {
                 None => {}
             }
         }
+        if let (Some(a), Some(b)) = (s.alpha, s.beta) {
+            if lqr && a > 0.0 && b > 0.0 && !(a / b).is_finite() {
+                c.fail(k.key("beta"), format!("the LQR weights overflow: α/β = {a:e}/{b:e} is not a finite number, so no finite gains exist; expected weights whose ratio is finite"));
+            }
+        }
         if s.kind == ControllerKind::ActiveModalLqr {
             if s.modes.is_empty() || s.modes.len() > 8 {
                 c.fail(

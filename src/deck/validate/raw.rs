@@ -24,7 +24,11 @@ fn table(t: &DeTable, path: &KeyPath, found: &mut Found) {
     for (k, v) in t.iter() {
         let key = path.key(k.get_ref());
         if k.get_ref() == "name" {
-            if let Some(why) = v.get_ref().as_str().and_then(crate::files::plain_name_problem) {
+            if let Some(why) = v
+                .get_ref()
+                .as_str()
+                .and_then(crate::files::plain_name_problem)
+            {
                 found.push((key.clone(), why, v.span()));
             }
         }

@@ -7,6 +7,9 @@ use meshes::LineMesh;
 use std::collections::{BTreeMap, HashSet};
 use vehicle::irregularity::Profile;
 
+/// The most points of a tabulated irregularity (two numbers each).
+const MAX_TABLE_POINTS: f64 = 1e7;
+
 /// The built-in vehicles.
 pub const PRESETS: [&str; 1] = ["crh5"];
 
@@ -68,7 +71,8 @@ pub(crate) fn read_axles(path: &std::path::Path) -> Result<Vec<(f64, f64)>, Stri
     Ok(p)
 }
 
-/// Two-column numeric CSV rows after a header line.
+/// Two-column CSV rows of finite numbers after a header line. A bad row is named by its
+/// line and what it holds, never echoed (the file may be anything the deck names).
 fn read_two_columns(path: &std::path::Path, columns: &str) -> Result<Vec<(f64, f64)>, String> {
     let text = crate::files::read_input(path)
         .map_err(|e| format!("cannot read {}: {e}", path.display()))?;
@@ -77,15 +81,19 @@ fn read_two_columns(path: &std::path::Path, columns: &str) -> Result<Vec<(f64, f
         if line.trim().is_empty() {
             continue;
         }
-        let mut f = line.split(',').map(|s| s.trim().parse::<f64>());
-        match (f.next(), f.next(), f.next()) {
-            (Some(Ok(a)), Some(Ok(b)), None) => rows.push((a, b)),
+        let f: Vec<Result<f64, _>> = line.split(',').map(|s| s.trim().parse::<f64>()).collect();
+        match f.as_slice() {
+            [Ok(a), Ok(b)] if a.is_finite() && b.is_finite() => rows.push((*a, *b)),
             _ => {
+                let what = match f.len() {
+                    2 => "a cell that is not a finite number".to_string(),
+                    n => format!("{n} cells"),
+                };
                 return Err(format!(
-                    "{}:{}: expected two numbers \"{columns}\", found \"{line}\"",
+                    "{}:{}: expected two finite numbers \"{columns}\", found {what}",
                     path.display(),
                     i + 1
-                ))
+                ));
             }
         }
     }
@@ -251,12 +259,17 @@ impl Checker<'_> {
             ("alignment", &t.alignment),
             ("cross_level", &t.cross_level),
         ] {
-            self.irregularity(d, k.key(key), spec.as_ref());
+            let rail = meshes
+                .get(t.rail.as_str())
+                .map_or(0.0, |m| m.x[m.x.len() - 1] - m.x[0]);
+            self.irregularity(d, k.key(key), spec.as_ref(), rail);
         }
     }
 
-    /// An irregularity spec: FRA class, factor, wavelengths and terms, or a readable CSV.
-    fn irregularity(&mut self, d: &Deck, ki: KeyPath, spec: Option<&IrregularitySpec>) {
+    /// An irregularity spec: FRA class, factor, wavelengths and terms, or a readable CSV;
+    /// an FRA sample is tabulated along the `rail` (m) at λ_min/64
+    /// ([`vehicle::irregularity::Profile::tabulate`]): at most [`MAX_TABLE_POINTS`] points.
+    fn irregularity(&mut self, d: &Deck, ki: KeyPath, spec: Option<&IrregularitySpec>, rail: f64) {
         match spec {
             Some(IrregularitySpec::Fra {
                 class,
@@ -274,6 +287,10 @@ impl Checker<'_> {
                 }
                 self.positive(ki.key("k"), *kf, "factor of seed Eq. 6-30");
                 self.positive(ki.key("lambda_min"), *lambda_min, "m");
+                let points = 64.0 * (rail + 2.0) / lambda_min;
+                if *lambda_min > 0.0 && !(points <= MAX_TABLE_POINTS) {
+                    self.fail(ki.key("lambda_min"), format!("the irregularity is tabulated every λ_min/64 along the {rail} m rail: {points:.3e} points ({:.3e} bytes), more than {MAX_TABLE_POINTS:e}; expected lambda_min ≥ {:.3e} m", 16.0 * points, 64.0 * (rail + 2.0) / MAX_TABLE_POINTS));
+                }
                 if !(lambda_max.is_finite() && lambda_max > lambda_min) {
                     self.fail(ki.key("lambda_max"), format!("expected a wavelength (m) longer than lambda_min = {lambda_min}, found {lambda_max}"));
                 }
