@@ -157,7 +157,7 @@ fn transient_failure(built: &Built, dofs: &DofMap, e: TransientError) -> (Failur
             };
             return solve_failure(built, dofs, e);
         }
-        TransientError::NotFinite { .. } => Failure::Diverged,
+        TransientError::NotFinite { .. } | TransientError::Diverged { .. } => Failure::Diverged,
         TransientError::NewtonFailed { .. } | TransientError::Coupling { .. } => {
             Failure::NotConverged
         }

@@ -65,6 +65,9 @@ pub struct ControlResult {
     pub modes: Vec<(usize, f64, f64, f64)>,
     /// Nominal K, C and the default current I₀ (A).
     pub nominal: (f64, f64, f64),
+    /// Net work of the control forces on the structure (J; > 0: energy fed in) and the
+    /// structure's largest energy at an evaluation (J), [`solvers::control::EnergyBalance`].
+    pub energy: (f64, f64),
 }
 
 /// A deck controller attached to one analysis.
@@ -87,12 +90,19 @@ pub struct LayerController {
     /// Fraction 1 − e^{−Δt/τ} of the step toward the command per time step (1: none).
     lag: f64,
     work: Vec<f64>,
+    /// −L(ΔK ũ + ΔC ṽ) of the step (work space).
+    layer_force: Vec<f64>,
+    /// The work of the control against the structure's energy.
+    energy: solvers::control::EnergyBalance,
     /// (T_n, Ṫ_n) of the controlled modes at the last sensor reading.
     coords: Vec<(f64, f64)>,
     out: CsvStream,
     every: usize,
     result: ControlResult,
 }
+
+/// Steps between evaluations of the structure's energy (two sparse products each).
+const ENERGY_EVERY: usize = 100;
 
 fn dot(a: &[f64], b: &[f64]) -> f64 {
     a.iter().zip(b).map(|(x, y)| x * y).sum()
@@ -219,6 +229,8 @@ impl LayerController {
                 .filter(|&tau| tau > 0.0)
                 .map_or(1.0, |tau| 1.0 - (-dt / tau).exp()),
             work: vec![0.0; n],
+            layer_force: vec![0.0; n],
+            energy: solvers::control::EnergyBalance::new(k, m, dt, ENERGY_EVERY),
             coords: vec![(0.0, 0.0); wanted.len()],
             out: CsvStream::empty(csv)
                 .map_err(|e| format!("cannot write {}: {e}", csv.display()))?,
@@ -236,6 +248,7 @@ impl LayerController {
                 q_abs_max: 0.0,
                 modes: Vec::new(),
                 nominal: (k_nom, c_nom, 0.0),
+                energy: (0.0, 0.0),
             },
         };
         mk.i0 = if mk.k_lim.1 > mk.k_lim.0 {
@@ -378,7 +391,7 @@ impl Controller for LayerController {
         (u, v): (&[f64], &[f64]),
         (up, vp): (&[f64], &[f64]),
         f: &mut [f64],
-    ) -> Result<(), String> {
+    ) -> Result<(), solvers::transient::ControlFailure> {
         let update = (step - 1) % self.period == 0;
         if update || step % self.every == 0 {
             for (c, m) in self.coords.iter_mut().zip(&self.modes) {
@@ -404,6 +417,8 @@ impl Controller for LayerController {
                         *fi += cn * l;
                     }
                     q += cn * m.dphi_ref;
+                    // no predictors for the active law: the power at the last velocity
+                    self.energy.add_power(cn * dot(&m.l_phi, v));
                 }
             }
             Command::Layer(target) => {
@@ -417,13 +432,23 @@ impl Controller for LayerController {
                     for (w, (a, b)) in self.work.iter_mut().zip(up.iter().zip(vp)) {
                         *w = dk * a + dc * b;
                     }
-                    let work = std::mem::take(&mut self.work);
-                    self.apply_layer(&work, f, -1.0);
-                    self.work = work;
+                    let (work, mut force) = (
+                        std::mem::take(&mut self.work),
+                        std::mem::take(&mut self.layer_force),
+                    );
+                    force.fill(0.0);
+                    self.apply_layer(&work, &mut force, -1.0);
+                    f.iter_mut().zip(&force).for_each(|(fi, l)| *fi += l);
+                    self.energy.add_power(dot(&force, vp));
+                    (self.work, self.layer_force) = (work, force);
                 }
             }
         }
+        self.energy
+            .check(step, u, v)
+            .map_err(solvers::transient::ControlFailure::Diverged)?;
         let r = &mut self.result;
+        r.energy = (self.energy.work, self.energy.energy_max);
         r.k_range = (r.k_range.0.min(k), r.k_range.1.max(k));
         r.c_range = (r.c_range.0.min(c), r.c_range.1.max(c));
         r.current_range = (r.current_range.0.min(i), r.current_range.1.max(i));
@@ -468,6 +493,7 @@ impl Controller for LayerController {
             r.current_range.1,
             r.q_abs_max,
         ]);
+        w.f64s(&self.energy.state());
         Ok(())
     }
 
@@ -502,6 +528,10 @@ impl Controller for LayerController {
         res.c_range = (x[2], x[3]);
         res.current_range = (x[4], x[5]);
         res.q_abs_max = x[6];
+        let mut e = [0.0; 3];
+        r.f64s_into(&mut e)?;
+        self.energy.restore(e);
+        res.energy = (e[0], e[1]);
         Ok(())
     }
 }

@@ -217,6 +217,8 @@ pub fn write_analysis(dir: &Path, r: &AnalysisResult) -> std::io::Result<Value> 
                         "layer_c_min_N_s_m2": num(c.c_range.0), "layer_c_max_N_s_m2": num(c.c_range.1),
                         "current_min_A": num(c.current_range.0), "current_max_A": num(c.current_range.1),
                         "actuator_q_abs_max_N_m": num(c.q_abs_max),
+                        "control_work_J": num(c.energy.0),
+                        "structure_energy_max_J": num(c.energy.1),
                         "nominal": {"k_N_m2": c.nominal.0, "c_N_s_m2": c.nominal.1, "current_A": num(c.nominal.2)},
                         "modes": c.modes.iter().map(|(n, w, g1, g2)| json!({"mode": n, "omega_rad_s": w, "g1": g1, "g2": g2})).collect::<Vec<_>>(),
                     }),

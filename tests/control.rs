@@ -179,3 +179,52 @@ fn the_layer_current_follows_its_command_with_the_response_lag() {
         "{err}"
     );
 }
+
+#[test]
+fn a_switching_layer_that_pumps_energy_in_is_stopped_with_its_energy_balance() {
+    // issue 25, D1: Ch. 4 Case 3 run for 60 s instead of 4 s gave exit 0 and peaks of
+    // 10 811 m (semi-active) and 5.8e23 m (on–off) against 0.02 m uncontrolled. Cause: the
+    // layer is undamped (c = 0) and the switching of its stiffness does work
+    // ½ΔK∫(w₁ − w₂)² dx at each switch; the laws decide from mode 3 alone while the layer
+    // deformation holds other modes, so stiffening a deformed layer feeds them energy
+    // (parametric excitation) that nothing removes. The energy balance names it: the run
+    // stops (exit 6) once the control has fed in ≥ 90 % of an energy grown 10³ times
+    // beyond what the structure held while the loads dominated.
+    let dir = scratch("pumping_layer");
+    let text = example("ch4_case3.toml");
+    let head = text.split("[[analysis]]").next().unwrap();
+    for (law, duration) in [("on_off", 10.0), ("semi", 16.0)] {
+        let deck = dir.join(format!("{law}.toml"));
+        std::fs::write(
+            &deck,
+            format!(
+                "{head}[[analysis]]\nname = \"run\"\ntype = \"transient\"\ndt = 5e-4\nduration = {duration}\ncontroller = \"{law}\"\noutput_every = 40\npoints = [{{ name = \"mid\", beam = \"upper\", x = 5.0 }}]\n"
+            ),
+        )
+        .unwrap();
+        let out = dir.join(law);
+        let (code, _, err) = vbi(&[
+            "run",
+            deck.to_str().unwrap(),
+            "--out",
+            out.to_str().unwrap(),
+        ]);
+        assert_eq!(code, 6, "{law}: {err}");
+        assert!(
+            err.contains("the control law pumps energy into the structure"),
+            "{err}"
+        );
+        assert!(err.contains("the control fed in"), "{err}");
+    }
+    // the 4 s runs of the example stay well clear: the control's net work is reported
+    let (s, _) = run("ch4_case3_energy", &example("ch4_case3.toml"));
+    for a in ["semi_active", "on_off", "active"] {
+        let c = &s["analyses"][a]["control"];
+        let (w, e) = (
+            c["control_work_J"].as_f64().unwrap(),
+            c["structure_energy_max_J"].as_f64().unwrap(),
+        );
+        assert!(w.is_finite() && e > 0.0, "{a}: {c}");
+        println!("{a}: control work {w:.4e} J, largest energy {e:.4e} J");
+    }
+}

@@ -9,6 +9,114 @@
 use crate::SolveError;
 use faer::linalg::solvers::Solve;
 use faer::{Mat, MatRef};
+use fe_core::SpMat;
+
+/// Growth of the structure's energy, over the largest it held while the loads dominated,
+/// beyond which a response fed by the control is called divergent (10³ in energy, about
+/// 32 in amplitude).
+pub const ENERGY_GROWTH_LIMIT: f64 = 1e3;
+
+/// Share of the structure's energy the control must have fed in for a growth to be its.
+pub const CONTROL_SHARE: f64 = 0.9;
+
+/// The energy balance of a controlled structure: the net work of the control forces on
+/// it, W_c = Σ Δt f_c·ṽ (the rectangle rule at the step's predicted velocity; W_c > 0 is
+/// energy fed in), against its mechanical energy E = ½vᵀMv + ½uᵀKu (K of the nominal
+/// layer), evaluated every `every` steps. For a passive structure dE/dt = f·v − vᵀCv, so
+/// energy beyond what the loads bring must come from the control: a switching stiffness
+/// does the work ½ΔK∫(w₁ − w₂)² dx at each switch, positive when it stiffens a deformed
+/// layer (parametric excitation).
+pub struct EnergyBalance {
+    k: SpMat,
+    m: SpMat,
+    dt: f64,
+    every: usize,
+    /// Net work of the control forces so far (J).
+    pub work: f64,
+    /// Largest energy of the structure at an evaluation (J).
+    pub energy_max: f64,
+    /// Largest energy at an evaluation where the control had fed in less than half of it.
+    reference: f64,
+    ku: Vec<f64>,
+    mv: Vec<f64>,
+}
+
+impl EnergyBalance {
+    /// The balance of the structure (K, M) stepped by `dt` (s), evaluated every `every`
+    /// steps.
+    pub fn new(k: &SpMat, m: &SpMat, dt: f64, every: usize) -> Self {
+        let n = k.nrows();
+        Self {
+            k: k.clone(),
+            m: m.clone(),
+            dt,
+            every: every.max(1),
+            work: 0.0,
+            energy_max: 0.0,
+            reference: 0.0,
+            ku: vec![0.0; n],
+            mv: vec![0.0; n],
+        }
+    }
+
+    /// Adds the control power p = f_c·ṽ (W) over one step.
+    pub fn add_power(&mut self, p: f64) {
+        self.work += p * self.dt;
+    }
+
+    /// At step `step` (every `every` steps): E of the state (u, v); an error naming the
+    /// energies when the control has fed in at least [`CONTROL_SHARE`] of an energy grown
+    /// [`ENERGY_GROWTH_LIMIT`] times beyond its reference.
+    pub fn check(&mut self, step: usize, u: &[f64], v: &[f64]) -> Result<(), String> {
+        if step % self.every != 0 {
+            return Ok(());
+        }
+        product(&self.k, u, &mut self.ku);
+        product(&self.m, v, &mut self.mv);
+        let dot = |a: &[f64], b: &[f64]| a.iter().zip(b).map(|(x, y)| x * y).sum::<f64>();
+        let e = 0.5 * (dot(u, &self.ku) + dot(v, &self.mv));
+        self.energy_max = self.energy_max.max(e);
+        if self.work < 0.5 * e {
+            self.reference = self.reference.max(e);
+        }
+        if self.reference > 0.0
+            && e > ENERGY_GROWTH_LIMIT * self.reference
+            && self.work >= CONTROL_SHARE * e
+        {
+            return Err(format!(
+                "the structure's energy grew to {e:.3e} J, {:.1e} times the {:.3e} J it held while the loads dominated, and the control fed in {:.3e} J of it: the control law pumps energy into the structure (a switching layer stiffness does work ½ΔK∫(w₁ − w₂)²dx at each switch), with too little damping to remove it",
+                e / self.reference,
+                self.reference,
+                self.work
+            ));
+        }
+        Ok(())
+    }
+
+    /// The balance's state for a checkpoint: (work, largest energy, reference).
+    pub fn state(&self) -> [f64; 3] {
+        [self.work, self.energy_max, self.reference]
+    }
+
+    /// Restores [`EnergyBalance::state`].
+    pub fn restore(&mut self, s: [f64; 3]) {
+        [self.work, self.energy_max, self.reference] = s;
+    }
+}
+
+/// y = A x (sparse), allocating nothing.
+fn product(a: &SpMat, x: &[f64], y: &mut [f64]) {
+    y.fill(0.0);
+    let n = y.len();
+    faer::sparse::linalg::matmul::sparse_dense_matmul(
+        faer::MatMut::from_column_major_slice_mut(y, n, 1),
+        faer::Accum::Add,
+        a.as_ref(),
+        faer::MatRef::from_column_major_slice(x, x.len(), 1),
+        1.0,
+        faer::Par::Seq,
+    );
+}
 
 /// The LQR of ż = Az + Bu with cost ∫ zᵀQz + uᵀRu: gain K (u = −Kz) and P.
 pub fn lqr(

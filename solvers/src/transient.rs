@@ -99,6 +99,16 @@ pub enum TransientError {
         /// The cause.
         message: String,
     },
+    /// The response grew beyond a physical bound (a controller's energy balance).
+    #[error("the run diverged at step {step} (t = {time} s): {message}")]
+    Diverged {
+        /// Step number.
+        step: usize,
+        /// Time (s).
+        time: f64,
+        /// The cause.
+        message: String,
+    },
 }
 
 /// The system: assembled M, C, K (for nonlinear elements K holds their initial
@@ -203,6 +213,22 @@ pub fn integrate(
 /// A controller in the time loop: at each step it reads the state and adds its forces
 /// to the load vector (an actuator, or the change of a controllable element's force
 /// from its nominal value).
+/// Why a controller stops a run.
+#[derive(Clone, Debug, PartialEq)]
+pub enum ControlFailure {
+    /// Its output could not be written (or the user stopped the run).
+    Output(String),
+    /// The controlled response grows without a physical bound: the cause, with the energy
+    /// the control fed in.
+    Diverged(String),
+}
+
+impl From<String> for ControlFailure {
+    fn from(message: String) -> Self {
+        ControlFailure::Output(message)
+    }
+}
+
 pub trait Controller {
     /// Adds the control force for step `step` (time t, s) into `f`, from the state of the
     /// last step (u, v) and the Newmark predictors at t, ũ = u + Δt v + (½ − β)Δt² a and
@@ -215,7 +241,7 @@ pub trait Controller {
         last: (&[f64], &[f64]),
         predicted: (&[f64], &[f64]),
         f: &mut [f64],
-    ) -> Result<(), String>;
+    ) -> Result<(), ControlFailure>;
 
     /// Whether `control` reads the predictors (else they are not computed).
     fn needs_predictors(&self) -> bool {
@@ -442,10 +468,17 @@ pub fn integrate_coupled(
                 }
             }
             ctl.control(step, t, (&u, &v), (&u_pred, &v_pred), &mut f_new)
-                .map_err(|message| TransientError::Output {
-                    step,
-                    time: t,
-                    message,
+                .map_err(|e| match e {
+                    ControlFailure::Output(message) => TransientError::Output {
+                        step,
+                        time: t,
+                        message,
+                    },
+                    ControlFailure::Diverged(message) => TransientError::Diverged {
+                        step,
+                        time: t,
+                        message,
+                    },
                 })?;
         }
         // rhs = f_{n+1−αf} − αm M a_n − C[(1−αf) ṽ + αf v_n] − K[(1−αf) ũ + αf u_n]

@@ -128,7 +128,20 @@ pub fn compact_numbers(text: &str) -> String {
         out.push_str(head);
         match number.trim_end_matches('.').parse::<f64>() {
             Ok(v) if digits > 15 => {
-                out.push_str(&format!("{v:e}"));
+                // 6 significant digits: 6.6 for 6.6000000000000005, 1e300 for 1 and 300 zeros
+                let short = if (1e-4..1e15).contains(&v) {
+                    let s = format!("{v:.*}", (5 - v.log10().floor() as i32).max(0) as usize);
+                    match s.contains('.') {
+                        true => s.trim_end_matches('0').trim_end_matches('.').to_string(),
+                        false => s,
+                    }
+                } else {
+                    let s = format!("{v:.5e}");
+                    let (m, e) = s.split_once('e').unwrap_or((&s, "0"));
+                    let m = m.trim_end_matches('0').trim_end_matches('.');
+                    format!("{m}e{e}")
+                };
+                out.push_str(&short);
                 // a trailing full stop ends the sentence
                 if number.ends_with('.') {
                     out.push('.');
@@ -218,5 +231,10 @@ mod tests {
         assert_eq!(super::compact_numbers(&big), "found 1e300 and 1e-300.");
         let plain = "beam[2].x = 12.5, 1e5 N/m, 0.0001 s, 123456789012345";
         assert_eq!(super::compact_numbers(plain), plain);
+        assert_eq!(
+            super::compact_numbers("t = 6.6000000000000005 s"),
+            "t = 6.6 s"
+        );
+        assert_eq!(super::compact_numbers("0.30000000000000004"), "0.3");
     }
 }
