@@ -161,3 +161,24 @@ fn an_over_refined_beam_is_flagged_as_ill_conditioned() {
     let w1 = a["omega_rad_s"][0].as_f64().unwrap();
     assert!((w1 - 19.7392088).abs() < 1e-4 * w1, "{w1}");
 }
+
+#[test]
+fn dense_and_damped_modes_are_the_same_on_one_and_two_threads() {
+    // issue 25, D15: dense and damped modal results changed in their last digits between
+    // 1 and 2 threads (faer's dense decompositions split their work by thread count)
+    for deck in ["ch2_case2.toml", "ch3_damped_case2.toml"] {
+        let path = format!("{}/examples/decks/{deck}", env!("CARGO_MANIFEST_DIR"));
+        let mut summaries = Vec::new();
+        for threads in ["1", "2"] {
+            let out = scratch(&format!("threads_{deck}_{threads}"));
+            let res = std::process::Command::new(env!("CARGO_BIN_EXE_vbi"))
+                .args(["run", &path, "--out", out.to_str().unwrap()])
+                .env("RAYON_NUM_THREADS", threads)
+                .output()
+                .unwrap();
+            assert!(res.status.success(), "{}", String::from_utf8_lossy(&res.stderr));
+            summaries.push(std::fs::read(out.join("summary.json")).unwrap());
+        }
+        assert!(summaries[0] == summaries[1], "{deck}: summary.json differs");
+    }
+}

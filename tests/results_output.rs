@@ -277,7 +277,8 @@ fn unwritable_output_gives_a_clear_error_and_keeps_earlier_files_valid() {
         err.contains("cannot create the output folder") && err.contains("not_a_dir"),
         "{err}"
     );
-    // a full disk: the history CSV of the forced run goes to /dev/full
+    // a history CSV that is a link (here to /dev/full) is refused, not written through
+    // (issue 25, D5); a full disk itself: tests/output_folder.rs
     let out = dir.join("out");
     std::fs::create_dir_all(&out).unwrap();
     std::os::unix::fs::symlink("/dev/full", out.join("forced_history.csv")).unwrap();
@@ -289,17 +290,17 @@ fn unwritable_output_gives_a_clear_error_and_keeps_earlier_files_valid() {
         out.to_str().unwrap(),
     ]);
     assert_ne!(code, 0);
-    assert!(
-        err.contains("No space left on device") || err.contains("os error 28"),
-        "{err}"
-    );
+    assert!(err.contains("is a symbolic link"), "{err}");
     assert!(err.contains("forced"), "{err}");
     // what was written stays valid: the summary (with the failure) and the VTK collection
     let s: serde_json::Value =
         serde_json::from_str(&std::fs::read_to_string(out.join("summary.json")).unwrap()).unwrap();
     assert!(s["analyses"]["forced"]["error"].is_string(), "{s}");
     assert!(s["analyses"]["modes"]["omega_rad_s"].is_array());
-    for (_, _, f) in pvd_entries(&out.join("forced.pvd")) {
-        read_vtu(&out.join(f));
+    // the history is refused before the series starts: no collection, or a valid one
+    if out.join("forced.pvd").exists() {
+        for (_, _, f) in pvd_entries(&out.join("forced.pvd")) {
+            read_vtu(&out.join(f));
+        }
     }
 }

@@ -246,6 +246,25 @@ fn scaled(a: &SpMat, s: f64) -> SpMat {
     b
 }
 
+/// Holds faer's global parallelism at `Par::Seq` while it lives: the dense decompositions
+/// (small models) then give the same bits on any number of threads (issue 25, D15: the
+/// dense and damped modes changed in their last digits between 1 and 2 threads).
+pub(crate) struct Sequential(faer::Par);
+
+impl Sequential {
+    pub(crate) fn hold() -> Self {
+        let was = faer::get_global_parallelism();
+        faer::set_global_parallelism(faer::Par::Seq);
+        Self(was)
+    }
+}
+
+impl Drop for Sequential {
+    fn drop(&mut self) {
+        faer::set_global_parallelism(self.0);
+    }
+}
+
 /// 1-norm (largest absolute column sum) of a sparse matrix.
 fn norm1(a: &SpMat) -> f64 {
     (0..a.ncols())
