@@ -139,12 +139,53 @@ fn solve_failure(built: &Built, dofs: &DofMap, e: SolveError) -> (Failure, Strin
         SolveError::Singular { equation } => (
             Failure::Model,
             format!(
-                "the structure is singular (a mechanism: missing supports or a DOF without stiffness) at {}",
-                describe_equation(built, dofs, equation)
+                "the structure is singular (a mechanism: missing supports or a DOF without stiffness) at {}{}",
+                describe_equation(built, dofs, equation),
+                stiffness_spread(built)
             ),
         ),
         SolveError::NoConvergence(_) => (Failure::Eigen, e.to_string()),
+        SolveError::NotPositiveDefinite(_) => (
+            Failure::Model,
+            format!("{e}{}", stiffness_spread(built)),
+        ),
         e => (Failure::Model, e.to_string()),
+    }
+}
+
+/// Largest ratio of stiffness diagonals that double precision resolves in a factor.
+const STIFFNESS_SPREAD_LIMIT: f64 = 1e14;
+
+/// When the elements' stiffnesses (the largest diagonal of each element's K_e) span more
+/// than [`STIFFNESS_SPREAD_LIMIT`], the likelier cause of a "singular" factor (issue 25,
+/// D21: a layer of k = 1e30 N/m² was called a mechanism): the spread and the element kinds
+/// at its ends. Empty otherwise.
+fn stiffness_spread(built: &Built) -> String {
+    let scale = |e: &dyn fe_core::Element| {
+        let n = e.dofs().len();
+        let mut ke = faer::Mat::<f64>::zeros(n, n);
+        e.stiffness(ke.as_mut());
+        (0..n).map(|i| ke[(i, i)].abs()).fold(0.0, f64::max)
+    };
+    let sized: Vec<(&'static str, f64)> = built
+        .model
+        .elements
+        .iter()
+        .map(|e| (e.kind(), scale(e.as_ref())))
+        .filter(|(_, v)| *v > 0.0 && v.is_finite())
+        .collect();
+    let max = sized.iter().copied().max_by(|a, b| a.1.total_cmp(&b.1));
+    let min = sized.iter().copied().min_by(|a, b| a.1.total_cmp(&b.1));
+    match (max, min) {
+        (Some(hi), Some(lo)) if hi.1 > STIFFNESS_SPREAD_LIMIT * lo.1 => format!(
+            "; but the element stiffnesses span a factor {:.1e} (a {} element's {:.3e} against a {} element's {:.3e}), beyond the {STIFFNESS_SPREAD_LIMIT:.0e} that double precision resolves: the factor is likely lost to this spread, not to a mechanism (check the units of the stiffest part)",
+            hi.1 / lo.1,
+            hi.0,
+            hi.1,
+            lo.0,
+            lo.1
+        ),
+        _ => String::new(),
     }
 }
 
@@ -167,6 +208,63 @@ fn transient_failure(built: &Built, dofs: &DofMap, e: TransientError) -> (Failur
         _ => Failure::Output,
     };
     (kind, e.to_string())
+}
+
+/// Fewest time steps per period of a harmonic load, or per crossing of a moving load,
+/// below which a run is flagged: the load is then sampled too coarsely to mean anything.
+const STEPS_PER_LOAD_CYCLE: f64 = 10.0;
+
+/// Warnings for loads a time step of `dt` (s) cannot follow (issue 25, D22): a harmonic
+/// load Ω with fewer than [`STEPS_PER_LOAD_CYCLE`] steps per period 2π/Ω (beyond the
+/// Nyquist limit Ω Δt > π it is aliased), moving loads that cross in fewer steps.
+fn sampling_warnings(d: &Deck, dt: f64, loads: &crate::transient::DeckLoads) -> Vec<String> {
+    let mut w = Vec::new();
+    for (i, l) in d.load.iter().enumerate() {
+        let omega = match l {
+            deck::Load::Point {
+                time: deck::TimeFunction::Harmonic { omega, .. },
+                ..
+            }
+            | deck::Load::Distributed {
+                time: deck::TimeFunction::Harmonic { omega, .. },
+                ..
+            } => Some(*omega),
+            deck::Load::Moving { omega, .. } => *omega,
+            _ => None,
+        };
+        if let Some(om) =
+            omega.filter(|om| om.abs() * dt * STEPS_PER_LOAD_CYCLE > std::f64::consts::TAU)
+        {
+            let steps = std::f64::consts::TAU / (om.abs() * dt);
+            w.push(format!(
+                "load[{i}]: the harmonic load of Ω = {om:.4e} rad/s gets {steps:.3e} steps of dt = {dt} s per period (fewer than {STEPS_PER_LOAD_CYCLE}{}): its response is not resolved; use dt ≤ {:.3e} s",
+                if om.abs() * dt > std::f64::consts::PI { "; beyond the Nyquist limit it is aliased" } else { "" },
+                std::f64::consts::TAU / (om.abs() * STEPS_PER_LOAD_CYCLE)
+            ));
+        }
+    }
+    let crossing = loads.crossing_time();
+    if loads.has_moving() && crossing < STEPS_PER_LOAD_CYCLE * dt {
+        w.push(format!(
+            "the moving loads cross the structure in {crossing:.3e} s, {:.3e} steps of dt = {dt} s: they are hardly applied (check their speed)",
+            crossing / dt
+        ));
+    }
+    w
+}
+
+/// A warning when the wheels were without contact in most contact-steps of a run (a
+/// train that flies over its track has no meaning as a crossing).
+fn contact_warning(v: &crate::train::VehicleResult, steps: usize) -> Option<String> {
+    let pairs = (steps * v.contacts.len()) as f64;
+    let share = v.stats.separated as f64 / pairs.max(1.0);
+    (share > 0.5).then(|| {
+        format!(
+            "the wheels were without contact in {:.1} % of the contact-steps ({} of {pairs}): the train is airborne most of the run, check the irregularity, the speed and the contact stiffness",
+            100.0 * share,
+            v.stats.separated
+        )
+    })
 }
 
 /// M and C = (element dashpots) + a₀M + a₁K, with the Rayleigh coefficients (a₀, a₁).
@@ -416,6 +514,7 @@ pub fn run_one_with(
             let steps = (duration / dt).round().max(1.0) as usize;
             let mut loads =
                 DeckLoads::with_train(d, &built, &dofs, *speed, moving_train.as_deref());
+            warnings.extend(sampling_warnings(d, *dt, &loads));
             if loads.has_moving() && loads.crossing_time() > duration + 0.5 * dt {
                 warnings.push(format!(
                     "the moving loads leave the structure at t = {:.4} s, after the end of the run ({duration} s)",
@@ -639,6 +738,9 @@ pub fn run_one_with(
                 for (pk, mx) in peaks.iter_mut().zip(max) {
                     pk.static_abs_max = Some(mx);
                 }
+            }
+            if let Some(v) = &vehicle {
+                warnings.extend(contact_warning(v, steps));
             }
             Outcome::Transient(Box::new(TransientResult {
                 steps,

@@ -55,7 +55,12 @@ fn every_mutant_that_check_accepts_runs_or_fails_with_a_cause() {
     let dir = scratch("check_run_agree");
     let deck0 = dir.join("base.toml");
     std::fs::write(&deck0, &base).unwrap();
-    let (code, _, err) = vbi(&["run", deck0.to_str().unwrap(), "--out", dir.join("base").to_str().unwrap()]);
+    let (code, _, err) = vbi(&[
+        "run",
+        deck0.to_str().unwrap(),
+        "--out",
+        dir.join("base").to_str().unwrap(),
+    ]);
     assert_eq!(code, 0, "the base deck runs: {err}");
     let mut mutants = Vec::new();
     for r in numbers(&base) {
@@ -85,7 +90,10 @@ fn every_mutant_that_check_accepts_runs_or_fails_with_a_cause() {
                 let out = dir.join(format!("o{i}"));
                 let (code, _, err) = vbi(&["run", d, "--out", out.to_str().unwrap()]);
                 if code == 2 || code == 101 || err.contains("panicked") {
-                    failures.lock().unwrap().push(format!("mutant {i} (exit {code}):\n{err}"));
+                    failures
+                        .lock()
+                        .unwrap()
+                        .push(format!("mutant {i} (exit {code}):\n{err}"));
                 }
                 let _ = std::fs::remove_dir_all(&out);
             });
@@ -93,7 +101,10 @@ fn every_mutant_that_check_accepts_runs_or_fails_with_a_cause() {
     });
     let failures = failures.into_inner().unwrap();
     let accepted = accepted.into_inner();
-    println!("{} mutants, {accepted} accepted by check, all run or fail with a cause", mutants.len());
+    println!(
+        "{} mutants, {accepted} accepted by check, all run or fail with a cause",
+        mutants.len()
+    );
     assert!(accepted > 20, "{accepted} accepted");
     assert!(failures.is_empty(), "{}", failures.join("\n\n"));
 }

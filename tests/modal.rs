@@ -176,7 +176,11 @@ fn dense_and_damped_modes_are_the_same_on_one_and_two_threads() {
                 .env("RAYON_NUM_THREADS", threads)
                 .output()
                 .unwrap();
-            assert!(res.status.success(), "{}", String::from_utf8_lossy(&res.stderr));
+            assert!(
+                res.status.success(),
+                "{}",
+                String::from_utf8_lossy(&res.stderr)
+            );
             summaries.push(std::fs::read(out.join("summary.json")).unwrap());
         }
         assert!(summaries[0] == summaries[1], "{deck}: summary.json differs");

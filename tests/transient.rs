@@ -388,3 +388,41 @@ fn viscoelastic_forced_response_matches_the_exact_complex_modal_solution() {
         );
     }
 }
+
+#[test]
+fn loads_the_time_step_cannot_follow_are_flagged() {
+    // issue 25, D22: a load at 3e8 m/s that is never applied and Ω = 1e300 ran in silence
+    let dir = scratch("meaningless_loads");
+    let cases = [
+        (
+            "ch2_forced_ss.toml",
+            "omega = 37.68 }",
+            "omega = 1e300 }",
+            "beyond the Nyquist limit it is aliased",
+        ),
+        (
+            "moving_force_fryba.toml",
+            "speed = 10.0    # m/s\n",
+            "speed = 3e8    # m/s\n",
+            "they are hardly applied",
+        ),
+    ];
+    for (deck, from, to, says) in cases {
+        let text = example(deck);
+        assert!(text.contains(from), "{deck}");
+        let path = dir.join(deck);
+        std::fs::write(&path, text.replacen(from, to, 2)).unwrap();
+        let out = dir.join(deck.trim_end_matches(".toml"));
+        let (code, _, err) = vbi(&[
+            "run",
+            path.to_str().unwrap(),
+            "--out",
+            out.to_str().unwrap(),
+        ]);
+        assert_eq!(code, 0, "{err}");
+        assert!(
+            err.contains("warning: analysis") && err.contains(says),
+            "{deck}: {err}"
+        );
+    }
+}

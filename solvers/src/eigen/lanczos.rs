@@ -84,7 +84,7 @@ pub fn solve(
             if pairs.is_empty() {
                 if cols == room {
                     return Err(SolveError::NoConvergence(format!(
-                        "no Ritz pair converged in a full {cols}-vector Lanczos run (tolerance {})",
+                        "no Ritz pair converged in a full {cols}-vector Lanczos run (tolerance {:e})",
                         opts.tol
                     )));
                 }
