@@ -262,7 +262,7 @@ impl LayerController {
         for &j in &wanted {
             let phi: Vec<f64> = fe_modes.shapes.col(j - 1).iter().copied().collect();
             let mut m_phi = vec![0.0; n];
-            sparse_mul(m, &phi, &mut m_phi);
+            solvers::control::product(m, &phi, &mut m_phi);
             let mut l_phi = vec![0.0; n];
             mk.apply_layer(&phi, &mut l_phi, 1.0);
             let d = dot(&phi, &l_phi);
@@ -363,20 +363,6 @@ impl LayerController {
         self.out.flush()?;
         Ok(self.result)
     }
-}
-
-/// y = A x (sparse), allocating nothing.
-fn sparse_mul(a: &SpMat, x: &[f64], y: &mut [f64]) {
-    y.fill(0.0);
-    let n = y.len();
-    faer::sparse::linalg::matmul::sparse_dense_matmul(
-        faer::MatMut::from_column_major_slice_mut(y, n, 1),
-        faer::Accum::Add,
-        a.as_ref(),
-        faer::MatRef::from_column_major_slice(x, x.len(), 1),
-        1.0,
-        faer::Par::Seq,
-    );
 }
 
 impl Controller for LayerController {

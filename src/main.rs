@@ -229,6 +229,18 @@ fn main() -> ExitCode {
     }
 }
 
+/// Creates the output folder `out` (and its parents) and takes its lock.
+fn open_out(out: &std::path::Path) -> Result<vbi::files::FolderLock, ExitCode> {
+    if let Err(e) = std::fs::create_dir_all(out) {
+        eprintln!(
+            "error: cannot create the output folder {}: {e}",
+            out.display()
+        );
+        return Err(ExitCode::from(EXIT_IO));
+    }
+    lock(out)
+}
+
 /// The lock of output folder `dir` (see [`vbi::files::FolderLock`]); exit status 4 when
 /// another command holds it.
 fn lock(dir: &std::path::Path) -> Result<vbi::files::FolderLock, ExitCode> {
@@ -366,14 +378,7 @@ fn run(
     };
     let deck_text = vbi::files::read_input(deck_path).unwrap_or_default();
     opts.deck_hash = vbi::checkpoint::deck_hash(&deck_text);
-    if let Err(e) = std::fs::create_dir_all(out) {
-        eprintln!(
-            "error: cannot create the output folder {}: {e}",
-            out.display()
-        );
-        return ExitCode::from(EXIT_IO);
-    }
-    let _lock = match lock(out) {
+    let _lock = match open_out(out) {
         Ok(l) => l,
         Err(code) => return code,
     };
@@ -587,14 +592,7 @@ fn merge(deck_path: &std::path::Path, out: &std::path::Path, shards: &[PathBuf])
         Ok(d) => d,
         Err(code) => return code,
     };
-    if let Err(e) = std::fs::create_dir_all(out) {
-        eprintln!(
-            "error: cannot create the output folder {}: {e}",
-            out.display()
-        );
-        return ExitCode::from(EXIT_IO);
-    }
-    let _lock = match lock(out) {
+    let _lock = match open_out(out) {
         Ok(l) => l,
         Err(code) => return code,
     };

@@ -67,6 +67,17 @@ fn start_checkpointed(deck: &Path, out: &Path) -> Child {
     child
 }
 
+/// Sends SIGINT (Ctrl-C) to a run and waits for it.
+fn ctrl_c(child: Child) -> std::process::Output {
+    let pid = child.id().to_string();
+    assert!(Command::new("kill")
+        .args(["-INT", &pid])
+        .status()
+        .unwrap()
+        .success());
+    child.wait_with_output().unwrap()
+}
+
 /// Every line of a CSV has the header's field count and numbers only.
 fn csv_parses(path: &Path) -> usize {
     let text = std::fs::read_to_string(path).unwrap();
@@ -156,13 +167,7 @@ fn ctrl_c_stops_at_a_step_boundary_with_outputs_written() {
     let deck = deck(&dir);
     let out = dir.join("out");
     let child = start_checkpointed(&deck, &out);
-    let pid = child.id().to_string();
-    assert!(Command::new("kill")
-        .args(["-INT", &pid])
-        .status()
-        .unwrap()
-        .success());
-    let res = child.wait_with_output().unwrap();
+    let res = ctrl_c(child);
     let err = String::from_utf8_lossy(&res.stderr);
     assert_eq!(res.status.code(), Some(130), "{err}");
     assert!(err.contains("interrupted by the user"), "{err}");
@@ -318,13 +323,7 @@ fn ctrl_c_during_the_study_exits_130() {
         out.to_str().unwrap(),
     ]);
     wait_for(&out.join("study").join("crossing_refined"), &mut child);
-    let pid = child.id().to_string();
-    assert!(Command::new("kill")
-        .args(["-INT", &pid])
-        .status()
-        .unwrap()
-        .success());
-    let res = child.wait_with_output().unwrap();
+    let res = ctrl_c(child);
     let err = String::from_utf8_lossy(&res.stderr);
     assert_eq!(res.status.code(), Some(130), "{err}");
     assert!(out.join("summary.json").exists() && out.join("report.md").exists());

@@ -104,8 +104,8 @@ impl EnergyBalance {
     }
 }
 
-/// y = A x (sparse), allocating nothing.
-fn product(a: &SpMat, x: &[f64], y: &mut [f64]) {
+/// y = A x (sparse, sequential), allocating nothing.
+pub fn product(a: &SpMat, x: &[f64], y: &mut [f64]) {
     y.fill(0.0);
     let n = y.len();
     faer::sparse::linalg::matmul::sparse_dense_matmul(
