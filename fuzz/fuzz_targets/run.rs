@@ -9,9 +9,10 @@ use libfuzzer_sys::fuzz_target;
 use vbi::analysis::{run_one_with, RunOptions};
 use vbi::deck::Analysis;
 
-/// Largest model and run kept (each input must stay fast).
-const MAX_ELEMENTS: i64 = 400;
-const MAX_STEPS: f64 = 400.0;
+/// Largest model and run kept (each input must stay fast under the sanitizer: a dense
+/// eigen solve of a 400-element model took minutes there).
+const MAX_ELEMENTS: i64 = 60;
+const MAX_STEPS: f64 = 200.0;
 
 /// Whether analysis `a` is small enough to run here.
 fn small(a: &Analysis) -> bool {
@@ -23,6 +24,7 @@ fn small(a: &Analysis) -> bool {
             ..
         } => speeds_kmh.is_none() && duration / dt <= MAX_STEPS,
         Analysis::WheelsetOscillation { .. } | Analysis::Hunting { .. } => false,
+        Analysis::Modal { damped, .. } => !damped,
         _ => true,
     }
 }
