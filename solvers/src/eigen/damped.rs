@@ -59,7 +59,6 @@ pub fn damped_modes(k: &SpMat, m: &SpMat, c: &SpMat) -> Result<Vec<DampedMode>, 
     // modes dominate, so their absolute error is ε‖T‖ ≈ ε/ω_min instead of ε·ω²_max
     // (the direct S carries M⁻¹K, whose norm ω²_max swamps the low modes: 2e-5 relative
     // error at 12.6 rad/s on a 100-element double beam). K must be invertible.
-    let _seq = super::Sequential::hold();
     let kl = k.to_dense().llt(Side::Lower).map_err(|_| {
         SolveError::NotPositiveDefinite(
             "damped modes need a positive definite K (no rigid-body modes)".into(),

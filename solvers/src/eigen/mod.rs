@@ -248,7 +248,7 @@ fn scaled(a: &SpMat, s: f64) -> SpMat {
 
 /// Holds faer's global parallelism at `Par::Seq` while it lives: the dense decompositions
 /// (small models) then give the same bits on any number of threads (issue 25, D15: the
-/// dense and damped modes changed in their last digits between 1 and 2 threads).
+/// dense modes changed in their last digits between 1 and 2 threads).
 pub(crate) struct Sequential(faer::Par);
 
 impl Sequential {
