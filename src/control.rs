@@ -378,8 +378,8 @@ impl Controller for LayerController {
         (up, vp): (&[f64], &[f64]),
         f: &mut [f64],
     ) -> Result<(), solvers::transient::ControlFailure> {
-        let update = (step - 1) % self.period == 0;
-        if update || step % self.every == 0 {
+        let update = (step - 1).is_multiple_of(self.period);
+        if update || step.is_multiple_of(self.every) {
             for (c, m) in self.coords.iter_mut().zip(&self.modes) {
                 *c = (dot(&m.m_phi, u), dot(&m.m_phi, v));
             }
@@ -439,7 +439,7 @@ impl Controller for LayerController {
         r.c_range = (r.c_range.0.min(c), r.c_range.1.max(c));
         r.current_range = (r.current_range.0.min(i), r.current_range.1.max(i));
         r.q_abs_max = r.q_abs_max.max(q.abs());
-        if step % self.every == 0 {
+        if step.is_multiple_of(self.every) {
             let io = |e: std::io::Error| format!("cannot write the control history: {e}");
             let _ = write!(self.out.row, "{t:e},{k:e},{c:e},{i:e},{q:e}");
             for (t, dt) in &self.coords {

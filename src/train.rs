@@ -479,7 +479,7 @@ impl TrackCoupling {
                 },
             )?;
         }
-        if step % self.every != 0 {
+        if !step.is_multiple_of(self.every) {
             return Ok(());
         }
         let row = &mut self.out.row;

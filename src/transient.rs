@@ -373,7 +373,7 @@ impl StepObserver for HistoryWriter {
         v: &[f64],
         a: &[f64],
     ) -> Result<(), String> {
-        let write = step % self.every == 0;
+        let write = step.is_multiple_of(self.every);
         if write {
             let _ = write!(self.out.row, "{t:e}");
         }
@@ -532,7 +532,7 @@ impl StepObserver for Progress {
         _v: &[f64],
         _a: &[f64],
     ) -> Result<(), String> {
-        if step % self.every == 0 {
+        if step.is_multiple_of(self.every) {
             self.bar.set_position(step as u64);
         }
         Ok(())

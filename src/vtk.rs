@@ -334,7 +334,7 @@ impl Series {
         v: &[f64],
         a: &[f64],
     ) -> std::io::Result<()> {
-        if step % self.every != 0 {
+        if !step.is_multiple_of(self.every) {
             return Ok(());
         }
         let file = format!("{}_{step:07}.vtu", self.name);
@@ -424,7 +424,7 @@ impl VehicleFrames {
 
     /// Writes the vehicles at step `step` (time t) when it is a frame step.
     pub fn frame(&mut self, step: usize, t: f64, s: &VehicleState) -> std::io::Result<()> {
-        if step % self.every != 0 {
+        if !step.is_multiple_of(self.every) {
             return Ok(());
         }
         let nb = s.body_x.len();

@@ -68,7 +68,7 @@ impl EnergyBalance {
     /// energies when the control has fed in at least [`CONTROL_SHARE`] of an energy grown
     /// [`ENERGY_GROWTH_LIMIT`] times beyond its reference.
     pub fn check(&mut self, step: usize, u: &[f64], v: &[f64]) -> Result<(), String> {
-        if step % self.every != 0 {
+        if !step.is_multiple_of(self.every) {
             return Ok(());
         }
         product(&self.k, u, &mut self.ku);

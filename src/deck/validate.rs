@@ -305,7 +305,7 @@ impl Checker<'_> {
             .filter(|v| *v > 0.0);
         let crossing = lowest.map_or(0.0, |v| crossing_distance(d, meshes) / v);
         let steps = (duration + crossing) / dt;
-        if !(steps <= MAX_STEPS) {
+        if steps.is_nan() || steps > MAX_STEPS {
             let what = match lowest {
                 Some(v) => format!(
                     "the crossing at the lowest speed ({v:.4e} m/s) and `duration`, over `dt`"
@@ -339,7 +339,7 @@ impl Checker<'_> {
             self.non_negative(k.key("zeta2"), z2, "damping ratio");
             if f1 > 0.0 && f2 > 0.0 && z1 >= 0.0 && z2 >= 0.0 {
                 let (a0, a1) = r.coefficients();
-                if !(f2 > f1) {
+                if f2 <= f1 {
                     self.fail(
                         k.key("f2_hz"),
                         format!("expected f2_hz > f1_hz, found {f2} ≤ {f1}"),

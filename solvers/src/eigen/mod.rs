@@ -183,7 +183,7 @@ pub fn solve(
     };
     let opts_s = EigenOptions {
         shift: opts.shift / r,
-        ..opts.clone()
+        ..*opts
     };
     let mut modes = if use_dense {
         dense::solve(&ks, &ms, req_s, opts_s.shift)?

@@ -288,7 +288,7 @@ impl Checker<'_> {
                 self.positive(ki.key("k"), *kf, "factor of seed Eq. 6-30");
                 self.positive(ki.key("lambda_min"), *lambda_min, "m");
                 let points = 64.0 * (rail + 2.0) / lambda_min;
-                if *lambda_min > 0.0 && !(points <= MAX_TABLE_POINTS) {
+                if *lambda_min > 0.0 && (points.is_nan() || points > MAX_TABLE_POINTS) {
                     self.fail(ki.key("lambda_min"), format!("the irregularity is tabulated every λ_min/64 along the {rail} m rail: {points:.3e} points ({:.3e} bytes), more than {MAX_TABLE_POINTS:e}; expected lambda_min ≥ {:.3e} m", 16.0 * points, 64.0 * (rail + 2.0) / MAX_TABLE_POINTS));
                 }
                 if !(lambda_max.is_finite() && lambda_max > lambda_min) {
