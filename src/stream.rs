@@ -47,13 +47,15 @@ pub fn save_prefix(w: &mut StateWriter, len: u64, digest: Sha256) {
 }
 
 /// Replaces the content of `file` (at `path`) by the first bytes of its set-aside copy,
-/// as many as the checkpoint `r` recorded, after checking their SHA-256 against the
-/// checkpoint's; leaves the position at the end and returns the digest state of the
-/// content kept.
+/// as many as the checkpoint `r` recorded, after checking the SHA-256 of all but their
+/// last `tail` bytes against the checkpoint's (a tail the writer rewrites in place, such
+/// as a collection's closing tags, is not part of the digest); leaves the position at
+/// the end and returns the digest state of the content kept.
 pub fn take_back(
     file: &mut std::fs::File,
     path: &Path,
     r: &mut StateReader<'_>,
+    tail: usize,
 ) -> Result<Sha256, String> {
     let len = r.usize()?;
     let digest = r.str()?;
@@ -72,7 +74,7 @@ pub fn take_back(
         ));
     }
     let mut kept = Sha256::new();
-    kept.update(&bytes[..len]);
+    kept.update(&bytes[..len.saturating_sub(tail)]);
     if crate::checkpoint::hex(&kept.clone().finalize()) != digest {
         return Err(format!(
             "cannot restart: {} was changed after the checkpoint (its first {len} bytes differ from those the checkpoint recorded)",
@@ -179,7 +181,7 @@ impl CsvStream {
     pub fn restore_state(&mut self, r: &mut StateReader<'_>) -> Result<(), String> {
         self.flush()
             .map_err(|e| format!("cannot write {}: {e}", self.path.display()))?;
-        self.digest = take_back(&mut self.file, &self.path, r)?;
+        self.digest = take_back(&mut self.file, &self.path, r, 0)?;
         self.on_disk = self
             .file
             .metadata()

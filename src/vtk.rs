@@ -534,7 +534,13 @@ impl solvers::transient::StepObserver for Series {
         let bytes = crate::files::read_output(&pvd.path)
             .map_err(|e| format!("cannot read {}: {e}", pvd.path.display()))?;
         w.usize(self.frames);
-        crate::stream::save_prefix(w, bytes.len() as u64, sha2::Sha256::new_with_prefix(&bytes));
+        // the closing tags are rewritten by the next frame: not part of the digest
+        let stable = bytes.len().saturating_sub(PVD_CLOSE.len());
+        crate::stream::save_prefix(
+            w,
+            bytes.len() as u64,
+            sha2::Sha256::new_with_prefix(&bytes[..stable]),
+        );
         Ok(())
     }
 
@@ -542,6 +548,12 @@ impl solvers::transient::StepObserver for Series {
         self.frames = r.usize()?;
         let mut pvd = self.pvd.borrow_mut();
         let path = pvd.path.clone();
-        crate::stream::take_back(&mut pvd.file, &path, r).map(|_| ())
+        crate::stream::take_back(&mut pvd.file, &path, r, PVD_CLOSE.len())?;
+        // the collection closed again where the checkpoint had it closed
+        let len = pvd.file.seek(SeekFrom::End(0)).map_err(|e| e.to_string())?;
+        pvd.file
+            .seek(SeekFrom::Start(len - PVD_CLOSE.len() as u64))
+            .and_then(|_| pvd.file.write_all(PVD_CLOSE.as_bytes()))
+            .map_err(|e| format!("cannot write {}: {e}", path.display()))
     }
 }

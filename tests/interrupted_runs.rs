@@ -151,6 +151,16 @@ fn a_killed_run_restarts_from_its_checkpoint_bit_for_bit() {
         "killed mid-way: {rows} rows, {frames} frames"
     );
     assert!(!killed.join("summary.json").exists());
+    // a frame written after the checkpoint (as a later kill leaves it) rewrites the
+    // collection's closing tags in place: the restart must take that in its stride
+    let pvd = killed.join("semi_active.pvd");
+    let close = "  </Collection>\n</VTKFile>\n";
+    let text = std::fs::read_to_string(&pvd).unwrap();
+    let later = format!(
+        "{}    <DataSet timestep=\"9e9\" group=\"\" part=\"0\" file=\"later.vtu\"/>\n{close}",
+        text.strip_suffix(close).unwrap()
+    );
+    std::fs::write(&pvd, later).unwrap();
     // the restart continues from the checkpoint and ends as the uninterrupted run
     let (code, _, err) = vbi(&["run", d, "--out", killed.to_str().unwrap(), "--restart"]);
     assert_eq!(code, 0, "{err}");
