@@ -107,15 +107,7 @@ impl EnergyBalance {
 /// y = A x (sparse, sequential), allocating nothing.
 pub fn product(a: &SpMat, x: &[f64], y: &mut [f64]) {
     y.fill(0.0);
-    let n = y.len();
-    faer::sparse::linalg::matmul::sparse_dense_matmul(
-        faer::MatMut::from_column_major_slice_mut(y, n, 1),
-        faer::Accum::Add,
-        a.as_ref(),
-        faer::MatRef::from_column_major_slice(x, x.len(), 1),
-        1.0,
-        faer::Par::Seq,
-    );
+    crate::transient::axpy(y, a, x, 1.0);
 }
 
 /// The LQR of ż = Az + Bu with cost ∫ zᵀQz + uᵀRu: gain K (u = −Kz) and P.

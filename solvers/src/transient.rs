@@ -139,7 +139,7 @@ pub struct Nonlinear<'a> {
 }
 
 /// y ← y + s·A x (sparse), allocation-free.
-fn axpy(y: &mut [f64], a: &SpMat, x: &[f64], s: f64) {
+pub(crate) fn axpy(y: &mut [f64], a: &SpMat, x: &[f64], s: f64) {
     let n = y.len();
     sparse_dense_matmul(
         MatMut::from_column_major_slice_mut(y, n, 1),
