@@ -165,11 +165,10 @@ fn an_over_refined_beam_is_flagged_as_ill_conditioned() {
 #[test]
 fn dense_modes_are_the_same_on_one_and_two_threads() {
     // issue 25, D15: dense modal results changed in their last digits between 1 and 2
-    // threads (faer's dense decompositions split their work by thread count). Damped
-    // modes still do: on one thread `vbi verify ch3_damped_case2.toml` loses a root (the
-    // nearly critically damped mode is classed differently and the cut moves), so their
-    // solver keeps faer's parallelism until that is mended.
-    for deck in ["ch2_case2.toml"] {
+    // threads (faer's dense decompositions split their work by thread count); so did the
+    // damped modes, whose exact roots `vbi verify` then followed from starts differing in
+    // their last digits (one of them was lost on one thread).
+    for deck in ["ch2_case2.toml", "ch3_damped_case2.toml"] {
         let path = format!("{}/examples/decks/{deck}", env!("CARGO_MANIFEST_DIR"));
         let mut summaries = Vec::new();
         for threads in ["1", "2"] {
@@ -185,6 +184,21 @@ fn dense_modes_are_the_same_on_one_and_two_threads() {
                 String::from_utf8_lossy(&res.stderr)
             );
             summaries.push(std::fs::read(out.join("summary.json")).unwrap());
+            let res = std::process::Command::new(env!("CARGO_BIN_EXE_vbi"))
+                .args([
+                    "verify",
+                    &path,
+                    "--out",
+                    out.join("verify").to_str().unwrap(),
+                ])
+                .env("RAYON_NUM_THREADS", threads)
+                .output()
+                .unwrap();
+            assert!(
+                res.status.success(),
+                "{deck} verify on {threads} threads: {}",
+                String::from_utf8_lossy(&res.stderr)
+            );
         }
         assert!(summaries[0] == summaries[1], "{deck}: summary.json differs");
     }

@@ -83,6 +83,9 @@ pub enum DampedError {
 const STEPS: usize = 40;
 /// Secant iterations per step.
 const MAX_ITER: usize = 60;
+/// Steps at the rounding floor (below 1e-10 relative, no smaller |f|) that end a secant
+/// iteration.
+const FLOOR_STEPS: usize = 4;
 
 impl DampedDoubleBeam {
     /// The system matrix A(ω) at layer damping `c`.
@@ -250,11 +253,17 @@ impl DampedDoubleBeam {
         Ok(out)
     }
 
-    /// Secant iteration on the characteristic function from `w0`.
+    /// Secant iteration on the characteristic function from `w0`. It ends when a step is
+    /// below 1e-13 relative, or when it has reached the rounding floor of the determinant:
+    /// [`FLOOR_STEPS`] steps in a row below 1e-10 relative without a smaller |f|, the
+    /// point of smallest |f| being the root. (The floor depends on the last digits of the
+    /// start: at C = 1e4 on the seed's Case 2 the steps near ω = 399.87 + 3.83i wander at
+    /// 1e-12 relative, never 1e-13, and the root was lost or not as those digits moved.)
     fn secant(&self, w0: c64, c: f64) -> Option<c64> {
         let h = 1e-7 * w0.norm().max(1e-3);
         let (mut a, mut b) = (w0, w0 + c64::new(h, h));
         let (mut fa, mut fb) = (self.characteristic(a, c), self.characteristic(b, c));
+        let (mut best, mut best_f, mut flat) = (b, fb.norm(), 0);
         for _ in 0..MAX_ITER {
             if fb == c64::new(0.0, 0.0) {
                 return Some(b);
@@ -267,12 +276,21 @@ impl DampedDoubleBeam {
             if !(next.re.is_finite() && next.im.is_finite()) {
                 return None;
             }
-            if (next - b).norm() <= 1e-13 * next.norm() {
+            let step = (next - b).norm() / next.norm();
+            if step <= 1e-13 {
                 return Some(next);
             }
             (a, fa) = (b, fb);
             b = next;
             fb = self.characteristic(b, c);
+            if fb.norm() < best_f {
+                (best, best_f, flat) = (b, fb.norm(), 0);
+            } else if step <= 1e-10 {
+                flat += 1;
+                if flat == FLOOR_STEPS {
+                    return Some(best);
+                }
+            }
         }
         None
     }
@@ -453,6 +471,30 @@ mod tests {
                 (m.omega.re - w).abs() < 1e-10 * w && m.omega.im.abs() < 1e-10 * w,
                 "{m:?} vs {w}"
             );
+        }
+    }
+
+    #[test]
+    fn roots_are_followed_whatever_the_last_digits_of_their_start() {
+        // issue 25, D15: at C = 1e4 (seed Table 3-2, Case 2) the root from 399.94 rad/s
+        // was lost or not as the last digits of the undamped roots moved (they come from
+        // the FE hints, which moved with the thread count). Every root below 500 rad/s is
+        // now followed from starts 1e-12 apart, to the same complex root within 1e-10.
+        let db = case(1e4, 1e4, 1.0, 1.0);
+        let w = db.elastic.natural_frequencies(500.0, &[]).unwrap();
+        assert!(w.iter().any(|w| (w - 399.944).abs() < 1e-3), "{w:?}");
+        let mut runs = Vec::new();
+        for nudge in [0.0, 1e-12, -1e-12, 3e-12] {
+            let start: Vec<f64> = w.iter().map(|w| w * (1.0 + nudge)).collect();
+            runs.push(db.complex_frequencies(&start).unwrap());
+        }
+        for run in &runs[1..] {
+            for (a, b) in run.iter().zip(&runs[0]) {
+                assert!(
+                    (a.omega - b.omega).norm() < 1e-10 * b.omega.norm(),
+                    "{a:?} vs {b:?}"
+                );
+            }
         }
     }
 

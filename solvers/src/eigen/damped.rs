@@ -55,6 +55,8 @@ pub fn damped_modes(k: &SpMat, m: &SpMat, c: &SpMat) -> Result<Vec<DampedMode>, 
             "damped (complex) modes are computed densely up to {DENSE_STATE_SPACE_LIMIT} DOFs; the model has {n}"
         )));
     }
+    // one thread: the same bits on any thread count (issue 25, D15)
+    let _seq = super::Sequential::hold();
     // Inverted form T = S⁻¹ = [[−K⁻¹C, −K⁻¹M], [I, 0]], eigenvalues μ = 1/λ: the lowest
     // modes dominate, so their absolute error is ε‖T‖ ≈ ε/ω_min instead of ε·ω²_max
     // (the direct S carries M⁻¹K, whose norm ω²_max swamps the low modes: 2e-5 relative
