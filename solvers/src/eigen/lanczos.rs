@@ -172,6 +172,53 @@ fn factor_below_spectrum(
 /// Vectors of the short run that estimates ω₁² for the automatic shift.
 const PROBE_STEPS: usize = 16;
 
+/// The probe's θ are bunched (every low mode gives θ ≈ 1/|σ₀|) when λ̂ is below this
+/// fraction of |σ₀|: its estimate is then only a loose upper bound of λ₁.
+const PROBE_SPREAD: f64 = 1e-2;
+
+/// The base shift is moved towards zero by at most this factor per probe.
+const BASE_STEP: f64 = 1e-6;
+
+/// A base shift is never moved below this magnitude (of the pencil scaled to unit
+/// diagonals, where λ_max is of order 1): below it, a structure with rigid-body modes
+/// would leave K − σM singular to working precision.
+const BASE_FLOOR: f64 = 1e-6;
+
+/// The base shift of the automatic shift and the estimate λ̂ ≥ λ₁ of the probe made there.
+struct Probe {
+    base: f64,
+    est: Option<f64>,
+}
+
+/// A short run at the base shift σ₀ gives λ̂ = σ₀ + 1/θ₁. A σ₀ far below λ₁ (the default
+/// −1 rad²/s² under a mass of 1e20 kg/m, where ω₁² ≈ 1e-14 rad²/s²) gives θ ≈ 1/|σ₀| for
+/// every low mode: λ̂ is then a loose bound or lost to cancellation, and Lanczos does not
+/// converge at σ₀ (issue 25, D21: "no Ritz pair converged"). So while λ̂ < [`PROBE_SPREAD`]
+/// |σ₀|, σ₀ is moved to −max(λ̂, [`BASE_STEP`] |σ₀|), never below [`BASE_FLOOR`]: the probe
+/// no longer depends on the units of the data. Leaves `fac` factored at the returned base.
+fn probe(
+    a: &mut SpMat,
+    fac: &mut SymmetricFactor,
+    k: &SpMat,
+    m: &SpMat,
+    shift: f64,
+    steps: &mut usize,
+) -> Result<Probe, SolveError> {
+    let mut base = shift;
+    loop {
+        factor_below_spectrum(a, fac, k, m, base)?;
+        let (theta, done) = dominant_ritz_value(fac, m, PROBE_STEPS.min(k.nrows()));
+        *steps += done;
+        let est = theta.filter(|t| *t > 0.0).map(|t| base + 1.0 / t);
+        let bunched = est.is_none_or(|e| e < PROBE_SPREAD * base.abs());
+        let next = -est.unwrap_or(0.0).max(BASE_STEP * base.abs());
+        if !bunched || base >= 0.0 || next.abs() < BASE_FLOOR {
+            return Ok(Probe { base, est });
+        }
+        base = next;
+    }
+}
+
 /// Automatic shift: a short run at the base shift σ₀ (`opts.shift`) gives an upper bound
 /// λ̂ ≥ λ₁ (the Ritz value of the dominant θ); σ is then the largest of
 /// λ̂(1 − 10⁻ᵏ), k = 4, 3, 2, 1, and λ̂/2 at which K − σM is still positive definite
@@ -187,14 +234,10 @@ fn auto_shift(
     opts: &EigenOptions,
     steps: &mut usize,
 ) -> Result<f64, SolveError> {
-    let base = opts.shift;
-    factor_below_spectrum(a, fac, k, m, base)?;
-    let (theta, done) = dominant_ritz_value(fac, m, PROBE_STEPS.min(k.nrows()));
-    *steps += done;
-    let Some(theta) = theta.filter(|t| *t > 0.0) else {
+    let Probe { base, est } = probe(a, fac, k, m, opts.shift, steps)?;
+    let Some(est) = est else {
         return Ok(base);
     };
-    let est = base + 1.0 / theta;
     let mut below = |sigma: f64| {
         refill(a, k, m, sigma);
         fac.factor(a.as_ref()).is_ok() && fac.inertia().negative == 0
@@ -789,6 +832,23 @@ mod tests {
             "{}",
             modes.max_backward_error
         );
+    }
+
+    #[test]
+    fn the_modes_do_not_depend_on_the_units_of_the_mass() {
+        // issue 25, D21: with the absolute base shift σ₀ = −1 rad²/s², a mass 1e20 times
+        // larger (ω₁² ≈ 1e-19 here) ended in "no Ritz pair converged" while 1e50 passed.
+        // λ_k/s for M·s, within 1e-9 of the exact discrete values, whatever s.
+        let (k, m, exact) = bar(400);
+        for s in [1e-20, 1.0, 1e20, 1e50] {
+            let ms = super::super::scaled(&m, s);
+            let modes = super::super::solve(&k, &ms, ModeRequest::Lowest(6), &opts())
+                .unwrap_or_else(|e| panic!("mass × {s:e}: {e}"));
+            for (l, e) in modes.omega2.iter().zip(&exact) {
+                let e = e / s;
+                assert!((l - e).abs() < 1e-9 * e, "mass × {s:e}: {l} vs {e}");
+            }
+        }
     }
 
     #[test]
