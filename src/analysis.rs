@@ -161,24 +161,29 @@ fn solve_failure(built: &Built, dofs: &DofMap, e: SolveError) -> (Failure, Strin
 /// Largest ratio of stiffness diagonals that double precision resolves in a factor.
 const STIFFNESS_SPREAD_LIMIT: f64 = 1e14;
 
-/// When the elements' stiffnesses (the largest diagonal of each element's K_e) span more
-/// than [`STIFFNESS_SPREAD_LIMIT`], the likelier cause of a "singular" factor (issue 25,
-/// D21: a layer of k = 1e30 N/m² was called a mechanism): the spread and the element kinds
-/// at its ends. Empty otherwise.
-fn stiffness_spread(built: &Built) -> String {
+/// Each element's kind and the largest diagonal of its K_e (finite and positive only).
+fn element_scales(built: &Built) -> Vec<(&'static str, f64)> {
     let scale = |e: &dyn fe_core::Element| {
         let n = e.dofs().len();
         let mut ke = faer::Mat::<f64>::zeros(n, n);
         e.stiffness(ke.as_mut());
         (0..n).map(|i| ke[(i, i)].abs()).fold(0.0, f64::max)
     };
-    let sized: Vec<(&'static str, f64)> = built
+    built
         .model
         .elements
         .iter()
         .map(|e| (e.kind(), scale(e.as_ref())))
         .filter(|(_, v)| *v > 0.0 && v.is_finite())
-        .collect();
+        .collect()
+}
+
+/// When the elements' stiffnesses (the largest diagonal of each element's K_e) span more
+/// than [`STIFFNESS_SPREAD_LIMIT`], the likelier cause of a "singular" factor (issue 25,
+/// D21: a layer of k = 1e30 N/m² was called a mechanism): the spread and the element kinds
+/// at its ends. Empty otherwise.
+fn stiffness_spread(built: &Built) -> String {
+    let sized = element_scales(built);
     let max = sized.iter().copied().max_by(|a, b| a.1.total_cmp(&b.1));
     let min = sized.iter().copied().min_by(|a, b| a.1.total_cmp(&b.1));
     match (max, min) {
@@ -191,6 +196,30 @@ fn stiffness_spread(built: &Built) -> String {
             lo.1
         ),
         _ => String::new(),
+    }
+}
+
+/// The advice for an ill-conditioned model (ω²_max/ω²_min beyond
+/// `solvers::eigen::ILL_CONDITIONED`). Refined meshes raise ω²_max like N⁴, so the advice
+/// is longer elements, unless a layer, spring or mass element is stiffer than every beam
+/// element (the largest diagonal of K_e): that part then sets ω²_max, and longer elements
+/// would not help (issue 25, D21: a layer of k = 1e20 N/m² was met with "use longer
+/// elements").
+pub(crate) fn conditioning_advice(built: &Built) -> String {
+    let sized = element_scales(built);
+    let stiffest = |beam: bool| {
+        sized
+            .iter()
+            .copied()
+            .filter(|(kind, _)| (*kind == "beam") == beam)
+            .max_by(|a, b| a.1.total_cmp(&b.1))
+    };
+    match (stiffest(false), stiffest(true)) {
+        (Some(part), Some(beam)) if part.1 > beam.1 => format!(
+            "The stiffest part is a {} element (K_e diagonal {:.3e} against the beams' largest {:.3e}): it sets ω²_max, not the element count; check its stiffness and its units.",
+            part.0, part.1, beam.1
+        ),
+        _ => "Use longer elements (the condition number grows like N⁴).".into(),
     }
 }
 

@@ -160,6 +160,31 @@ fn an_over_refined_beam_is_flagged_as_ill_conditioned() {
         .contains("ill-conditioned"));
     let w1 = a["omega_rad_s"][0].as_f64().unwrap();
     assert!((w1 - 19.7392088).abs() < 1e-4 * w1, "{w1}");
+    assert!(a["warnings"][0]
+        .as_str()
+        .unwrap()
+        .contains("Use longer elements"));
+}
+
+#[test]
+fn an_ill_conditioning_stiff_layer_is_named_as_the_cause() {
+    // issue 25, D21: a layer of k = 1e20 N/m² on the 100-element beams of Case 1 gives
+    // κ ≈ 2.5e15 (its elements' K_e diagonal 3.7e18 against the beams' 4.8e10); the advice
+    // names the layer instead of "use longer elements", which would not help
+    let text = model_part(&example("ch2_case1.toml")).replace("k = 1e5 ", "k = 1e20 ")
+        + "[[analysis]]\nname = \"m\"\ntype = \"modal\"\nmodes = 2\n";
+    let (code, err, summary) = run_text("stiff_layer", &text);
+    assert_eq!(code, 0, "{err}");
+    let s = summary.expect("summary.json");
+    let w = s["analyses"]["m"]["warnings"][0]
+        .as_str()
+        .unwrap()
+        .to_string();
+    assert!(
+        w.contains("ill-conditioned") && w.contains("stiffest part is a layer element"),
+        "{w}"
+    );
+    assert!(!w.contains("longer elements"), "{w}");
 }
 
 #[test]

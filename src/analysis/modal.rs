@@ -90,9 +90,10 @@ pub(super) fn undamped(run: &Run, warnings: &mut Vec<String>) -> Result<Outcome,
     }
     if modes.condition_estimate > eigen::ILL_CONDITIONED {
         warnings.push(format!(
-                "ill-conditioned model: ω²_max/ω²_min ≈ {:.2e}; the lowest frequencies carry a relative round-off error of about {:.0e}. Use longer elements (the condition number grows like N⁴).",
+                "ill-conditioned model: ω²_max/ω²_min ≈ {:.2e}; the lowest frequencies carry a relative round-off error of about {:.0e}. {}",
                 modes.condition_estimate,
-                modes.condition_estimate * f64::EPSILON
+                modes.condition_estimate * f64::EPSILON,
+                super::conditioning_advice(built)
             ));
     }
     if let (Some(out), true) = (out, d.output.as_ref().is_some_and(|o| o.vtk)) {
