@@ -105,7 +105,8 @@ fn a_divergent_run_names_step_and_time_and_keeps_its_history() {
     let (code, err, summary) = run_text("diverge", &text);
     assert_eq!(code, 6, "divergence has its own exit status: {err}");
     assert!(
-        err.contains("not finite at step") && err.contains("t = "),
+        (err.contains("not finite at step") || err.contains("diverged at step"))
+            && err.contains("t = "),
         "{err}"
     );
     let s = summary.unwrap();
@@ -119,6 +120,32 @@ fn a_divergent_run_names_step_and_time_and_keeps_its_history() {
     ));
     let h = history(&dir);
     assert!(h["t_s"].len() > 1 && h["mid_uz_m"].iter().all(|v| v.is_finite()));
+}
+
+#[test]
+fn negative_numerical_damping_is_stopped_by_the_energy_bound() {
+    // issue 25: Newmark γ = 0.45 on the seed's forced double beam (Δt = 1e-3 s) ran to
+    // |u| = 1e65 m with exit 0 and no warning. The structure's energy is now held against
+    // the energy its initial state and the loads supplied: the run stops with exit 6 at
+    // an evaluation (every 100 steps), its history up to there written and finite.
+    let text = example("ch2_forced_ss.toml").replace("dt = 1e-4 ", "dt = 1e-3\ngamma = 0.45 ");
+    let (code, err, summary) = run_text("gamma_045", &text);
+    assert_eq!(code, 6, "{err}");
+    assert!(
+        err.contains("diverged at step") && err.contains("energy grew to"),
+        "{err}"
+    );
+    let s = summary.unwrap();
+    assert!(s["analyses"]["forced"]["error"]
+        .as_str()
+        .unwrap()
+        .contains("unstable"));
+    let h = history(&out_dir("gamma_045").join("forced_history.csv"));
+    let uz = &h["mid_upper_uz_m"];
+    assert!(
+        uz.len() > 1 && uz.iter().all(|v| v.is_finite() && v.abs() < 1.0),
+        "{uz:?}"
+    );
 }
 
 #[test]

@@ -71,10 +71,7 @@ impl EnergyBalance {
         if !step.is_multiple_of(self.every) {
             return Ok(());
         }
-        product(&self.k, u, &mut self.ku);
-        product(&self.m, v, &mut self.mv);
-        let dot = |a: &[f64], b: &[f64]| a.iter().zip(b).map(|(x, y)| x * y).sum::<f64>();
-        let e = 0.5 * (dot(u, &self.ku) + dot(v, &self.mv));
+        let e = crate::energy::energy((&self.k, &self.m), (u, v), (&mut self.ku, &mut self.mv));
         self.energy_max = self.energy_max.max(e);
         if self.work < 0.5 * e {
             self.reference = self.reference.max(e);

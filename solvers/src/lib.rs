@@ -12,6 +12,7 @@ pub mod analytical;
 pub mod control;
 pub mod coupled;
 pub mod eigen;
+pub mod energy;
 mod error;
 pub mod frequency;
 mod linear;

@@ -13,6 +13,7 @@
 //! buffers: nothing is allocated per step.
 
 use crate::coupled::{static_state, Influence, PointCoupling, Site};
+use crate::energy::EnergyBound;
 use crate::{SolveError, SymmetricFactor};
 use faer::sparse::linalg::matmul::sparse_dense_matmul;
 use faer::{Accum, MatMut, MatRef, Par};
@@ -99,7 +100,8 @@ pub enum TransientError {
         /// The cause.
         message: String,
     },
-    /// The response grew beyond a physical bound (a controller's energy balance).
+    /// The response grew beyond a physical bound (the structure's energy against the work
+    /// that fed it, [`crate::energy::EnergyBound`], or a controller's energy balance).
     #[error("the run diverged at step {step} (t = {time} s): {message}")]
     Diverged {
         /// Step number.
@@ -367,6 +369,7 @@ pub fn integrate_coupled(
     let mut vt = vec![0.0; n];
     let mut a = vec![0.0; n];
     let fused = one_pattern(&sys);
+    let mut bound_state = [0.0; 2];
     let first = match resume {
         Some(record) => {
             let parts = Parts {
@@ -374,7 +377,13 @@ pub fn integrate_coupled(
                 controller: controller.as_deref_mut(),
                 obs: &mut *obs,
             };
-            resume_from(record, [&mut u, &mut v, &mut a, &mut f_old], parts, p, dt)? + 1
+            resume_from(
+                record,
+                ([&mut u, &mut v, &mut a, &mut f_old], &mut bound_state),
+                parts,
+                p,
+                dt,
+            )? + 1
         }
         None => {
             initial_state(
@@ -397,6 +406,13 @@ pub fn integrate_coupled(
         Some(nl) if nl.asm.has_nonlinear() => Some((nl, Newton::new(&h)?)),
         _ => None,
     };
+    // K holds only the initial stiffness of nonlinear elements: no bound for them
+    let mut bound = newton
+        .is_none()
+        .then(|| EnergyBound::new(sys.k, sys.m, &u, &v));
+    if let (Some(b), true) = (bound.as_mut(), resume.is_some()) {
+        b.restore(bound_state);
+    }
     let nc = coupling.as_deref().map_or(0, |c| c.contacts());
     let mut contact = Contacts::new(n, nc, coupling.is_some());
     if first == 1 {
@@ -480,15 +496,29 @@ pub fn integrate_coupled(
             })?;
         }
         let mut finite = true;
+        // the work of the loads over the step, Δu·(f_n + f_{n+1})/2; tmp keeps Δu
+        let mut work = 0.0;
         for i in 0..n {
             let an = rhs[i];
-            u[i] += dt * v[i] + dt * dt * ((0.5 - p.beta) * a[i] + p.beta * an);
+            let du = dt * v[i] + dt * dt * ((0.5 - p.beta) * a[i] + p.beta * an);
+            u[i] += du;
             v[i] += dt * ((1.0 - p.gamma) * a[i] + p.gamma * an);
             a[i] = an;
             finite &= u[i].is_finite() && v[i].is_finite() && an.is_finite();
+            work += du * 0.5 * (f_new[i] + f_old[i]);
+            tmp[i] = du;
         }
         if !finite {
             return Err(TransientError::NotFinite { step, time: t });
+        }
+        if let Some(b) = bound.as_mut() {
+            b.add_work(work - contact.work(&tmp));
+            b.check(step, (&u, &v), step == steps)
+                .map_err(|message| TransientError::Diverged {
+                    step,
+                    time: t,
+                    message,
+                })?;
         }
         std::mem::swap(&mut f_old, &mut f_new);
         obs.observe(step, t, &u, &v, &a)
@@ -506,7 +536,14 @@ pub fn integrate_coupled(
                 controller: controller.as_deref_mut(),
                 obs: &mut *obs,
             };
-            write_checkpoint(ck, &mut record, (step, t), [&u, &v, &a, &f_old], parts)?;
+            let energy = bound.as_ref().map_or([0.0; 2], |b| b.state());
+            write_checkpoint(
+                ck,
+                &mut record,
+                (step, t),
+                ([&u, &v, &a, &f_old], &energy),
+                parts,
+            )?;
         }
     }
     Ok(steps)
@@ -571,6 +608,16 @@ impl Contacts {
         }
         Ok(())
     }
+
+    /// The work of the contact forces on the structure over a step of displacement
+    /// increments `du`: −Σ_j P_j N_j·Δu (J), 0 without contacts.
+    fn work(&self, du: &[f64]) -> f64 {
+        self.sites
+            .iter()
+            .zip(&self.p)
+            .map(|(site, pj)| pj * site.entries().map(|(e, w)| w * du[e]).sum::<f64>())
+            .sum::<f64>()
+    }
 }
 
 /// The parts of a run that carry state besides the structure's u, v, a, f.
@@ -606,7 +653,7 @@ fn effective_matrix(sys: System, p: AlphaParams, dt: f64) -> (SpMat, f64) {
 /// step it was written at.
 fn resume_from(
     record: &[u8],
-    state: [&mut Vec<f64>; 4],
+    (state, energy): ([&mut Vec<f64>; 4], &mut [f64; 2]),
     parts: Parts,
     p: AlphaParams,
     dt: f64,
@@ -621,6 +668,7 @@ fn resume_from(
     for x in state {
         r.f64s_into(x).map_err(setup)?;
     }
+    r.f64s_into(energy).map_err(setup)?;
     if let Some(cp) = parts.coupling {
         cp.restore_state(&mut r).map_err(setup)?;
         cp.prepare(p, dt).map_err(SolveError::BadRequest)?;
@@ -643,7 +691,7 @@ fn write_checkpoint(
     ck: &mut Checkpoints,
     record: &mut StateWriter,
     (step, t): (usize, f64),
-    state: [&Vec<f64>; 4],
+    (state, energy): ([&Vec<f64>; 4], &[f64; 2]),
     parts: Parts,
 ) -> Result<(), TransientError> {
     let out = |message: String| TransientError::Output {
@@ -656,6 +704,7 @@ fn write_checkpoint(
     for x in state {
         record.f64s(x);
     }
+    record.f64s(energy);
     if let Some(cp) = parts.coupling {
         cp.save_state(record).map_err(out)?;
     }
@@ -785,12 +834,9 @@ mod tests {
             v: &[f64],
             _a: &[f64],
         ) -> Result<(), String> {
-            let q = |a: &SpMat, x: &[f64]| {
-                let mut y = vec![0.0; x.len()];
-                axpy(&mut y, a, x, 1.0);
-                0.5 * y.iter().zip(x).map(|(p, q)| p * q).sum::<f64>()
-            };
-            self.e.push(q(self.m, v) + q(self.k, u));
+            let mut buf = (vec![0.0; u.len()], vec![0.0; u.len()]);
+            let e = crate::energy::energy((self.k, self.m), (u, v), (&mut buf.0, &mut buf.1));
+            self.e.push(e);
             Ok(())
         }
     }
@@ -1052,8 +1098,78 @@ mod tests {
         )
         .unwrap_err();
         match e {
-            TransientError::NotFinite { step, time } => {
+            TransientError::NotFinite { step, time }
+            | TransientError::Diverged { step, time, .. } => {
                 assert!(step > 1 && (time - step as f64 * dt).abs() < 1e-12)
+            }
+            e => panic!("{e}"),
+        }
+    }
+
+    /// A harmonic load at the lowest mode of the 30-node bar, on every DOF.
+    struct Resonant(f64);
+    impl LoadHistory for Resonant {
+        fn load_into(&mut self, t: f64, f: &mut [f64]) {
+            f.fill((self.0 * t).sin());
+        }
+    }
+
+    fn run_bar(p: AlphaParams, dt: f64, steps: usize) -> (Result<usize, TransientError>, Vec<f64>) {
+        let (k, m, exact) = bar(30);
+        let c = k.clone() * faer::Scale(0.0);
+        let mut obs = Energy {
+            k: &k,
+            m: &m,
+            e: Vec::new(),
+        };
+        let sys = System {
+            k: &k,
+            m: &m,
+            c: &c,
+            nonlinear: None,
+        };
+        let grid = TimeGrid { dt, steps };
+        let zero = vec![0.0; 30];
+        let mut load = Resonant(exact[0].sqrt());
+        let r = integrate(sys, p, grid, &zero, &zero, &mut load, &mut obs);
+        (r, obs.e)
+    }
+
+    #[test]
+    fn a_resonant_run_stays_within_the_energy_its_load_supplies() {
+        // undamped resonance: E grows like t² (40 cycles of ω₁ = 3.14 rad/s, 8000 steps),
+        // and the trapezoidal rule keeps E = W exactly, so the bound never fires
+        let (r, e) = run_bar(AlphaParams::newmark(0.25, 0.5), 0.01, 8000);
+        assert_eq!(r.unwrap(), 8000);
+        assert!(
+            e.last().unwrap() > &(1e3 * e[100]),
+            "{} {}",
+            e[100],
+            e.last().unwrap()
+        );
+        for p in [
+            AlphaParams::hht(-0.3).unwrap(),
+            AlphaParams::generalized_alpha(0.0).unwrap(),
+        ] {
+            assert_eq!(run_bar(p, 0.01, 8000).0.unwrap(), 8000);
+        }
+    }
+
+    #[test]
+    fn an_unstable_member_is_stopped_by_its_energy_long_before_overflow() {
+        // issue 25: Newmark γ = 0.45 (negative numerical damping) ran 2 s of a forced
+        // double beam to |u| = 1e65 m with exit 0. Here E exceeds 10× the supplied energy
+        // and the run stops at an evaluation while E is still finite and moderate.
+        let (r, e) = run_bar(AlphaParams::newmark(0.25, 0.45), 0.01, 8000);
+        match r.unwrap_err() {
+            TransientError::Diverged { step, message, .. } => {
+                assert!(
+                    step % crate::energy::ENERGY_EVERY == 0 && step < 8000,
+                    "{step}"
+                );
+                assert!(message.contains("unstable"), "{message}");
+                let last = e[step - 1];
+                assert!(last.is_finite() && last < 1e30, "{last}");
             }
             e => panic!("{e}"),
         }
