@@ -387,3 +387,37 @@ fn a_body_the_deck_marks_as_a_car_body_gets_its_ride_index_whatever_its_name() {
         "{wz} vs {again}"
     );
 }
+
+#[test]
+fn a_train_that_flies_over_its_track_is_warned_about() {
+    // issue 25, D22: a 20 mm, 1 m-wavelength rail corrugation at 100 m/s (100 Hz, rail
+    // acceleration 7.9e3 m/s² ≫ g) throws the CRH5 wheels off at the first crest; they are
+    // without contact in 99.6 % of the contact-steps, and the run says so
+    let dir = scratch("airborne_profile");
+    let profile = dir.join("corrugation.csv");
+    let rows: String = (0..=3200)
+        .map(|i| {
+            let x = -60.0 + 0.05 * i as f64;
+            format!(
+                "{x:.3},{:.6e}\n",
+                0.02 * (2.0 * std::f64::consts::PI * x).sin()
+            )
+        })
+        .collect();
+    std::fs::write(&profile, format!("x_m,r_m\n{rows}")).unwrap();
+    let deck = example("crh5_32m_v100.toml");
+    let (head, rest) = deck.split_once("[track.irregularity]").unwrap();
+    let rest = &rest[rest.find("[[analysis]]").unwrap()..];
+    let text = format!(
+        "{head}[track.irregularity]\ntype = \"csv\"\nfile = \"{}\"\n\n{rest}",
+        profile.display()
+    );
+    let (code, err, summary) = run_text("airborne", &text);
+    assert_eq!(code, 0, "{err}");
+    let s = summary.unwrap();
+    let w = s["analyses"]["crossing"]["warnings"].to_string();
+    assert!(
+        w.contains("without contact in 99.") && w.contains("airborne"),
+        "{w}"
+    );
+}
