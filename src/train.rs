@@ -21,12 +21,26 @@ use vehicle::{
     Suspension, Train,
 };
 
+/// The spatial car of a validated vehicle spec (a preset with a spatial model) for wheel
+/// contacts at ±`half_spacing` (m).
+fn spatial_car(v: &VehicleSpec, half_spacing: f64) -> vehicle::SpatialCar {
+    let spatial = v
+        .preset
+        .as_deref()
+        .and_then(vehicle::presets::preset)
+        .and_then(|p| p.spatial)
+        .expect("validated: spatial cars are presets with a spatial model");
+    let mut car = spatial(half_spacing);
+    car.name = v.name.clone();
+    car
+}
+
 /// The multibody model of a validated vehicle spec.
 pub fn planar_vehicle(v: &VehicleSpec) -> PlanarVehicle {
-    if v.preset.as_deref() == Some("crh5") {
+    if let Some(p) = v.preset.as_deref().and_then(vehicle::presets::preset) {
         return PlanarVehicle {
             name: v.name.clone(),
-            ..vehicle::presets::crh5()
+            ..(p.planar)()
         };
     }
     let body = |name: &str| {
@@ -124,7 +138,7 @@ fn trains_on(
                 name: t.name.clone(),
                 cars: vec![
                     match half_spacing {
-                        Some(b) => vehicle::presets::crh5_spatial(b).into(),
+                        Some(b) => spatial_car(v, b).into(),
                         None => planar_vehicle(v).into(),
                     };
                     t.cars as usize

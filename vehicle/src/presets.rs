@@ -1,4 +1,4 @@
-//! Vehicles defined by published data.
+//! Vehicles defined by published data, and the registry of them that decks name.
 
 use crate::contact::{hertz_constant, ContactLaw};
 use crate::planar::{Body, Contact, PlanarVehicle, Suspension};
@@ -176,4 +176,37 @@ pub fn crh5_spatial(half_spacing: f64) -> SpatialCar {
             wheels: 1.0,
         },
     )
+}
+
+/// A built-in vehicle a deck names with `preset`: its vertical-plane model, its spatial
+/// model (from the half spacing of the wheel contacts, m) where it has one, and its full
+/// length (m), the default car spacing.
+#[derive(Copy, Clone, Debug)]
+pub struct Preset {
+    /// The name decks use.
+    pub name: &'static str,
+    /// The vertical-plane model.
+    pub planar: fn() -> PlanarVehicle,
+    /// The spatial model, given the half spacing of the wheel contacts (m).
+    pub spatial: Option<fn(f64) -> SpatialCar>,
+    /// Full length (m).
+    pub length: f64,
+}
+
+/// Every built-in vehicle. Adding one: its functions in this file and a row here.
+pub const PRESETS: &[Preset] = &[Preset {
+    name: "crh5",
+    planar: crh5,
+    spatial: Some(crh5_spatial),
+    length: CRH5_LENGTH,
+}];
+
+/// The built-in vehicle called `name`.
+pub fn preset(name: &str) -> Option<&'static Preset> {
+    PRESETS.iter().find(|p| p.name == name)
+}
+
+/// The names of the built-in vehicles (for messages).
+pub fn preset_names() -> Vec<&'static str> {
+    PRESETS.iter().map(|p| p.name).collect()
 }

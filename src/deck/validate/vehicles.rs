@@ -10,28 +10,21 @@ use vehicle::irregularity::Profile;
 /// The most points of a tabulated irregularity (two numbers each).
 const MAX_TABLE_POINTS: f64 = 1e7;
 
-/// The built-in vehicles.
-pub const PRESETS: [&str; 1] = ["crh5"];
+use vehicle::presets::{preset, preset_names};
 
 /// Positions of a vehicle's contacts relative to its reference point (m), for a valid
 /// vehicle spec.
 pub(crate) fn contact_positions(v: &VehicleSpec) -> Vec<f64> {
-    match v.preset.as_deref() {
-        Some("crh5") => vehicle::presets::crh5()
-            .contacts
-            .iter()
-            .map(|c| c.x)
-            .collect(),
-        _ => v.contact.iter().map(|c| c.x).collect(),
+    match v.preset.as_deref().and_then(preset) {
+        Some(p) => (p.planar)().contacts.iter().map(|c| c.x).collect(),
+        None => v.contact.iter().map(|c| c.x).collect(),
     }
 }
 
 /// The default car spacing of a vehicle (m).
 pub(crate) fn vehicle_length(v: &VehicleSpec) -> Option<f64> {
-    v.length.or(match v.preset.as_deref() {
-        Some("crh5") => Some(vehicle::presets::CRH5_LENGTH),
-        _ => None,
-    })
+    v.length
+        .or(v.preset.as_deref().and_then(preset).map(|p| p.length))
 }
 
 /// Reads a measured profile: CSV of x (m), r (m) with one header line.
@@ -115,10 +108,10 @@ impl Checker<'_> {
             self.positive(k.key("length"), l, "m");
         }
         if let Some(p) = &v.preset {
-            if !PRESETS.contains(&p.as_str()) {
+            if preset(p).is_none() {
                 self.fail(
                     k.key("preset"),
-                    format!("expected one of {PRESETS:?}, found \"{p}\""),
+                    format!("expected one of {:?}, found \"{p}\"", preset_names()),
                 );
             }
             if !(v.body.is_empty() && v.suspension.is_empty() && v.contact.is_empty()) {
@@ -241,8 +234,17 @@ impl Checker<'_> {
         }
         if t.spatial_cars() {
             for v in &d.vehicle {
-                if v.preset.as_deref() != Some("crh5") {
-                    self.fail(KeyPath::default().key("vehicle"), format!("vehicle \"{}\": spatial cars are the spatial models of presets only (preset = \"crh5\")", v.name));
+                if v.preset
+                    .as_deref()
+                    .and_then(preset)
+                    .is_none_or(|p| p.spatial.is_none())
+                {
+                    let spatial: Vec<String> = vehicle::presets::PRESETS
+                        .iter()
+                        .filter(|p| p.spatial.is_some())
+                        .map(|p| format!("\"{}\"", p.name))
+                        .collect();
+                    self.fail(KeyPath::default().key("vehicle"), format!("vehicle \"{}\": spatial cars are the spatial models of presets only (preset = {})", v.name, spatial.join(" or ")));
                 }
             }
         }
