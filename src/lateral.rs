@@ -3,12 +3,12 @@
 //! speed sweep (vehicle::lateral). Each writes CSVs and a summary entry.
 
 use crate::analysis::{Failure, RunError};
-use crate::deck::{Analysis, Deck, ProfileSpec};
+use crate::deck::{Analysis, BogieSpec, Deck, ProfileSpec, SuspensionStageSpec};
 use rayon::prelude::*;
 use serde_json::{json, Value};
 use std::fmt::Write as _;
 use std::path::Path;
-use vehicle::lateral::{self, LateralModel};
+use vehicle::lateral::{self, BogieData, LateralModel, SpringDamper, Suspension, WheelsetData};
 use vehicle::profile::TransverseProfile;
 use vehicle::wheel_rail::{ContactTable, TrackGeometry};
 
@@ -95,6 +95,29 @@ fn write_geometry(table: &ContactTable, path: &Path) -> std::io::Result<()> {
     crate::output::write_atomic(path, &s)
 }
 
+/// The wheelset and bogie data of a deck's `[[bogie]]`.
+fn bogie_data(b: &BogieSpec) -> (WheelsetData, BogieData) {
+    let stage = |s: &SuspensionStageSpec| Suspension {
+        x: SpringDamper { k: s.kx, c: s.cx },
+        y: SpringDamper { k: s.ky, c: s.cy },
+        d: s.d,
+    };
+    (
+        WheelsetData {
+            mass: b.wheelset_mass,
+            yaw_inertia: b.wheelset_yaw_inertia,
+            axle_load: b.axle_load,
+        },
+        BogieData {
+            mass: b.frame_mass,
+            yaw_inertia: b.frame_yaw_inertia,
+            half_wheelbase: b.half_wheelbase,
+            primary: stage(&b.primary),
+            secondary: stage(&b.secondary),
+        },
+    )
+}
+
 /// Runs a wheelset analysis; (summary entry, stdout table).
 pub fn run(d: &Deck, a: &Analysis, out: &Path) -> Result<(Value, String), RunError> {
     let name = a.name().to_string();
@@ -115,7 +138,17 @@ pub fn run(d: &Deck, a: &Analysis, out: &Path) -> Result<(Value, String), RunErr
     let c0 = table.at(0.0);
     let b = 0.5 * (c0.left.y - c0.right.y);
     let conicity = table.conicity();
-    let (wheelset, bogie) = lateral::crh5_bogie();
+    let (wheelset, bogie) = match a {
+        Analysis::Hunting {
+            bogie: Some(name), ..
+        } => bogie_data(
+            d.bogie
+                .iter()
+                .find(|b| &b.name == name)
+                .expect("validated bogie"),
+        ),
+        _ => lateral::crh5_bogie(),
+    };
     let mut text = format!(
         "analysis \"{name}\": wheelset on the wheel–rail geometry (table ±{:.1} mm, {} rows)\n  equivalent conicity {conicity:.5}, contact half-spacing b = {b:.5} m, r0 = {} m\n",
         table.range().1 * 1e3,
@@ -233,6 +266,10 @@ pub fn run(d: &Deck, a: &Analysis, out: &Path) -> Result<(Value, String), RunErr
             }
             json!({
                 "type": "hunting",
+                "bogie": match a {
+                    Analysis::Hunting { bogie: Some(b), .. } => b.as_str(),
+                    _ => "crh5",
+                },
                 "critical_speed_m_s": critical,
                 "critical_speed_km_h": critical.map(|v| v * 3.6),
                 "equivalent_conicity": conicity,

@@ -69,3 +69,67 @@ fn hunting_sweep_decays_below_the_critical_speed_only() {
         assert_eq!(r["growth_rate_1_s"].as_f64().unwrap() < 0.0, v < vcr, "{v}");
     }
 }
+
+/// A hunting deck on the seed geometry over [from, to] m/s, with `bogie` text appended.
+fn hunting_deck(bogie: &str, extra: &str) -> String {
+    format!(
+        "[wheel_rail]\nwheel = \"lm\"\nrail = \"seed_rail\"\n\n[[analysis]]\ntype = \"hunting\"\nname = \"h\"\nspeeds = [60.0, 400.0, 340.0]\nduration = 0.05\n{extra}\n{bogie}"
+    )
+}
+
+/// The CRH5 bogie of seed Table 6-4 as deck data, with the primary longitudinal stiffness
+/// (N/m) given.
+fn crh5_bogie_text(primary_kx: f64) -> String {
+    let axle_load = (6.2904e4 / 4.0 + 2929.0 / 2.0 + 1950.0) * 9.81;
+    format!(
+        "[[bogie]]\nname = \"mine\"\nframe_mass = 2929.0\nframe_yaw_inertia = 2806.0\nhalf_wheelbase = 0.5\nwheelset_mass = 1950.0\nwheelset_yaw_inertia = 900.0\naxle_load = {axle_load:e}\nprimary = {{ kx = {primary_kx:e}, cx = 1.77e4, ky = 1.2944e6, cy = 1.77e4, d = 1.10 }}\nsecondary = {{ kx = 7e6, cx = 1e4, ky = 7e6, cy = 1e4, d = 1.10 }}\n"
+    )
+}
+
+#[test]
+fn a_bogie_defined_in_the_deck_runs_the_hunting_analysis() {
+    // issue 19: the CRH5 bogie written out as [[bogie]] data gives the preset's critical
+    // speed bit for bit; four times the primary longitudinal stiffness (the wheelsets'
+    // yaw restraint 2 k_x d²) raises it, as bogie hunting theory has it (Wickens 1965;
+    // Iwnicki, Handbook of Railway Vehicle Dynamics, 2006, §7.4: yaw stiffness stabilises
+    // the wheelsets' kinematic mode)
+    let critical = |test: &str, text: &str| {
+        let (code, err, s) = run_text(test, text);
+        assert_eq!(code, 0, "{err}");
+        let a = &s.unwrap()["analyses"]["h"];
+        (
+            a["critical_speed_m_s"].as_f64().unwrap(),
+            a["bogie"].clone(),
+        )
+    };
+    let (preset, name) = critical("bogie_preset", &hunting_deck("", ""));
+    assert_eq!(name, "crh5");
+    let (own, name) = critical(
+        "bogie_own",
+        &hunting_deck(&crh5_bogie_text(1.2944e6), "bogie = \"mine\""),
+    );
+    assert_eq!(name, "mine");
+    assert_eq!(own, preset, "the same data, the same critical speed");
+    let (stiff, _) = critical(
+        "bogie_stiff",
+        &hunting_deck(&crh5_bogie_text(4.0 * 1.2944e6), "bogie = \"mine\""),
+    );
+    assert!(stiff > 1.05 * preset, "{stiff} vs {preset}");
+}
+
+#[test]
+fn a_bogie_with_bad_data_or_name_is_refused_by_check() {
+    let bad = crh5_bogie_text(1.2944e6).replace("frame_mass = 2929.0", "frame_mass = -1.0");
+    let (code, err, _) = run_text("bogie_bad", &hunting_deck(&bad, "bogie = \"mine\""));
+    assert_eq!(code, 2, "{err}");
+    assert!(err.contains("frame_mass"), "{err}");
+    let (code, err, _) = run_text(
+        "bogie_unknown",
+        &hunting_deck(&crh5_bogie_text(1.2944e6), "bogie = \"other\""),
+    );
+    assert_eq!(code, 2, "{err}");
+    assert!(
+        err.contains("[[bogie]]") && err.contains("\"other\""),
+        "{err}"
+    );
+}

@@ -59,6 +59,9 @@ pub struct Deck {
     pub study: Option<StudySpec>,
     /// Wheel and rail profiles and the track and wheelset geometry of spatial contact.
     pub wheel_rail: Option<WheelRailSpec>,
+    /// Bogies for the hunting analysis (the CRH5 bogie of seed Table 6-4 by default).
+    #[serde(default)]
+    pub bogie: Vec<BogieSpec>,
     /// The folder of the deck file (relative paths in the deck start here).
     #[serde(skip)]
     pub dir: std::path::PathBuf,
@@ -804,6 +807,8 @@ pub enum Analysis {
         /// Runge–Kutta step (s), default 1e-5.
         #[serde(default = "rk_fine_step")]
         dt: f64,
+        /// The `[[bogie]]` to run, by name; default the CRH5 bogie of seed Table 6-4.
+        bogie: Option<String>,
         /// (no layer overrides: no structure)
         #[serde(skip)]
         layers: BTreeMap<String, LayerOverride>,
@@ -1337,4 +1342,47 @@ pub struct WheelRailSpec {
     pub table_range: Option<f64>,
     /// Step of the contact table (m), default 1e-4.
     pub table_step: Option<f64>,
+}
+
+/// A bogie for the hunting analysis: a frame carrying two wheelsets at ±`half_wheelbase`
+/// through the primary suspension, under a straight-running car body through the
+/// secondary one (`vehicle::lateral`: lateral y and yaw ψ of each wheelset and the frame).
+#[derive(Debug, Clone, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct BogieSpec {
+    /// Unique name.
+    pub name: String,
+    /// Frame mass (kg).
+    pub frame_mass: f64,
+    /// Frame yaw moment of inertia (kg·m²).
+    pub frame_yaw_inertia: f64,
+    /// Half the distance between the two wheelsets (m).
+    pub half_wheelbase: f64,
+    /// Mass of each wheelset (kg).
+    pub wheelset_mass: f64,
+    /// Yaw moment of inertia of each wheelset (kg·m²).
+    pub wheelset_yaw_inertia: f64,
+    /// Vertical load on each axle, the wheelset's own weight included (N).
+    pub axle_load: f64,
+    /// Wheelset–frame suspension.
+    pub primary: SuspensionStageSpec,
+    /// Frame–car-body suspension.
+    pub secondary: SuspensionStageSpec,
+}
+
+/// One suspension stage of a bogie: per side (two sides at ±`d`), a longitudinal and a
+/// lateral spring–dashpot; lateral stiffness 2k_y, yaw stiffness 2k_x d².
+#[derive(Debug, Clone, Copy, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct SuspensionStageSpec {
+    /// Longitudinal stiffness per side (N/m).
+    pub kx: f64,
+    /// Longitudinal damping per side (N·s/m).
+    pub cx: f64,
+    /// Lateral stiffness per side (N/m).
+    pub ky: f64,
+    /// Lateral damping per side (N·s/m).
+    pub cy: f64,
+    /// Lateral half-spacing of the two sides (m).
+    pub d: f64,
 }

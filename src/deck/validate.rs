@@ -333,6 +333,7 @@ pub(super) fn validate(d: &Deck, loc: &Locator) -> Vec<Issue> {
     beams::required(&mut c, d);
     wheelsets::wheel_rail(&mut c, d);
     wheelsets::analyses(&mut c, d);
+    wheelsets::bogies(&mut c, d);
     let max_dofs = c.model_size(d);
     let sized = max_dofs.is_some();
     let max_dofs = max_dofs.unwrap_or(f64::INFINITY);

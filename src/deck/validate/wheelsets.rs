@@ -106,8 +106,18 @@ pub(super) fn analyses(c: &mut Checker, d: &Deck) {
                 y0,
                 duration,
                 dt,
+                bogie,
                 ..
             } => {
+                if let Some(b) = bogie {
+                    if !d.bogie.iter().any(|x| &x.name == b) {
+                        let names: Vec<&str> = d.bogie.iter().map(|x| x.name.as_str()).collect();
+                        c.fail(
+                            k.key("bogie"),
+                            format!("expected the name of a [[bogie]] ({names:?}), found \"{b}\""),
+                        );
+                    }
+                }
                 if !(from.is_finite()
                     && *from > 0.0
                     && to >= from
@@ -127,6 +137,37 @@ pub(super) fn analyses(c: &mut Checker, d: &Deck) {
                 }
             }
             _ => {}
+        }
+    }
+}
+
+/// Checks the `[[bogie]]` data: unique names, positive masses, inertias, lengths and axle
+/// loads, non-negative suspension stiffness and damping.
+pub(super) fn bogies(c: &mut Checker, d: &Deck) {
+    c.unique("bogie", d.bogie.iter().map(|b| b.name.as_str()));
+    for (i, b) in d.bogie.iter().enumerate() {
+        let k = KeyPath::default().key("bogie").index(i);
+        for (key, v, unit) in [
+            ("frame_mass", b.frame_mass, "kg"),
+            ("frame_yaw_inertia", b.frame_yaw_inertia, "kg·m²"),
+            ("half_wheelbase", b.half_wheelbase, "m"),
+            ("wheelset_mass", b.wheelset_mass, "kg"),
+            ("wheelset_yaw_inertia", b.wheelset_yaw_inertia, "kg·m²"),
+            ("axle_load", b.axle_load, "N"),
+        ] {
+            c.positive(k.key(key), v, unit);
+        }
+        for (stage, s) in [("primary", &b.primary), ("secondary", &b.secondary)] {
+            let k = k.key(stage);
+            for (key, v, unit) in [
+                ("kx", s.kx, "N/m"),
+                ("cx", s.cx, "N·s/m"),
+                ("ky", s.ky, "N/m"),
+                ("cy", s.cy, "N·s/m"),
+            ] {
+                c.non_negative(k.key(key), v, unit);
+            }
+            c.positive(k.key("d"), s.d, "m");
         }
     }
 }
