@@ -21,18 +21,61 @@ use vehicle::{
     Suspension, Train,
 };
 
-/// The spatial car of a validated vehicle spec (a preset with a spatial model) for wheel
-/// contacts at ±`half_spacing` (m).
+/// The spatial car of a validated vehicle spec (a preset with a spatial model, or the
+/// deck's `spatial_body` and `spatial_spring`) for wheel contacts at ±`half_spacing` (m).
 fn spatial_car(v: &VehicleSpec, half_spacing: f64) -> vehicle::SpatialCar {
-    let spatial = v
-        .preset
-        .as_deref()
-        .and_then(vehicle::presets::preset)
-        .and_then(|p| p.spatial)
-        .expect("validated: spatial cars are presets with a spatial model");
-    let mut car = spatial(half_spacing);
-    car.name = v.name.clone();
-    car
+    if let Some(p) = v.preset.as_deref().and_then(vehicle::presets::preset) {
+        let spatial = p
+            .spatial
+            .expect("validated: spatial cars are presets with a spatial model");
+        let mut car = spatial(half_spacing);
+        car.name = v.name.clone();
+        return car;
+    }
+    let index = |name: &str| {
+        v.spatial_body
+            .iter()
+            .position(|b| b.name == name)
+            .expect("validated spatial body")
+    };
+    let bodies = v
+        .spatial_body
+        .iter()
+        .map(|b| vehicle::SpatialBody {
+            name: b.name.clone(),
+            mass: b.mass,
+            inertia: b.inertia,
+            x: b.x,
+            z: b.z,
+            wheelset: b.wheelset,
+            ride: b.car_body.unwrap_or_else(|| b.name.ends_with("car_body")),
+        })
+        .collect();
+    let springs = v
+        .spatial_spring
+        .iter()
+        .map(|s| vehicle::Spring3d {
+            name: s.name.clone(),
+            upper: index(&s.upper),
+            lower: index(&s.lower),
+            at: s.at,
+            k: s.k,
+            c: s.c,
+        })
+        .collect();
+    let r = v
+        .wheel_radius
+        .expect("validated: a spatial car has a wheel radius");
+    vehicle::SpatialCar::new(
+        &v.name,
+        bodies,
+        springs,
+        half_spacing,
+        ContactLaw::Hertz {
+            g: hertz_constant(r),
+            wheels: 1.0,
+        },
+    )
 }
 
 /// The multibody model of a validated vehicle spec.

@@ -100,3 +100,126 @@ fn spatial_wheels_are_drawn_on_their_rails_in_the_vtk_frames() {
     }
     assert!(checked >= 2, "vehicle frames found: {checked}");
 }
+
+/// `car` written out as a deck's spatial car named `name` (bodies and springs).
+fn spatial_car_text(name: &str, car: &vehicle::SpatialCar, wheel_radius: f64) -> String {
+    let list = |v: &[f64; 3]| format!("[{:e}, {:e}, {:e}]", v[0], v[1], v[2]);
+    let mut s = format!("[[vehicle]]\nname = \"{name}\"\nwheel_radius = {wheel_radius:e}\n");
+    for b in &car.bodies {
+        s += &format!(
+            "[[vehicle.spatial_body]]\nname = \"{}\"\nmass = {:e}\ninertia = {}\nx = {:e}\nz = {:e}\nwheelset = {}\ncar_body = {}\n",
+            b.name,
+            b.mass,
+            list(&b.inertia),
+            b.x,
+            b.z,
+            b.wheelset,
+            b.ride
+        );
+    }
+    for sp in &car.springs {
+        s += &format!(
+            "[[vehicle.spatial_spring]]\nname = \"{}\"\nupper = \"{}\"\nlower = \"{}\"\nat = {}\nk = {}\nc = {}\n",
+            sp.name,
+            car.bodies[sp.upper].name,
+            car.bodies[sp.lower].name,
+            list(&sp.at),
+            list(&sp.k),
+            list(&sp.c)
+        );
+    }
+    s
+}
+
+/// The plane floating-slab bridge of ch7_v100_spatial_cars.toml with its CRH5 vehicle
+/// replaced by `vehicle` (a deck's [[vehicle]] named "crh5"), passive over 0.02 s.
+fn with_vehicle(vehicle: &str) -> String {
+    let deck = passive_only(&common::example("ch7_v100_spatial_cars.toml"), "0.02");
+    let preset = "[[vehicle]]\nname = \"crh5\"\npreset = \"crh5\"\n";
+    assert!(deck.contains(preset));
+    deck.replace(preset, vehicle)
+}
+
+#[test]
+fn a_spatial_car_defined_in_the_deck_runs_like_the_preset_it_copies() {
+    // issue 19: the spatial CRH5 written out body by body and spring by spring (the
+    // preset's own data) gives the preset's passive crossing number for number
+    let car = vehicle::presets::crh5_spatial(0.75);
+    let (_, preset) = common::run(
+        "spatial_preset",
+        &with_vehicle("[[vehicle]]\nname = \"crh5\"\npreset = \"crh5\"\n"),
+    );
+    let own = with_vehicle(&spatial_car_text("crh5", &car, 0.445));
+    let (_, written) = common::run("spatial_own", &own);
+    let summary = |dir: &std::path::Path| {
+        let s: serde_json::Value =
+            serde_json::from_str(&std::fs::read_to_string(dir.join("summary.json")).unwrap())
+                .unwrap();
+        s["analyses"]["passive"].clone()
+    };
+    assert_eq!(summary(&preset), summary(&written));
+}
+
+#[test]
+fn a_two_axle_spatial_car_of_the_deck_stands_on_its_wheels_with_its_weight() {
+    // a car that is not CRH5: a 20 t body on two wheelsets 8 m apart through primary
+    // springs at ±1 m, no bogies. Its four static wheel loads sum to (m_body + 2 m_w) g
+    // (1e-9), whatever the irregularity under it; the run reports its Sperling index
+    let body = |name: &str, m: f64, i: [f64; 3], x: f64, z: f64, ws: bool| vehicle::SpatialBody {
+        name: name.into(),
+        mass: m,
+        inertia: i,
+        x,
+        z,
+        wheelset: ws,
+        ride: name == "box",
+    };
+    let mut springs = Vec::new();
+    for (w, x) in [(1, 4.0), (2, -4.0)] {
+        for side in [1.0, -1.0] {
+            springs.push(vehicle::Spring3d {
+                name: format!("primary{w}_{side}"),
+                upper: 0,
+                lower: w,
+                at: [x, side, 0.45],
+                k: [5e6, 2e6, 1.2e6],
+                c: [1e4, 1e4, 2e4],
+            });
+        }
+    }
+    let car = vehicle::SpatialCar::new(
+        "wagon",
+        vec![
+            body("box", 2e4, [2e4, 1.5e5, 1.5e5], 0.0, 1.6, false),
+            body("axle1", 1.4e3, [700.0, 100.0, 700.0], 4.0, 0.45, true),
+            body("axle2", 1.4e3, [700.0, 100.0, 700.0], -4.0, 0.45, true),
+        ],
+        springs,
+        0.75,
+        vehicle::ContactLaw::Rigid,
+    );
+    let text = with_vehicle(&spatial_car_text("crh5", &car, 0.45));
+    let (s, _) = common::run("spatial_wagon", &text);
+    let v = &s["analyses"]["passive"]["vehicle"];
+    let weight = (2e4 + 2.0 * 1.4e3) * vehicle::GRAVITY;
+    for train in ["train1", "train2", "train3"] {
+        let loads: Vec<f64> = v["contacts"]
+            .as_object()
+            .unwrap()
+            .iter()
+            .filter(|(k, _)| k.starts_with(&format!("{train}.")))
+            .map(|(_, c)| c["static_N"].as_f64().unwrap())
+            .collect();
+        assert_eq!(loads.len(), 4, "{train}");
+        let sum: f64 = loads.iter().sum();
+        assert!(
+            (sum / weight - 1.0).abs() < 1e-9,
+            "{train}: {sum} vs {weight}"
+        );
+    }
+    assert!(
+        v["sperling_wz"].to_string().contains("train1.1.box"),
+        "{}",
+        v["sperling_wz"]
+    );
+}

@@ -869,6 +869,68 @@ pub struct VehicleSpec {
     /// Wheels (or axles) on the rail.
     #[serde(default)]
     pub contact: Vec<ContactSpec>,
+    /// Bodies of a spatial car of one's own (instead of `body`, `suspension` and
+    /// `contact`): spatial decks and `spatial_vehicles = true` run it.
+    #[serde(default)]
+    pub spatial_body: Vec<SpatialBodySpec>,
+    /// Three-axis spring–dampers between the spatial bodies.
+    #[serde(default)]
+    pub spatial_spring: Vec<SpatialSpringSpec>,
+    /// Radius of the spatial car's wheels (m): each wheelset carries two Hertz wheels,
+    /// G = 3.86 R^−0.115 × 10⁻⁸ (seed Eq. 6-18).
+    pub wheel_radius: Option<f64>,
+}
+
+impl VehicleSpec {
+    /// Whether the deck defines it as a spatial car (`spatial_body`).
+    pub fn is_spatial(&self) -> bool {
+        !self.spatial_body.is_empty()
+    }
+}
+
+/// A rigid body of a spatial car: [x, y, z, φ, θ, ψ], or [y, z, φ, ψ] for a wheelset (it
+/// runs at the train's speed and carries a left and a right wheel at its x).
+#[derive(Debug, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct SpatialBodySpec {
+    /// Name.
+    pub name: String,
+    /// Mass (kg).
+    pub mass: f64,
+    /// Roll, pitch and yaw moments of inertia about the centre (kg·m²); a wheelset's
+    /// pitch entry is unused (no pitch DOF).
+    pub inertia: [f64; 3],
+    /// Position of the centre along the car (m, forward).
+    #[serde(default)]
+    pub x: f64,
+    /// Height of the centre above the rail top (m).
+    pub z: f64,
+    /// Whether it is a wheelset, default false.
+    #[serde(default)]
+    pub wheelset: bool,
+    /// Whether it is a car body, whose ride comfort is reported; default: true when the
+    /// name ends with `car_body`.
+    pub car_body: Option<bool>,
+}
+
+/// A three-axis spring–damper between two spatial bodies at one point, acting on the
+/// point's relative displacement along x, y, z.
+#[derive(Debug, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct SpatialSpringSpec {
+    /// Name.
+    pub name: String,
+    /// Upper body.
+    pub upper: String,
+    /// Lower body.
+    pub lower: String,
+    /// The point [x along the car, y to the left, z above the rail top] (m).
+    pub at: [f64; 3],
+    /// Stiffness along x, y, z (N/m).
+    pub k: [f64; 3],
+    /// Damping along x, y, z (N·s/m), default 0.
+    #[serde(default)]
+    pub c: [f64; 3],
 }
 
 /// A rigid body of a vehicle.

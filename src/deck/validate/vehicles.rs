@@ -17,6 +17,12 @@ use vehicle::presets::{preset, preset_names};
 pub(crate) fn contact_positions(v: &VehicleSpec) -> Vec<f64> {
     match v.preset.as_deref().and_then(preset) {
         Some(p) => (p.planar)().contacts.iter().map(|c| c.x).collect(),
+        None if v.is_spatial() => v
+            .spatial_body
+            .iter()
+            .filter(|b| b.wheelset)
+            .map(|b| b.x)
+            .collect(),
         None => v.contact.iter().map(|c| c.x).collect(),
     }
 }
@@ -114,13 +120,29 @@ impl Checker<'_> {
                     format!("expected one of {:?}, found \"{p}\"", preset_names()),
                 );
             }
-            if !(v.body.is_empty() && v.suspension.is_empty() && v.contact.is_empty()) {
+            if !(v.body.is_empty()
+                && v.suspension.is_empty()
+                && v.contact.is_empty()
+                && v.spatial_body.is_empty()
+                && v.spatial_spring.is_empty()
+                && v.wheel_radius.is_none())
+            {
                 self.fail(
                     k.clone(),
-                    "a preset vehicle takes no body, suspension or contact".into(),
+                    "a preset vehicle takes no body, suspension, contact, spatial_body, spatial_spring or wheel_radius".into(),
                 );
             }
             return;
+        }
+        if v.is_spatial() {
+            self.spatial_vehicle(k, v);
+            return;
+        }
+        if !v.spatial_spring.is_empty() || v.wheel_radius.is_some() {
+            self.fail(
+                k.clone(),
+                "`spatial_spring` and `wheel_radius` belong to a spatial car: give its [[vehicle.spatial_body]]".into(),
+            );
         }
         if v.body.is_empty() || v.contact.is_empty() {
             self.fail(
@@ -199,6 +221,72 @@ impl Checker<'_> {
         }
     }
 
+    /// A spatial car of one's own: bodies (at least one wheelset) with positive masses
+    /// and inertias, springs between two different bodies of it, a wheel radius; no
+    /// planar parts.
+    fn spatial_vehicle(&mut self, k: KeyPath, v: &VehicleSpec) {
+        if !(v.body.is_empty() && v.suspension.is_empty() && v.contact.is_empty()) {
+            self.fail(
+                k.clone(),
+                "a spatial car (spatial_body) takes no body, suspension or contact".into(),
+            );
+        }
+        match v.wheel_radius {
+            Some(r) => self.positive(k.key("wheel_radius"), r, "m"),
+            None => self.fail(
+                k.key("wheel_radius"),
+                "a spatial car needs `wheel_radius` (m) for its Hertz wheels".into(),
+            ),
+        }
+        if !v.spatial_body.iter().any(|b| b.wheelset) {
+            self.fail(
+                k.key("spatial_body"),
+                "expected at least one body with `wheelset = true`".into(),
+            );
+        }
+        let mut names = HashSet::new();
+        for (i, b) in v.spatial_body.iter().enumerate() {
+            let kb = k.key("spatial_body").index(i);
+            if !names.insert(b.name.as_str()) {
+                self.fail(
+                    kb.key("name"),
+                    format!("duplicate body name \"{}\"", b.name),
+                );
+            }
+            self.positive(kb.key("mass"), b.mass, "kg");
+            for (j, axis) in ["roll", "pitch", "yaw"].iter().enumerate() {
+                if !(b.wheelset && j == 1) {
+                    self.positive(
+                        kb.key("inertia").index(j),
+                        b.inertia[j],
+                        &format!("kg·m², {axis}"),
+                    );
+                }
+            }
+            self.finite(kb.key("x"), b.x, "m");
+            self.finite(kb.key("z"), b.z, "m");
+        }
+        for (i, s) in v.spatial_spring.iter().enumerate() {
+            let ks = k.key("spatial_spring").index(i);
+            for (key, name) in [("upper", &s.upper), ("lower", &s.lower)] {
+                if !names.contains(name.as_str()) {
+                    self.fail(ks.key(key), format!("expected the name of a spatial_body of vehicle \"{}\", found \"{name}\"", v.name));
+                }
+            }
+            if s.upper == s.lower {
+                self.fail(
+                    ks.key("lower"),
+                    "expected a body other than the upper one".into(),
+                );
+            }
+            for j in 0..3 {
+                self.finite(ks.key("at").index(j), s.at[j], "m");
+                self.non_negative(ks.key("k").index(j), s.k[j], "N/m");
+                self.non_negative(ks.key("c").index(j), s.c[j], "N·s/m");
+            }
+        }
+    }
+
     fn track(&mut self, d: &Deck, meshes: &BTreeMap<&str, LineMesh>) {
         let Some(t) = &d.track else { return };
         let k = KeyPath::default().key("track");
@@ -234,17 +322,24 @@ impl Checker<'_> {
         }
         if t.spatial_cars() {
             for v in &d.vehicle {
-                if v.preset
-                    .as_deref()
-                    .and_then(preset)
-                    .is_none_or(|p| p.spatial.is_none())
+                if !v.is_spatial()
+                    && v.preset
+                        .as_deref()
+                        .and_then(preset)
+                        .is_none_or(|p| p.spatial.is_none())
                 {
                     let spatial: Vec<String> = vehicle::presets::PRESETS
                         .iter()
                         .filter(|p| p.spatial.is_some())
                         .map(|p| format!("\"{}\"", p.name))
                         .collect();
-                    self.fail(KeyPath::default().key("vehicle"), format!("vehicle \"{}\": spatial cars are the spatial models of presets only (preset = {})", v.name, spatial.join(" or ")));
+                    self.fail(KeyPath::default().key("vehicle"), format!("vehicle \"{}\": spatial cars are the spatial models of presets (preset = {}) or spatial cars of the deck ([[vehicle.spatial_body]])", v.name, spatial.join(" or ")));
+                }
+            }
+        } else {
+            for (i, v) in d.vehicle.iter().enumerate() {
+                if v.is_spatial() {
+                    self.fail(KeyPath::default().key("vehicle").index(i).key("spatial_body"), format!("vehicle \"{}\" is a spatial car: it runs on spatial tracks (`right_rail` in a spatial deck, or `spatial_vehicles = true`)", v.name));
                 }
             }
         }
