@@ -103,9 +103,6 @@ pub struct LayerController {
     result: ControlResult,
 }
 
-/// Steps between evaluations of the structure's energy (two sparse products each).
-const ENERGY_EVERY: usize = 100;
-
 fn dot(a: &[f64], b: &[f64]) -> f64 {
     a.iter().zip(b).map(|(x, y)| x * y).sum()
 }
@@ -237,7 +234,7 @@ impl LayerController {
                 .map_or(1.0, |tau| 1.0 - (-dt / tau).exp()),
             work: vec![0.0; n],
             layer_force: vec![0.0; n],
-            energy: solvers::control::EnergyBalance::new(k, m, dt, ENERGY_EVERY),
+            energy: solvers::control::EnergyBalance::new(k, m, dt, solvers::energy::ENERGY_EVERY),
             coords: vec![(0.0, 0.0); wanted.len()],
             out: CsvStream::empty(csv)
                 .map_err(|e| format!("cannot write {}: {e}", csv.display()))?,
@@ -327,10 +324,8 @@ impl LayerController {
 
     /// The decision from the sensors (state u, v).
     fn decide(&self, u: &[f64], v: &[f64]) -> Command {
-        let lqr = |n: usize| {
-            let (m, (t, dt)) = (&self.modes[n], self.coords[n]);
-            -m.g.0 * t - m.g.1 * dt
-        };
+        use solvers::control::{lqr_force, on_off_current, semi_active_current, LayerRange};
+        let lqr = |n: usize| lqr_force(self.modes[n].g, self.coords[n]);
         match self.kind {
             ControllerKind::ActiveModalLqr => {
                 let mut f = [0.0; 8];
@@ -340,23 +335,17 @@ impl LayerController {
                 Command::Active(f)
             }
             ControllerKind::SemiActive => {
-                // seed Eqs. 5-26 to 5-28: F_nc = H ΔK + J ΔC with H = −φᵀLu, J = −φᵀLv and
-                // ΔK, ΔC linear in the current; I = I₀ + I_m F_nc/(H ΔK_r + J ΔC_r), clipped
-                // to [0, I_m] (digest §10 item 28)
                 let m = &self.modes[0];
-                let (h, j) = (-dot(&m.l_phi, u), -dot(&m.l_phi, v));
-                let denom = h * (self.k_lim.1 - self.k_lim.0) + j * (self.c_lim.1 - self.c_lim.0);
-                let i = self.i0 + self.i_max * lqr(0) / denom;
-                Command::Layer(if i.is_finite() {
-                    i.clamp(0.0, self.i_max)
-                } else {
-                    self.i0
-                })
+                let hj = (-dot(&m.l_phi, u), -dot(&m.l_phi, v));
+                let range = LayerRange {
+                    dk: self.k_lim.1 - self.k_lim.0,
+                    dc: self.c_lim.1 - self.c_lim.0,
+                    i0: self.i0,
+                    i_max: self.i_max,
+                };
+                Command::Layer(semi_active_current(lqr(0), hj, range))
             }
-            ControllerKind::OnOff => {
-                let moving_away = self.coords[0].0 * self.coords[0].1 > 0.0;
-                Command::Layer(if moving_away { self.i_max } else { 0.0 })
-            }
+            ControllerKind::OnOff => Command::Layer(on_off_current(self.coords[0], self.i_max)),
         }
     }
 

@@ -101,6 +101,52 @@ impl EnergyBalance {
     }
 }
 
+/// The modal LQR force of the seed's per-mode design (Eq. 4-12): F = −g₁ T − g₂ Ṫ for the
+/// modal coordinate and its rate (T, Ṫ) and the gains (g₁, g₂) of [`modal_gains`].
+pub fn lqr_force((g1, g2): (f64, f64), (t, dt): (f64, f64)) -> f64 {
+    -g1 * t - g2 * dt
+}
+
+/// The limits of a semi-active layer: the change of K and C over the current range,
+/// ΔK_r = K_max − K_min (N/m²), ΔC_r = C_max − C_min (N·s/m²), the default current I₀ and
+/// the largest I_m (A).
+#[derive(Copy, Clone, Debug, PartialEq)]
+pub struct LayerRange {
+    /// ΔK_r (N/m²).
+    pub dk: f64,
+    /// ΔC_r (N·s/m²).
+    pub dc: f64,
+    /// I₀ (A).
+    pub i0: f64,
+    /// I_m (A).
+    pub i_max: f64,
+}
+
+/// The seed's semi-active law (Eqs. 5-26 to 5-28): the layer change's modal force is
+/// F_nc = H ΔK + J ΔC with H = −φᵀL u, J = −φᵀL v, and ΔK, ΔC grow linearly with the
+/// current, so the current that makes it equal the LQR force F is
+/// I = I₀ + I_m F/(H ΔK_r + J ΔC_r), clipped to [0, I_m]; I₀ when it is not finite
+/// (digest §10 item 28).
+pub fn semi_active_current(f: f64, (h, j): (f64, f64), r: LayerRange) -> f64 {
+    let denom = h * r.dk + j * r.dc;
+    let i = r.i0 + r.i_max * f / denom;
+    if i.is_finite() {
+        i.clamp(0.0, r.i_max)
+    } else {
+        r.i0
+    }
+}
+
+/// The on–off law (seed §5.3): the full current I_m while the mode moves away from its
+/// equilibrium (T Ṫ > 0), none otherwise.
+pub fn on_off_current((t, dt): (f64, f64), i_max: f64) -> f64 {
+    if t * dt > 0.0 {
+        i_max
+    } else {
+        0.0
+    }
+}
+
 /// y = A x (sparse, sequential), allocating nothing.
 pub fn product(a: &SpMat, x: &[f64], y: &mut [f64]) {
     y.fill(0.0);
@@ -185,6 +231,36 @@ pub fn modal_gains(omega: f64, alpha: f64, beta: f64) -> Result<(f64, f64), Solv
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn the_semi_active_current_gives_the_lqr_force_unless_clipped() {
+        // with ΔK = (I − I₀)/I_m ΔK_r and ΔC likewise, H ΔK + J ΔC at the law's current
+        // equals F (1e-12), the current is clipped to [0, I_m] and is I₀ when undefined
+        let r = LayerRange {
+            dk: 1.5e7,
+            dc: 6e4,
+            i0: 0.5,
+            i_max: 1.0,
+        };
+        let (h, j) = (2e-3, -1e-4);
+        for f in [3.0, -7.5, 0.0] {
+            let i = semi_active_current(f, (h, j), r);
+            let force = (i - r.i0) / r.i_max * (h * r.dk + j * r.dc);
+            assert!((force - f).abs() < 1e-12 * f.abs().max(1.0), "{f}: {force}");
+        }
+        assert_eq!(semi_active_current(1e9, (h, j), r), 1.0);
+        assert_eq!(semi_active_current(-1e9, (h, j), r), 0.0);
+        assert_eq!(semi_active_current(1.0, (0.0, 0.0), r), 0.5);
+    }
+
+    #[test]
+    fn on_off_switches_on_while_the_mode_moves_away_and_lqr_opposes_the_motion() {
+        assert_eq!(on_off_current((0.01, 0.2), 1.0), 1.0);
+        assert_eq!(on_off_current((-0.01, -0.2), 1.0), 1.0);
+        assert_eq!(on_off_current((0.01, -0.2), 1.0), 0.0);
+        assert_eq!(on_off_current((0.0, 0.2), 1.0), 0.0);
+        assert_eq!(lqr_force((4.0, 0.5), (0.1, 2.0)), -1.4);
+    }
 
     /// Digest §4.3: g₁ = −ω² + √(ω⁴ + αω²/(2β)), g₂ = √(α/(2β) + 2g₁).
     fn closed_form(w: f64, alpha: f64, beta: f64) -> (f64, f64) {
