@@ -42,6 +42,35 @@ impl AlphaParams {
         })
     }
 
+    /// The Newmark predictors at t_{n+1} (the state with a_{n+1} = 0):
+    /// ũ = u + Δt v + (½ − β)Δt² a, ṽ = v + (1 − γ)Δt a, for one DOF's (u, v, a) at t_n.
+    pub fn predict(&self, dt: f64, (u, v, a): (f64, f64, f64)) -> (f64, f64) {
+        (
+            u + dt * v + (0.5 - self.beta) * dt * dt * a,
+            v + (1.0 - self.gamma) * dt * a,
+        )
+    }
+
+    /// The predictors at the balance point t_{n+1−αf}:
+    /// ũ_f = u + (1 − αf)[Δt v + (½ − β)Δt² a], ṽ_f = v + (1 − αf)(1 − γ)Δt a; the state
+    /// there is ũ_f + (1 − αf)βΔt² a_{n+1}, ṽ_f + (1 − αf)γΔt a_{n+1}.
+    pub fn predict_balance(&self, dt: f64, (u, v, a): (f64, f64, f64)) -> (f64, f64) {
+        let af = self.alpha_f;
+        (
+            u + (1.0 - af) * (dt * v + (0.5 - self.beta) * dt * dt * a),
+            v + (1.0 - af) * (1.0 - self.gamma) * dt * a,
+        )
+    }
+
+    /// The Newmark increments of a step from (v_n, a_n) to a_{n+1}:
+    /// Δu = Δt v_n + Δt²[(½ − β) a_n + β a_{n+1}], Δv = Δt[(1 − γ) a_n + γ a_{n+1}].
+    pub fn increments(&self, dt: f64, (v, a, a1): (f64, f64, f64)) -> (f64, f64) {
+        (
+            dt * v + dt * dt * ((0.5 - self.beta) * a + self.beta * a1),
+            dt * ((1.0 - self.gamma) * a + self.gamma * a1),
+        )
+    }
+
     /// Generalized-α with spectral radius ρ∞ ∈ [0, 1] at infinite frequency (Chung and
     /// Hulbert 1993, Eqs. 25 and 17): αm = (2ρ∞ − 1)/(ρ∞ + 1), αf = ρ∞/(ρ∞ + 1),
     /// γ = ½ − αm + αf, β = ¼(1 − αm + αf)².
@@ -59,5 +88,34 @@ impl AlphaParams {
             beta: 0.25 * (1.0 - am + af).powi(2),
             gamma: 0.5 - am + af,
         })
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn the_rules_are_exact_for_constant_acceleration_and_agree_with_each_other() {
+        // under a constant a every member gives the exact kinematics Δu = Δt v + ½Δt² a,
+        // Δv = Δt a; the predictors plus the a_{n+1} terms give the same state (1e-15)
+        let (dt, u, v, a) = (0.01, 0.3, -1.2, 9.81);
+        for p in [
+            AlphaParams::newmark(0.25, 0.5),
+            AlphaParams::newmark(1.0 / 6.0, 0.5),
+            AlphaParams::hht(-0.1).unwrap(),
+            AlphaParams::generalized_alpha(0.6).unwrap(),
+        ] {
+            let (du, dv) = p.increments(dt, (v, a, a));
+            assert!((du - (dt * v + 0.5 * dt * dt * a)).abs() < 1e-15);
+            assert!((dv - dt * a).abs() < 1e-15);
+            let (ut, vt) = p.predict(dt, (u, v, a));
+            assert!((ut + p.beta * dt * dt * a - (u + du)).abs() < 1e-15);
+            assert!((vt + p.gamma * dt * a - (v + dv)).abs() < 1e-15);
+            let (uf, vf) = p.predict_balance(dt, (u, v, a));
+            let w = 1.0 - p.alpha_f;
+            assert!((uf + w * p.beta * dt * dt * a - (u + w * du)).abs() < 1e-15);
+            assert!((vf + w * p.gamma * dt * a - (v + w * dv)).abs() < 1e-15);
+        }
     }
 }

@@ -436,8 +436,7 @@ pub fn integrate_coupled(
         if let Some(ctl) = controller.as_deref_mut() {
             if ctl.needs_predictors() {
                 for i in 0..n {
-                    u_pred[i] = u[i] + dt * v[i] + (0.5 - p.beta) * dt * dt * a[i];
-                    v_pred[i] = v[i] + (1.0 - p.gamma) * dt * a[i];
+                    (u_pred[i], v_pred[i]) = p.predict(dt, (u[i], v[i], a[i]));
                 }
             }
             ctl.control(step, t, (&u, &v), (&u_pred, &v_pred), &mut f_new)
@@ -459,8 +458,7 @@ pub fn integrate_coupled(
             rhs[i] = (1.0 - af) * f_new[i] + af * f_old[i];
         }
         for i in 0..n {
-            vt[i] = v[i] + (1.0 - af) * (1.0 - p.gamma) * dt * a[i];
-            tmp[i] = u[i] + (1.0 - af) * (dt * v[i] + (0.5 - p.beta) * dt * dt * a[i]);
+            (tmp[i], vt[i]) = p.predict_balance(dt, (u[i], v[i], a[i]));
         }
         subtract_mck(&mut rhs, sys, fused, (p.alpha_m, &a), &vt, &tmp);
         if let Some(cp) = coupling.as_deref_mut() {
@@ -500,9 +498,9 @@ pub fn integrate_coupled(
         let mut work = 0.0;
         for i in 0..n {
             let an = rhs[i];
-            let du = dt * v[i] + dt * dt * ((0.5 - p.beta) * a[i] + p.beta * an);
+            let (du, dv) = p.increments(dt, (v[i], a[i], an));
             u[i] += du;
-            v[i] += dt * ((1.0 - p.gamma) * a[i] + p.gamma * an);
+            v[i] += dv;
             a[i] = an;
             finite &= u[i].is_finite() && v[i].is_finite() && an.is_finite();
             work += du * 0.5 * (f_new[i] + f_old[i]);
@@ -759,8 +757,8 @@ impl Newton {
         let mut rel = f64::INFINITY;
         for iter in 0..=nl.max_iter {
             for i in 0..u.len() {
-                let u1 = u[i] + dt * v[i] + dt * dt * ((0.5 - p.beta) * a[i] + p.beta * a1[i]);
-                let v1 = v[i] + dt * ((1.0 - p.gamma) * a[i] + p.gamma * a1[i]);
+                let (du, dv) = p.increments(dt, (v[i], a[i], a1[i]));
+                let (u1, v1) = (u[i] + du, v[i] + dv);
                 self.uf[i] = (1.0 - af) * u1 + af * u[i];
                 self.vf[i] = (1.0 - af) * v1 + af * v[i];
                 self.tmp[i] = (1.0 - am) * a1[i] + am * a[i];

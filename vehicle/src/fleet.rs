@@ -499,11 +499,8 @@ impl Fleet {
     /// (the generalized-α predictors ũ_f, ṽ_f) into `uf`, `vf`.
     fn predict(&mut self, st: &Stepping) {
         let (p, dt) = (st.p, st.dt);
-        let af = p.alpha_f;
         for i in 0..self.n {
-            self.uf[i] =
-                self.u[i] + (1.0 - af) * (dt * self.v[i] + (0.5 - p.beta) * dt * dt * self.a[i]);
-            self.vf[i] = self.v[i] + (1.0 - af) * (1.0 - p.gamma) * dt * self.a[i];
+            (self.uf[i], self.vf[i]) = p.predict_balance(dt, (self.u[i], self.v[i], self.a[i]));
         }
     }
 
@@ -1002,8 +999,9 @@ impl Fleet {
         // a_{n+1} = a_lin + H_v⁻¹ Bᵀ P, then the Newmark updates
         for i in 0..n {
             let an = self.alin[i] + st.g.row(i).map(|(j, g)| g[0] * self.p[j]).sum::<f64>();
-            self.u[i] += dt * self.v[i] + dt * dt * ((0.5 - p.beta) * self.a[i] + p.beta * an);
-            self.v[i] += dt * ((1.0 - p.gamma) * self.a[i] + p.gamma * an);
+            let (du, dv) = p.increments(dt, (self.v[i], self.a[i], an));
+            self.u[i] += du;
+            self.v[i] += dv;
             self.a[i] = an;
         }
         for j in 0..nc {
