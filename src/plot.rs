@@ -354,9 +354,15 @@ fn transient(plots: &mut Plots, name: &str, a: &Value) -> Result<(), String> {
                 log_y: false,
             },
         )?;
+        // the car bodies (those with a ride index in the summary), else every body
+        let car_bodies = a["vehicle"]["sperling_wz"].as_object();
+        let is_car_body = |b: &str| car_bodies.is_some_and(|m| m.contains_key(b));
+        let any_car_body = h
+            .iter()
+            .any(|x| x.strip_suffix("_az_m_s2").is_some_and(is_car_body));
         let bodies: Vec<_> = columns_ending(&h, &c, &t, "_az_m_s2", usize::MAX)
             .into_iter()
-            .filter(|s| s.0.contains("car_body") || !h.iter().any(|x| x.contains("car_body")))
+            .filter(|s| !any_car_body || is_car_body(&s.0))
             .take(12)
             .collect();
         plots.put(
