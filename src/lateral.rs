@@ -4,7 +4,6 @@
 
 use crate::analysis::{Failure, RunError};
 use crate::deck::{Analysis, BogieSpec, Deck, ProfileSpec, SuspensionStageSpec};
-use rayon::prelude::*;
 use serde_json::{json, Value};
 use std::fmt::Write as _;
 use std::path::Path;
@@ -225,24 +224,10 @@ pub fn run(d: &Deck, a: &Analysis, out: &Path) -> Result<(Value, String), RunErr
             let [from, to, step] = *speeds;
             let n = ((to - from) / step).round() as usize;
             let list: Vec<f64> = (0..=n).map(|i| from + step * i as f64).collect();
-            // a nonlinear run per speed, in parallel: the largest |y| of the leading
-            // wheelset over the last quarter of the run against y0
-            let runs: Vec<(f64, f64, f64)> = list
-                .par_iter()
-                .map(|&v| {
-                    let mut s = vec![0.0; 12];
-                    for k in [0, 2, 4] {
-                        s[k] = *y0;
-                    }
-                    let steps = (duration / dt).round() as usize;
-                    let mut late = 0.0f64;
-                    m.simulate(v, &mut s, *dt, steps, |t, st| {
-                        if t > 0.75 * duration {
-                            late = late.max(st[0].abs());
-                        }
-                    });
-                    (v, m.growth_rate(v), late / y0)
-                })
+            let runs: Vec<(f64, f64, f64)> = m
+                .hunting_sweep(&list, *y0, *duration, *dt)
+                .into_iter()
+                .map(|p| (p.speed, p.growth_rate, p.amplitude_ratio))
                 .collect();
             let critical = m.critical_speed(from, to, 0.01 * step.min(1.0));
             let mut csv = String::from("speed_m_s,growth_rate_1_s,amplitude_ratio,decays\n");

@@ -265,6 +265,56 @@ impl LateralModel {
     }
 }
 
+/// One speed of a hunting sweep.
+#[derive(Copy, Clone, Debug, PartialEq)]
+pub struct SweepPoint {
+    /// Speed (m/s).
+    pub speed: f64,
+    /// Largest real part of the linearised system's eigenvalues (1/s).
+    pub growth_rate: f64,
+    /// Largest |y| of the leading wheelset over the last quarter of the nonlinear run,
+    /// over the initial offset y₀: below 1 the motion decays.
+    pub amplitude_ratio: f64,
+}
+
+impl LateralModel {
+    /// The hunting sweep of a bogie model: at each speed the linear growth rate and a
+    /// nonlinear run of `duration` (s, RK4 step `dt`) from the wheelsets and the frame
+    /// offset by `y0` (m), in parallel over the speeds.
+    pub fn hunting_sweep(
+        &self,
+        speeds: &[f64],
+        y0: f64,
+        duration: f64,
+        dt: f64,
+    ) -> Vec<SweepPoint> {
+        use rayon::prelude::*;
+        let n = 2 * self.dofs();
+        speeds
+            .par_iter()
+            .map(|&v| {
+                let mut s = vec![0.0; n];
+                // every lateral coordinate y (q alternates y, ψ) offset by y₀
+                for k in (0..self.dofs()).step_by(2) {
+                    s[k] = y0;
+                }
+                let steps = (duration / dt).round() as usize;
+                let mut late = 0.0f64;
+                self.simulate(v, &mut s, dt, steps, |t, st| {
+                    if t > 0.75 * duration {
+                        late = late.max(st[0].abs());
+                    }
+                });
+                SweepPoint {
+                    speed: v,
+                    growth_rate: self.growth_rate(v),
+                    amplitude_ratio: late / y0,
+                }
+            })
+            .collect()
+    }
+}
+
 /// Klingel's kinematic wavelength λ = 2π √(r₀ b / γ_e) (m) for rolling radius r₀, half the
 /// contact-point spacing b and equivalent conicity γ_e.
 pub fn klingel_wavelength(r0: f64, b: f64, conicity: f64) -> f64 {
