@@ -114,7 +114,6 @@ pub(super) fn run(run: &Run, warnings: &mut Vec<String>) -> Result<Outcome, RunE
         filter,
     )
     .map_err(io)?;
-    let zeros = vec![0.0; dofs.n_eq()];
     let sys = System {
         nonlinear: Some(solvers::transient::Nonlinear {
             model: &built.model,
@@ -127,25 +126,7 @@ pub(super) fn run(run: &Run, warnings: &mut Vec<String>) -> Result<Outcome, RunE
         c: &c,
     };
     let grid = TimeGrid { dt: *dt, steps };
-    let mut vehicle = None;
-    let mut control = None;
-    let vtk_every = d
-        .output
-        .as_ref()
-        .filter(|o| o.vtk)
-        .map(|o| o.vtk_every.unwrap_or(*output_every) as usize);
-    let mut series = match vtk_every {
-        Some(every) => Some(
-            crate::vtk::Series::create(crate::vtk::Geometry::new(built, dofs), out, name, every)
-                .map_err(|e| {
-                    failed((
-                        Failure::Output,
-                        format!("cannot write the VTK series in {}: {e}", out.display()),
-                    ))
-                })?,
-        ),
-        None => None,
-    };
+    let mut series = vtk_series(run, out, *output_every as usize)?;
     let frames = series.as_ref().zip(d.track.as_ref()).map(|(s, t)| {
         let z = built
             .beams
@@ -162,107 +143,29 @@ pub(super) fn run(run: &Run, warnings: &mut Vec<String>) -> Result<Outcome, RunE
         list.push(s);
     }
     let mut obs = crate::transient::Observers(list);
-    let res = match (integrator, modes) {
+    let (res, vehicle, control) = match (integrator, modes) {
         (IntegratorSpec::Modal, Some(nm)) => {
-            let req = eigen::ModeRequest::Lowest((*nm as usize).min(dofs.n_eq()));
-            let md = eigen::solve(k, &m, req, &EigenOptions::default())
-                .map_err(|e| run.solve_failed(e))?;
-            // ζ_j = ζ_modal + a₀/(2ω_j) + a₁ω_j/2 (Rayleigh, Chopra 2012, Eq. 11.4.6)
-            let zeta: Vec<f64> = md
-                .omega()
-                .iter()
-                .map(|&w| {
-                    modal_damping.unwrap_or(0.0)
-                        + if w > 0.0 {
-                            a0 / (2.0 * w) + a1 * w / 2.0
-                        } else {
-                            0.0
-                        }
-                })
-                .collect();
-            let corr = static_correction.then_some(k);
-            solvers::modal_superposition::integrate_modal(
-                &md, &zeta, grid, &mut loads, corr, &mut obs,
-            )
+            let spec = ModalSpec {
+                modes: *nm as usize,
+                damping: modal_damping.unwrap_or(0.0),
+                rayleigh: (a0, a1),
+                static_correction: *static_correction,
+            };
+            let r = modal_superposition(run, &m, spec, grid, &mut loads, &mut obs)?;
+            (r, None, None)
         }
         _ => {
-            let mut tc = match trains.is_empty() {
-                true => None,
-                false => {
-                    let vfile = format!("{name}_vehicle.csv");
-                    Some(
-                        crate::train::TrackCoupling::new(
-                            model,
-                            &crate::train::TrainRun {
-                                names: trains,
-                                speed: *speed,
-                                duration: *duration,
-                                mode: *contact,
-                            },
-                            StreamSpec {
-                                path: &out.join(&vfile),
-                                file: vfile.clone(),
-                                every: *output_every as usize,
-                            },
-                            frames,
-                        )
-                        .map_err(fail)?,
-                    )
-                }
+            let parts = DirectParts {
+                model,
+                trains,
+                contact: *contact,
+                controller: controller.as_deref(),
+                frames,
+                checkpoint: &ckpt,
+                resume: resume.as_ref().map(|r| r.1.as_slice()),
+                out,
             };
-            let mut ctl = match controller {
-                None => None,
-                Some(c) => {
-                    let cfile = format!("{name}_control.csv");
-                    Some(
-                        crate::control::LayerController::new(
-                            model,
-                            c,
-                            (k, &m),
-                            *dt,
-                            StreamSpec {
-                                path: &out.join(&cfile),
-                                file: cfile.clone(),
-                                every: *output_every as usize,
-                            },
-                        )
-                        .map_err(fail)?,
-                    )
-                }
-            };
-            let mut sink = |step: usize, record: &[u8]| {
-                crate::checkpoint::write(&ckpt, &opts.deck_hash, name, step, record)
-            };
-            let r = solvers::transient::integrate_coupled(
-                sys,
-                params,
-                grid,
-                (&zeros, &zeros),
-                &mut loads,
-                &mut obs,
-                solvers::transient::Hooks {
-                    coupling: tc
-                        .as_mut()
-                        .map(|t| t as &mut dyn solvers::coupled::PointCoupling),
-                    controller: ctl
-                        .as_mut()
-                        .map(|c| c as &mut dyn solvers::transient::Controller),
-                    checkpoints: opts.checkpoint_every.map(|every| {
-                        solvers::transient::Checkpoints {
-                            every: every.max(1),
-                            sink: &mut sink,
-                        }
-                    }),
-                    resume: resume.as_ref().map(|r| r.1.as_slice()),
-                },
-            );
-            if let Some(tc) = tc {
-                vehicle = Some(tc.finish().map_err(io)?);
-            }
-            if let Some(c) = ctl {
-                control = Some(c.finish().map_err(io)?);
-            }
-            r
+            direct_integration(run, (sys, params, grid), &mut loads, &mut obs, parts)?
         }
     };
     drop(obs);
@@ -294,6 +197,200 @@ pub(super) fn run(run: &Run, warnings: &mut Vec<String>) -> Result<Outcome, RunE
         control,
         spectra,
     })))
+}
+
+/// The VTK series of the analysis when the deck asks for VTK (every `vtk_every` steps,
+/// default `output_every`).
+fn vtk_series(
+    run: &Run,
+    out: &std::path::Path,
+    output_every: usize,
+) -> Result<Option<crate::vtk::Series>, RunError> {
+    let Some(every) = run
+        .d
+        .output
+        .as_ref()
+        .filter(|o| o.vtk)
+        .map(|o| o.vtk_every.map_or(output_every, |e| e as usize))
+    else {
+        return Ok(None);
+    };
+    let geometry = crate::vtk::Geometry::new(&run.built, &run.dofs);
+    crate::vtk::Series::create(geometry, out, &run.name, every)
+        .map(Some)
+        .map_err(|e| {
+            run.failed((
+                Failure::Output,
+                format!("cannot write the VTK series in {}: {e}", out.display()),
+            ))
+        })
+}
+
+/// Modal superposition settings: the lowest `modes`, the modal damping ratio of each,
+/// the Rayleigh coefficients (a₀, a₁) and the static correction.
+struct ModalSpec {
+    modes: usize,
+    damping: f64,
+    rayleigh: (f64, f64),
+    static_correction: bool,
+}
+
+/// The response by modal superposition over the lowest modes of (K, M), with
+/// ζ_j = ζ_modal + a₀/(2ω_j) + a₁ω_j/2 (Rayleigh, Chopra 2012, Eq. 11.4.6).
+fn modal_superposition(
+    run: &Run,
+    m: &fe_core::SpMat,
+    spec: ModalSpec,
+    grid: solvers::transient::TimeGrid,
+    loads: &mut crate::transient::DeckLoads,
+    obs: &mut crate::transient::Observers,
+) -> Result<Result<usize, solvers::transient::TransientError>, RunError> {
+    let req = eigen::ModeRequest::Lowest(spec.modes.min(run.dofs.n_eq()));
+    let md =
+        eigen::solve(&run.k, m, req, &EigenOptions::default()).map_err(|e| run.solve_failed(e))?;
+    let (a0, a1) = spec.rayleigh;
+    let zeta: Vec<f64> = md
+        .omega()
+        .iter()
+        .map(|&w| {
+            spec.damping
+                + if w > 0.0 {
+                    a0 / (2.0 * w) + a1 * w / 2.0
+                } else {
+                    0.0
+                }
+        })
+        .collect();
+    let corr = spec.static_correction.then_some(&run.k);
+    Ok(solvers::modal_superposition::integrate_modal(
+        &md, &zeta, grid, loads, corr, obs,
+    ))
+}
+
+/// What a direct integration runs besides the structure: the trains on their track, the
+/// layer controller, the VTK frames of the vehicles, the checkpoint file, the record to
+/// resume from and the output folder.
+struct DirectParts<'a> {
+    model: crate::deck::ModelView<'a>,
+    trains: &'a [String],
+    contact: Option<crate::deck::ContactOverride>,
+    controller: Option<&'a str>,
+    frames: Option<crate::vtk::VehicleFrames>,
+    checkpoint: &'a std::path::Path,
+    resume: Option<&'a [u8]>,
+    out: &'a std::path::Path,
+}
+
+/// The integration's outcome with the vehicles' and the controller's results.
+type DirectOutcome = (
+    Result<usize, solvers::transient::TransientError>,
+    Option<crate::train::VehicleResult>,
+    Option<crate::control::ControlResult>,
+);
+
+/// Direct integration by the generalized-α family, with the deck's trains, controller
+/// and checkpoints.
+fn direct_integration(
+    run: &Run,
+    (sys, params, grid): (
+        solvers::transient::System,
+        solvers::transient::AlphaParams,
+        solvers::transient::TimeGrid,
+    ),
+    loads: &mut crate::transient::DeckLoads,
+    obs: &mut crate::transient::Observers,
+    parts: DirectParts,
+) -> Result<DirectOutcome, RunError> {
+    let Analysis::Transient {
+        speed,
+        duration,
+        output_every,
+        ..
+    } = run.a
+    else {
+        return Err(run.fail("not a transient analysis".into()));
+    };
+    let (out, name) = (parts.out, &run.name);
+    let every = *output_every as usize;
+    let mut tc = match parts.trains.is_empty() {
+        true => None,
+        false => {
+            let train_run = crate::train::TrainRun {
+                names: parts.trains,
+                speed: *speed,
+                duration: *duration,
+                mode: parts.contact,
+            };
+            let vfile = format!("{name}_vehicle.csv");
+            let coupling = crate::train::TrackCoupling::new(
+                parts.model,
+                &train_run,
+                StreamSpec {
+                    path: &out.join(&vfile),
+                    file: vfile.clone(),
+                    every,
+                },
+                parts.frames,
+            );
+            Some(coupling.map_err(|e| run.fail(e))?)
+        }
+    };
+    let mut ctl = match parts.controller {
+        None => None,
+        Some(c) => {
+            let cfile = format!("{name}_control.csv");
+            let controller = crate::control::LayerController::new(
+                parts.model,
+                c,
+                (sys.k, sys.m),
+                grid.dt,
+                StreamSpec {
+                    path: &out.join(&cfile),
+                    file: cfile.clone(),
+                    every,
+                },
+            );
+            Some(controller.map_err(|e| run.fail(e))?)
+        }
+    };
+    let mut sink = |step: usize, record: &[u8]| {
+        crate::checkpoint::write(parts.checkpoint, &run.opts.deck_hash, name, step, record)
+    };
+    let zeros = vec![0.0; run.dofs.n_eq()];
+    let hooks = solvers::transient::Hooks {
+        coupling: tc
+            .as_mut()
+            .map(|t| t as &mut dyn solvers::coupled::PointCoupling),
+        controller: ctl
+            .as_mut()
+            .map(|c| c as &mut dyn solvers::transient::Controller),
+        checkpoints: run
+            .opts
+            .checkpoint_every
+            .map(|every| solvers::transient::Checkpoints {
+                every: every.max(1),
+                sink: &mut sink,
+            }),
+        resume: parts.resume,
+    };
+    let r = solvers::transient::integrate_coupled(
+        sys,
+        params,
+        grid,
+        (&zeros, &zeros),
+        loads,
+        obs,
+        hooks,
+    );
+    let io = |e: std::io::Error| {
+        run.failed((
+            Failure::Output,
+            format!("cannot write in {}: {e}", out.display()),
+        ))
+    };
+    let vehicle = tc.map(|t| t.finish()).transpose().map_err(io)?;
+    let control = ctl.map(|c| c.finish()).transpose().map_err(io)?;
+    Ok((r, vehicle, control))
 }
 
 /// The checkpoint file of an analysis, the state to resume from (when restarting) and
