@@ -453,3 +453,75 @@ fn loads_the_time_step_cannot_follow_are_flagged() {
         );
     }
 }
+
+/// A 10 m simply supported beam (40 elements) with `extra` deck text and a transient of
+/// 0.5 s (dt = 1e-3 s) writing the midspan history.
+fn beam_on_supports(extra: &str) -> String {
+    format!(
+        "[[section]]\nname = \"s\"\nEI = 4e6\nm = 100\n[[beam]]\nname = \"beam\"\nsection = \"s\"\nlength = 10.0\nelements = 40\nstart = \"simply_supported\"\nend = \"simply_supported\"\n{extra}\n[[analysis]]\nname = \"t\"\ntype = \"transient\"\ndt = 1e-3\nduration = 0.5\nspeed = 20.0\npoints = [{{ name = \"mid\", beam = \"beam\", x = 5.0 }}, {{ name = \"q\", beam = \"beam\", x = 2.5 }}]\n"
+    )
+}
+
+/// The largest difference between two runs' histories, over the largest |value|.
+fn history_misfit(a: &std::path::Path, b: &std::path::Path) -> f64 {
+    let (ha, hb) = (history(a), history(b));
+    let mut worst = 0.0f64;
+    for (col, x) in &ha {
+        let y = &hb[col];
+        let peak = x.iter().fold(0.0f64, |m, v| m.max(v.abs())).max(1e-300);
+        let d = x
+            .iter()
+            .zip(y)
+            .fold(0.0f64, |m, (p, q)| m.max((p - q).abs()));
+        worst = worst.max(d / peak);
+    }
+    worst
+}
+
+#[test]
+fn a_tensionless_support_that_lifts_off_carries_nothing() {
+    // issue 19 (a nonlinear element under moving loads): a tensionless midspan support
+    // under a suddenly applied upward midspan force stays stretched (every mode's
+    // 1 − cos ω t ≥ 0), so the beam moves as if the support were not there: the Newton
+    // run equals the run without it (1e-9 of each peak)
+    let load = "[[load]]\ntype = \"point\"\nbeam = \"beam\"\nx = 5.0\nfz = 1e4\n";
+    let support = "[[spring]]\nbeam = \"beam\"\nx = 5.0\nk = 1e8\nk_tension = 0.0\n";
+    let (_, free) = run("lift_free", &beam_on_supports(load));
+    let (_, lifted) = run("lift_off", &beam_on_supports(&(load.to_string() + support)));
+    let misfit = history_misfit(&free.join("t_history.csv"), &lifted.join("t_history.csv"));
+    assert!(misfit < 1e-9, "{misfit:e}");
+    // pressed down instead, the support holds: midspan nearly still (k = 1e8 N/m)
+    let down = load.replace("fz = 1e4", "fz = -1e4");
+    let (s, _) = run("lift_held", &beam_on_supports(&(down + support)));
+    let w = s["analyses"]["t"]["points"]["mid"]["uz_abs_max_m"]
+        .as_f64()
+        .unwrap();
+    assert!(w < 2.0 * 1e4 / 1e8, "{w:e}");
+}
+
+#[test]
+fn tensionless_pads_that_stay_compressed_give_the_linear_run() {
+    // a row of ground pads every 0.25 m under the beam's weight (−5 kN/m, ramped up over
+    // 0.1 s, about 5 periods of the beam on its pads, so it hardly rings) and a 20 m/s
+    // moving force of 10 kN: every pad stays compressed, so the tensionless pads (Newton
+    // iterations) give the linear pads' history within 1e-9
+    let parts = "[[load]]\ntype = \"distributed\"\nbeam = \"beam\"\nq = -5e3\ntime = { type = \"table\", t = [0.0, 0.1], value = [0.0, 1.0] }\n[[load]]\ntype = \"moving\"\nbeam = \"beam\"\nfz = -1e4\nspeed = 20.0\n[[spring]]\nbeam = \"beam\"\nx = 0.25\nx_end = 9.75\nspacing = 0.25\nk = 2e6\n";
+    let (_, linear) = run("pads_linear", &beam_on_supports(parts));
+    let (_, tensionless) = run(
+        "pads_tensionless",
+        &beam_on_supports(&parts.replace("k = 2e6\n", "k = 2e6\nk_tension = 0.0\n")),
+    );
+    let misfit = history_misfit(
+        &linear.join("t_history.csv"),
+        &tensionless.join("t_history.csv"),
+    );
+    assert!(misfit < 1e-9, "{misfit:e}");
+    // linear statics refuses a solution that stretches a tensionless pad (the beam's
+    // weight turned upward)
+    let up = beam_on_supports(
+        "[[load]]\ntype = \"distributed\"\nbeam = \"beam\"\nq = 5e3\n[[spring]]\nbeam = \"beam\"\nx = 0.25\nx_end = 9.75\nspacing = 0.25\nk = 2e6\nk_tension = 0.0\n",
+    ) + "[[analysis]]\nname = \"s\"\ntype = \"static\"\n";
+    let (code, err, _) = run_text("pads_static_up", &up);
+    assert_eq!(code, 3, "{err}");
+    assert!(err.contains("k_tension"), "{err}");
+}

@@ -6,6 +6,11 @@
 //! f = k (u_a − u_b) + c (u̇_a − u̇_b) on a, the opposite on b. Node–ground: w = [1].
 //! On `Uz`/`Ux` k is in N/m and c in N·s/m; on `Ry` k is in N·m/rad and c in N·m·s/rad.
 //! An elastic support (the seed's spring-supported end, Eq. 2-5d) is a node–ground spring.
+//!
+//! A bilinear spring ([`SpringDamper::with_tension`]) has k in compression (δ ≤ 0) and
+//! k_t when stretched (δ > 0): f = k δ or k_t δ, the tangent k or k_t (k_t = 0: a
+//! tensionless pad or support that lifts off). It is nonlinear, has no dashpot (a
+//! dashpot in parallel is a separate linear element) and K is its compression branch.
 
 use faer::MatMut;
 use fe_core::{Element, NodeDof};
@@ -19,6 +24,8 @@ pub struct SpringDamper {
     pub k: f64,
     /// Viscous damping (N·s/m or N·m·s/rad).
     pub c: f64,
+    /// Stiffness when stretched (δ > 0) of a bilinear spring (N/m or N·m/rad).
+    pub tension: Option<f64>,
 }
 
 impl SpringDamper {
@@ -40,6 +47,28 @@ impl SpringDamper {
             weights,
             k,
             c,
+            tension: None,
+        }
+    }
+
+    /// The bilinear spring of this one (no dashpot): k in compression, `k_tension` when
+    /// stretched.
+    pub fn with_tension(mut self, k_tension: f64) -> Self {
+        self.c = 0.0;
+        self.tension = Some(k_tension);
+        self
+    }
+
+    /// The stretch δ = Σ wᵢ uᵢ at the displacements `u` (element order).
+    pub fn stretch(&self, u: &[f64]) -> f64 {
+        self.weights.iter().zip(u).map(|(w, x)| w * x).sum()
+    }
+
+    /// The stiffness of the branch at stretch δ: k_t when stretched, else k.
+    fn branch(&self, delta: f64) -> f64 {
+        match self.tension {
+            Some(kt) if delta > 0.0 => kt,
+            _ => self.k,
         }
     }
 
@@ -67,6 +96,25 @@ impl Element for SpringDamper {
 
     fn damping(&self, out: MatMut<'_, f64>) {
         self.write(self.c, out);
+    }
+
+    fn internal_force(&self, s: &fe_core::ElementState, out: &mut [f64]) {
+        if self.is_linear() {
+            return fe_core::linear_internal_force(self, s, out);
+        }
+        let delta = self.stretch(s.u);
+        let f = self.branch(delta) * delta;
+        for (o, w) in out.iter_mut().zip(&self.weights) {
+            *o = w * f;
+        }
+    }
+
+    fn tangent(&self, s: &fe_core::ElementState, out: MatMut<'_, f64>) {
+        self.write(self.branch(self.stretch(s.u)), out);
+    }
+
+    fn is_linear(&self) -> bool {
+        self.tension.is_none_or(|kt| kt == self.k)
     }
 }
 
@@ -97,6 +145,46 @@ mod tests {
         let g = SpringDamper::to_ground(NodeDof::new(NodeId(0), Dof::Ry), 5.0, 0.0);
         let (k, _, c) = matrices(&g);
         assert_eq!((k[(0, 0)], c[(0, 0)]), (5.0, 0.0));
+    }
+
+    #[test]
+    fn a_bilinear_spring_has_k_in_compression_and_k_tension_when_stretched() {
+        let (a, b) = (
+            NodeDof::new(NodeId(0), Dof::Uz),
+            NodeDof::new(NodeId(1), Dof::Uz),
+        );
+        let s = SpringDamper::between(a, b, 10.0, 2.0).with_tension(0.0);
+        assert!(!s.is_linear() && s.c == 0.0);
+        let force = |u: [f64; 2]| {
+            let mut f = [0.0; 2];
+            let st = ElementState {
+                u: &u,
+                v: &[5.0, 0.0],
+                t: 0.0,
+            };
+            s.internal_force(&st, &mut f);
+            let mut k = faer::Mat::<f64>::zeros(2, 2);
+            s.tangent(&st, k.as_mut());
+            (f, k[(0, 0)])
+        };
+        // compressed (δ = −0.25): f = kδ, tangent k; stretched (δ = 0.25): no force, no
+        // stiffness
+        assert_eq!(force([0.25, 0.5]), ([-2.5, 2.5], 10.0));
+        assert_eq!(force([0.5, 0.25]), ([0.0, 0.0], 0.0));
+        let half = SpringDamper::to_ground(a, 10.0, 0.0).with_tension(4.0);
+        let mut f = [0.0];
+        half.internal_force(
+            &ElementState {
+                u: &[0.5],
+                v: &[0.0],
+                t: 0.0,
+            },
+            &mut f,
+        );
+        assert_eq!(f[0], 2.0);
+        assert!(SpringDamper::to_ground(a, 10.0, 0.0)
+            .with_tension(10.0)
+            .is_linear());
     }
 
     #[test]

@@ -303,6 +303,10 @@ pub fn build(d: &Deck, overrides: &BTreeMap<String, LayerOverride>) -> Built {
                 }
                 None => SpringDamper::to_ground(a, s.k, s.c),
             };
+            let el = match s.k_tension {
+                Some(kt) => el.with_tension(kt),
+                None => el,
+            };
             model.add_element(Box::new(el));
         }
     }

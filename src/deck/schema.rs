@@ -373,6 +373,11 @@ pub struct Spring {
     /// Damping (N·s/m, or N·m·s/rad on ry), default 0.
     #[serde(default)]
     pub c: f64,
+    /// Stiffness when stretched (N/m, or N·m/rad on ry): a bilinear spring, k in
+    /// compression and this in tension; 0 = tensionless (a pad or support that lifts off).
+    /// The stretch is δ = u(beam) − u(to), or u(beam) against the ground; compression is
+    /// δ ≤ 0, the beam moving down onto what carries it. No dashpot (c = 0).
+    pub k_tension: Option<f64>,
     /// A row of identical springs (rail pads, fasteners, bearings): one every `spacing`
     /// (m) from `x` to `x_end`, each at a node.
     pub spacing: Option<f64>,

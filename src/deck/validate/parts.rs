@@ -98,6 +98,15 @@ pub(super) fn check(c: &mut Checker, d: &Deck, beams: &Beams) {
         }
         c.non_negative(k.key("k"), s.k, "N/m or N·m/rad");
         c.non_negative(k.key("c"), s.c, "N·s/m or N·m·s/rad");
+        if let Some(kt) = s.k_tension {
+            c.non_negative(k.key("k_tension"), kt, "N/m or N·m/rad");
+            if s.c != 0.0 {
+                c.fail(
+                    k.key("c"),
+                    "a bilinear spring (`k_tension`) has no dashpot: give the damping as a separate [[spring]] with k = 0 at the same place".into(),
+                );
+            }
+        }
     }
 
     for (i, s) in d.mass.iter().enumerate() {
