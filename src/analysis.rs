@@ -70,6 +70,8 @@ pub struct TransientResult {
     pub control: Option<crate::control::ControlResult>,
     /// The amplitude spectra CSV, when asked for.
     pub spectra: Option<String>,
+    /// The Newton iterations, when the model has nonlinear elements.
+    pub newton: Option<solvers::transient::NewtonStats>,
 }
 
 /// One finished analysis with the model it ran on.

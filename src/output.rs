@@ -175,6 +175,17 @@ pub fn write_analysis(dir: &Path, r: &AnalysisResult) -> std::io::Result<Value> 
             e.insert("steps".into(), json!(tr.steps));
             e.insert("dt_s".into(), json!(tr.dt));
             e.insert("history_csv".into(), json!(tr.history_csv));
+            if let Some(n) = &tr.newton {
+                e.insert(
+                    "newton".into(),
+                    json!({
+                        "steps": n.steps,
+                        "iterations_max": n.iterations_max,
+                        "iterations_total": n.iterations_total,
+                        "converged_residual_max": num(n.residual_max),
+                    }),
+                );
+            }
             let mut pts = Map::new();
             for p in &tr.peaks {
                 let mut v = json!({

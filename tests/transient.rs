@@ -486,10 +486,20 @@ fn a_tensionless_support_that_lifts_off_carries_nothing() {
     // run equals the run without it (1e-9 of each peak)
     let load = "[[load]]\ntype = \"point\"\nbeam = \"beam\"\nx = 5.0\nfz = 1e4\n";
     let support = "[[spring]]\nbeam = \"beam\"\nx = 5.0\nk = 1e8\nk_tension = 0.0\n";
-    let (_, free) = run("lift_free", &beam_on_supports(load));
-    let (_, lifted) = run("lift_off", &beam_on_supports(&(load.to_string() + support)));
+    let (s_free, free) = run("lift_free", &beam_on_supports(load));
+    let (s, lifted) = run("lift_off", &beam_on_supports(&(load.to_string() + support)));
     let misfit = history_misfit(&free.join("t_history.csv"), &lifted.join("t_history.csv"));
     assert!(misfit < 1e-9, "{misfit:e}");
+    // Newton convergence is reported: every step solved, the branch switch corrected,
+    // each step converged to the 1e-10 tolerance; a linear model reports no Newton
+    let n = &s["analyses"]["t"]["newton"];
+    assert_eq!(n["steps"], 500, "{n}");
+    assert!(n["iterations_max"].as_u64().unwrap() >= 1, "{n}");
+    assert!(
+        n["converged_residual_max"].as_f64().unwrap() <= 1e-10,
+        "{n}"
+    );
+    assert!(s_free["analyses"]["t"].get("newton").is_none());
     // pressed down instead, the support holds: midspan nearly still (k = 1e8 N/m)
     let down = load.replace("fz = 1e4", "fz = -1e4");
     let (s, _) = run("lift_held", &beam_on_supports(&(down + support)));
@@ -516,6 +526,15 @@ fn tensionless_pads_that_stay_compressed_give_the_linear_run() {
         &tensionless.join("t_history.csv"),
     );
     assert!(misfit < 1e-9, "{misfit:e}");
+    let s: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(tensionless.join("summary.json")).unwrap())
+            .unwrap();
+    let n = &s["analyses"]["t"]["newton"];
+    assert_eq!(
+        (n["steps"].as_u64(), n["iterations_total"].as_u64()),
+        (Some(500), Some(0)),
+        "{n}"
+    );
     // linear statics refuses a solution that stretches a tensionless pad (the beam's
     // weight turned upward)
     let up = beam_on_supports(

@@ -286,6 +286,46 @@ pub struct Hooks<'a> {
     /// A checkpoint record to resume from (written by [`Checkpoints`] of the same model):
     /// the run continues after its step, bit for bit as if never stopped.
     pub resume: Option<&'a [u8]>,
+    /// Receives the Newton iterations of every step (models with nonlinear elements).
+    pub newton: Option<&'a mut NewtonStats>,
+}
+
+/// The Newton iterations of a run with nonlinear elements: the steps solved, the largest
+/// and the total number of corrections, and the largest converged relative residual.
+#[derive(Copy, Clone, Debug, Default, PartialEq)]
+pub struct NewtonStats {
+    /// Steps solved by Newton iterations.
+    pub steps: usize,
+    /// Most corrections in one step (0: the linear predictor already balanced it).
+    pub iterations_max: usize,
+    /// Corrections over the run.
+    pub iterations_total: usize,
+    /// Largest relative residual at convergence.
+    pub residual_max: f64,
+}
+
+impl NewtonStats {
+    fn record(&mut self, iterations: usize, residual: f64) {
+        self.steps += 1;
+        self.iterations_max = self.iterations_max.max(iterations);
+        self.iterations_total += iterations;
+        self.residual_max = self.residual_max.max(residual);
+    }
+
+    fn state(&self) -> [f64; 4] {
+        [
+            self.steps as f64,
+            self.iterations_max as f64,
+            self.iterations_total as f64,
+            self.residual_max,
+        ]
+    }
+
+    fn restore(&mut self, s: [f64; 4]) {
+        (self.steps, self.iterations_max, self.iterations_total) =
+            (s[0] as usize, s[1] as usize, s[2] as usize);
+        self.residual_max = s[3];
+    }
 }
 
 /// The state at t = 0: f(0) into `f0`; with a coupling, u replaced by the static
@@ -354,6 +394,7 @@ pub fn integrate_coupled(
         mut controller,
         mut checkpoints,
         resume,
+        newton: mut newton_stats,
     } = hooks;
     let (n, dt, steps) = (u0.len(), grid.dt, grid.steps);
     if !(dt.is_finite() && dt > 0.0) {
@@ -369,7 +410,7 @@ pub fn integrate_coupled(
     let mut vt = vec![0.0; n];
     let mut a = vec![0.0; n];
     let fused = one_pattern(&sys);
-    let mut bound_state = [0.0; 2];
+    let mut bound_state = [0.0; 6];
     let first = match resume {
         Some(record) => {
             let parts = Parts {
@@ -410,8 +451,18 @@ pub fn integrate_coupled(
     let mut bound = newton
         .is_none()
         .then(|| EnergyBound::new(sys.k, sys.m, &u, &v));
-    if let (Some(b), true) = (bound.as_mut(), resume.is_some()) {
-        b.restore(bound_state);
+    if resume.is_some() {
+        if let Some(b) = bound.as_mut() {
+            b.restore([bound_state[0], bound_state[1]]);
+        }
+        if let Some(st) = newton_stats.as_deref_mut() {
+            st.restore([
+                bound_state[2],
+                bound_state[3],
+                bound_state[4],
+                bound_state[5],
+            ]);
+        }
     }
     let nc = coupling.as_deref().map_or(0, |c| c.contacts());
     let mut contact = Contacts::new(n, nc, coupling.is_some());
@@ -475,23 +526,27 @@ pub fn integrate_coupled(
         // rhs now holds a_{n+1} of the linear part; Newton corrects it
         if let Some((nl, ws)) = newton.as_mut() {
             let f_f: &[f64] = &f_new;
-            ws.iterate(
-                sys,
-                *nl,
-                p,
-                dt,
-                t,
-                (&u, &v, &a),
-                (f_f, &f_old),
-                &h,
-                &mut rhs,
-            )
-            .map_err(|(residual, iterations)| TransientError::NewtonFailed {
-                step,
-                time: t,
-                residual,
-                iterations,
-            })?;
+            let (iterations, residual) = ws
+                .iterate(
+                    sys,
+                    *nl,
+                    p,
+                    dt,
+                    t,
+                    (&u, &v, &a),
+                    (f_f, &f_old),
+                    &h,
+                    &mut rhs,
+                )
+                .map_err(|(residual, iterations)| TransientError::NewtonFailed {
+                    step,
+                    time: t,
+                    residual,
+                    iterations,
+                })?;
+            if let Some(st) = newton_stats.as_deref_mut() {
+                st.record(iterations, residual);
+            }
         }
         let mut finite = true;
         // the work of the loads over the step, Δu·(f_n + f_{n+1})/2; tmp keeps Δu
@@ -534,12 +589,14 @@ pub fn integrate_coupled(
                 controller: controller.as_deref_mut(),
                 obs: &mut *obs,
             };
-            let energy = bound.as_ref().map_or([0.0; 2], |b| b.state());
+            let [e0, e1] = bound.as_ref().map_or([0.0; 2], |b| b.state());
+            let [n0, n1, n2, n3] = newton_stats.as_deref().map_or([0.0; 4], |st| st.state());
+            let extra = [e0, e1, n0, n1, n2, n3];
             write_checkpoint(
                 ck,
                 &mut record,
                 (step, t),
-                ([&u, &v, &a, &f_old], &energy),
+                ([&u, &v, &a, &f_old], &extra),
                 parts,
             )?;
         }
@@ -646,12 +703,13 @@ fn effective_matrix(sys: System, p: AlphaParams, dt: f64) -> (SpMat, f64) {
     (h, ck)
 }
 
-/// Restores a checkpoint record: the structure's state (u, v, a, f), then the
+/// Restores a checkpoint record: the structure's state (u, v, a, f) with the energy
+/// bound's (supplied, budget) and the Newton statistics, then the
 /// coupling's (prepared for Δt again), the controller's and the observers'; returns the
 /// step it was written at.
 fn resume_from(
     record: &[u8],
-    (state, energy): ([&mut Vec<f64>; 4], &mut [f64; 2]),
+    (state, extra): ([&mut Vec<f64>; 4], &mut [f64; 6]),
     parts: Parts,
     p: AlphaParams,
     dt: f64,
@@ -666,7 +724,7 @@ fn resume_from(
     for x in state {
         r.f64s_into(x).map_err(setup)?;
     }
-    r.f64s_into(energy).map_err(setup)?;
+    r.f64s_into(extra).map_err(setup)?;
     if let Some(cp) = parts.coupling {
         cp.restore_state(&mut r).map_err(setup)?;
         cp.prepare(p, dt).map_err(SolveError::BadRequest)?;
@@ -683,13 +741,14 @@ fn resume_from(
     Ok(step)
 }
 
-/// Writes the checkpoint of step `step` (time t): the structure's state (u, v, a, f),
+/// Writes the checkpoint of step `step` (time t): the structure's state (u, v, a, f)
+/// with the energy bound's and the Newton statistics,
 /// then the coupling's, the controller's and the observers', to the sink.
 fn write_checkpoint(
     ck: &mut Checkpoints,
     record: &mut StateWriter,
     (step, t): (usize, f64),
-    (state, energy): ([&Vec<f64>; 4], &[f64; 2]),
+    (state, extra): ([&Vec<f64>; 4], &[f64; 6]),
     parts: Parts,
 ) -> Result<(), TransientError> {
     let out = |message: String| TransientError::Output {
@@ -702,7 +761,7 @@ fn write_checkpoint(
     for x in state {
         record.f64s(x);
     }
-    record.f64s(energy);
+    record.f64s(extra);
     if let Some(cp) = parts.coupling {
         cp.save_state(record).map_err(out)?;
     }
@@ -750,7 +809,7 @@ impl Newton {
         (f_new, f_old): (&[f64], &[f64]),
         h_lin: &SpMat,
         a1: &mut [f64],
-    ) -> Result<(), (f64, usize)> {
+    ) -> Result<(usize, f64), (f64, usize)> {
         let (af, am) = (p.alpha_f, p.alpha_m);
         let ck = (1.0 - af) * p.beta * dt * dt;
         let tf = t - af * dt;
@@ -779,7 +838,7 @@ impl Newton {
             }
             rel = norm(&self.r) / (scale + inertia + elastic).max(f64::MIN_POSITIVE);
             if rel <= nl.tol {
-                return Ok(());
+                return Ok((iter, rel));
             }
             if iter == nl.max_iter || !rel.is_finite() {
                 break;

@@ -143,7 +143,7 @@ pub(super) fn run(run: &Run, warnings: &mut Vec<String>) -> Result<Outcome, RunE
         list.push(s);
     }
     let mut obs = crate::transient::Observers(list);
-    let (res, vehicle, control) = match (integrator, modes) {
+    let (res, vehicle, control, newton) = match (integrator, modes) {
         (IntegratorSpec::Modal, Some(nm)) => {
             let spec = ModalSpec {
                 modes: *nm as usize,
@@ -152,7 +152,7 @@ pub(super) fn run(run: &Run, warnings: &mut Vec<String>) -> Result<Outcome, RunE
                 static_correction: *static_correction,
             };
             let r = modal_superposition(run, &m, spec, grid, &mut loads, &mut obs)?;
-            (r, None, None)
+            (r, None, None, None)
         }
         _ => {
             let parts = DirectParts {
@@ -165,7 +165,8 @@ pub(super) fn run(run: &Run, warnings: &mut Vec<String>) -> Result<Outcome, RunE
                 resume: resume.as_ref().map(|r| r.1.as_slice()),
                 out,
             };
-            direct_integration(run, (sys, params, grid), &mut loads, &mut obs, parts)?
+            let o = direct_integration(run, (sys, params, grid), &mut loads, &mut obs, parts)?;
+            (o.result, o.vehicle, o.control, o.newton)
         }
     };
     drop(obs);
@@ -196,6 +197,7 @@ pub(super) fn run(run: &Run, warnings: &mut Vec<String>) -> Result<Outcome, RunE
         vehicle,
         control,
         spectra,
+        newton,
     })))
 }
 
@@ -281,12 +283,14 @@ struct DirectParts<'a> {
     out: &'a std::path::Path,
 }
 
-/// The integration's outcome with the vehicles' and the controller's results.
-type DirectOutcome = (
-    Result<usize, solvers::transient::TransientError>,
-    Option<crate::train::VehicleResult>,
-    Option<crate::control::ControlResult>,
-);
+/// The integration's outcome with the vehicles' and the controller's results and the
+/// Newton iterations.
+struct DirectOutcome {
+    result: Result<usize, solvers::transient::TransientError>,
+    vehicle: Option<crate::train::VehicleResult>,
+    control: Option<crate::control::ControlResult>,
+    newton: Option<solvers::transient::NewtonStats>,
+}
 
 /// Direct integration by the generalized-α family, with the deck's trains, controller
 /// and checkpoints.
@@ -357,6 +361,10 @@ fn direct_integration(
         crate::checkpoint::write(parts.checkpoint, &run.opts.deck_hash, name, step, record)
     };
     let zeros = vec![0.0; run.dofs.n_eq()];
+    let mut newton = run
+        .asm
+        .has_nonlinear()
+        .then(solvers::transient::NewtonStats::default);
     let hooks = solvers::transient::Hooks {
         coupling: tc
             .as_mut()
@@ -372,6 +380,7 @@ fn direct_integration(
                 sink: &mut sink,
             }),
         resume: parts.resume,
+        newton: newton.as_mut(),
     };
     let r = solvers::transient::integrate_coupled(
         sys,
@@ -390,7 +399,12 @@ fn direct_integration(
     };
     let vehicle = tc.map(|t| t.finish()).transpose().map_err(io)?;
     let control = ctl.map(|c| c.finish()).transpose().map_err(io)?;
-    Ok((r, vehicle, control))
+    Ok(DirectOutcome {
+        result: r,
+        vehicle,
+        control,
+        newton,
+    })
 }
 
 /// The checkpoint file of an analysis, the state to resume from (when restarting) and
