@@ -866,15 +866,9 @@ fn norm(x: &[f64]) -> f64 {
 
 #[cfg(test)]
 mod tests {
+    use super::tests_support::{NoLoad, States};
     use super::*;
     use crate::eigen::test_problems::bar;
-
-    struct NoLoad;
-    impl LoadHistory for NoLoad {
-        fn load_into(&mut self, _t: f64, f: &mut [f64]) {
-            f.fill(0.0);
-        }
-    }
 
     /// Records ½vᵀMv + ½uᵀKu, or u at one DOF.
     struct Energy<'a> {
@@ -937,31 +931,6 @@ mod tests {
             .map(|e| (e - e0).abs() / e0)
             .fold(0.0, f64::max);
         assert!(drift < 1e-10, "energy drift {drift:e}");
-    }
-
-    /// Records every state; its only state for a checkpoint is the count of steps seen.
-    struct States(Vec<Vec<f64>>);
-    impl StepObserver for States {
-        fn observe(
-            &mut self,
-            _s: usize,
-            _t: f64,
-            u: &[f64],
-            v: &[f64],
-            a: &[f64],
-        ) -> Result<(), String> {
-            self.0.push([u, v, a].concat());
-            Ok(())
-        }
-        fn save_state(&mut self, w: &mut StateWriter) -> Result<(), String> {
-            w.usize(self.0.len());
-            Ok(())
-        }
-        fn restore_state(&mut self, r: &mut StateReader<'_>) -> Result<(), String> {
-            let n = r.usize()?;
-            self.0.truncate(n);
-            Ok(())
-        }
     }
 
     /// A harmonic load on one DOF (the loop's f_old must come back from the checkpoint).
@@ -1232,44 +1201,6 @@ mod tests {
         }
     }
 
-    /// Test elements: a unit-DOF mass and a hardening spring to ground f = k u + k₃ u³.
-    #[derive(Debug)]
-    struct Mass(fe_core::NodeDof, f64);
-    impl fe_core::Element for Mass {
-        fn kind(&self) -> &'static str {
-            "mass"
-        }
-        fn dofs(&self) -> &[fe_core::NodeDof] {
-            std::slice::from_ref(&self.0)
-        }
-        fn stiffness(&self, _out: MatMut<'_, f64>) {}
-        fn mass(&self, mut out: MatMut<'_, f64>) {
-            out[(0, 0)] = self.1;
-        }
-    }
-    #[derive(Debug)]
-    struct Cubic(fe_core::NodeDof, f64, f64);
-    impl fe_core::Element for Cubic {
-        fn kind(&self) -> &'static str {
-            "cubic spring"
-        }
-        fn dofs(&self) -> &[fe_core::NodeDof] {
-            std::slice::from_ref(&self.0)
-        }
-        fn stiffness(&self, mut out: MatMut<'_, f64>) {
-            out[(0, 0)] = self.1;
-        }
-        fn internal_force(&self, s: &fe_core::ElementState, out: &mut [f64]) {
-            out[0] = self.1 * s.u[0] + self.2 * s.u[0].powi(3);
-        }
-        fn tangent(&self, s: &fe_core::ElementState, mut out: MatMut<'_, f64>) {
-            out[(0, 0)] = self.1 + 3.0 * self.2 * s.u[0] * s.u[0];
-        }
-        fn is_linear(&self) -> bool {
-            false
-        }
-    }
-
     /// u'' + (k u + k₃u³)/m = 0 by RK4 (the reference).
     fn duffing_rk4(k: f64, k3: f64, m: f64, u0: f64, t: f64, steps: usize) -> f64 {
         let h = t / steps as f64;
@@ -1292,38 +1223,14 @@ mod tests {
         steps: usize,
         max_iter: usize,
     ) -> Result<Vec<f64>, TransientError> {
-        let mut model = fe_core::Model::default();
-        let node = model.add_node(0.0, 0.0);
-        let d = fe_core::NodeDof::new(node, fe_core::Dof::Uz);
-        model.add_element(Box::new(Mass(d, 2.0)));
-        model.add_element(Box::new(Cubic(d, 50.0, k3)));
-        let dofs = fe_core::DofMap::build(&model).unwrap();
-        let asm = fe_core::Assembler::new(&model, &dofs).unwrap();
-        let k = asm.assemble(&model, fe_core::Coeffs::STIFFNESS);
-        let m = asm.assemble(&model, fe_core::Coeffs::MASS);
-        let c = asm.assemble(&model, fe_core::Coeffs::DAMPING);
-        let nl = Nonlinear {
-            model: &model,
-            asm: &asm,
-            tol: 1e-12,
-            max_iter,
-        };
-        let mut obs = Tip(Vec::new(), 0);
-        integrate(
-            System {
-                k: &k,
-                m: &m,
-                c: &c,
-                nonlinear: Some(nl),
-            },
-            AlphaParams::newmark(0.25, 0.5),
-            TimeGrid { dt, steps },
-            &[0.3],
-            &[0.0],
-            &mut NoLoad,
-            &mut obs,
+        let mut states = States(Vec::new());
+        let grid = TimeGrid { dt, steps };
+        super::tests_support::Duffing::new(k3).run(
+            (grid, max_iter),
+            &mut states,
+            Hooks::default(),
         )?;
-        Ok(obs.0)
+        Ok(states.0.iter().map(|s| s[0]).collect())
     }
 
     #[test]
@@ -1359,6 +1266,186 @@ mod tests {
                 assert!((time - 1e-3).abs() < 1e-15 && residual > 1e-12);
             }
             other => panic!("{other:?}"),
+        }
+    }
+}
+
+#[cfg(test)]
+mod newton_restart {
+    use super::tests_support::*;
+    use super::*;
+
+    #[test]
+    fn a_newton_run_resumed_from_a_checkpoint_continues_bit_for_bit() {
+        // the Duffing oscillator (Newton every step), 300 steps with checkpoints every
+        // 100: resumed from the step-100 record, the states of steps 101..300 and the
+        // Newton statistics equal the uninterrupted run's
+        let duffing = Duffing::new(2000.0);
+        let grid = TimeGrid {
+            dt: 1e-3,
+            steps: 300,
+        };
+        let mut records: Vec<Vec<u8>> = Vec::new();
+        let mut sink = |_: usize, r: &[u8]| {
+            records.push(r.to_vec());
+            Ok(())
+        };
+        let (mut full, mut full_stats) = (States(Vec::new()), NewtonStats::default());
+        duffing
+            .run(
+                (grid, 25),
+                &mut full,
+                Hooks {
+                    checkpoints: Some(Checkpoints {
+                        every: 100,
+                        sink: &mut sink,
+                    }),
+                    newton: Some(&mut full_stats),
+                    ..Default::default()
+                },
+            )
+            .unwrap();
+        assert_eq!(full_stats.steps, 300);
+        assert!(full_stats.iterations_total >= 300, "{full_stats:?}");
+        let mut resumed = States(full.0[..=100].to_vec());
+        let mut stats = NewtonStats::default();
+        duffing
+            .run(
+                (grid, 25),
+                &mut resumed,
+                Hooks {
+                    resume: Some(&records[0]),
+                    newton: Some(&mut stats),
+                    ..Default::default()
+                },
+            )
+            .unwrap();
+        assert_eq!(resumed.0.len(), full.0.len());
+        for (a, b) in resumed.0.iter().zip(&full.0) {
+            assert!(a.iter().zip(b).all(|(x, y)| x.to_bits() == y.to_bits()));
+        }
+        assert_eq!(stats, full_stats);
+    }
+}
+
+#[cfg(test)]
+mod tests_support {
+    use super::*;
+
+    /// A point mass of 2 kg on a cubic spring f = 50u + k₃u³ from u = 0.3 m at rest.
+    pub struct Duffing {
+        model: fe_core::Model,
+        dofs: fe_core::DofMap,
+    }
+
+    #[derive(Debug)]
+    struct Mass(fe_core::NodeDof, f64);
+    impl fe_core::Element for Mass {
+        fn kind(&self) -> &'static str {
+            "mass"
+        }
+        fn dofs(&self) -> &[fe_core::NodeDof] {
+            std::slice::from_ref(&self.0)
+        }
+        fn stiffness(&self, _: MatMut<'_, f64>) {}
+        fn mass(&self, mut out: MatMut<'_, f64>) {
+            out[(0, 0)] = self.1;
+        }
+    }
+
+    #[derive(Debug)]
+    struct Cubic(fe_core::NodeDof, f64, f64);
+    impl fe_core::Element for Cubic {
+        fn kind(&self) -> &'static str {
+            "cubic spring"
+        }
+        fn dofs(&self) -> &[fe_core::NodeDof] {
+            std::slice::from_ref(&self.0)
+        }
+        fn stiffness(&self, mut out: MatMut<'_, f64>) {
+            out[(0, 0)] = self.1;
+        }
+        fn internal_force(&self, s: &fe_core::ElementState, out: &mut [f64]) {
+            out[0] = self.1 * s.u[0] + self.2 * s.u[0].powi(3);
+        }
+        fn tangent(&self, s: &fe_core::ElementState, mut out: MatMut<'_, f64>) {
+            out[(0, 0)] = self.1 + 3.0 * self.2 * s.u[0] * s.u[0];
+        }
+        fn is_linear(&self) -> bool {
+            false
+        }
+    }
+
+    /// Records every state; its only state for a checkpoint is the count of steps seen.
+    pub struct States(pub Vec<Vec<f64>>);
+    impl StepObserver for States {
+        fn observe(
+            &mut self,
+            _s: usize,
+            _t: f64,
+            u: &[f64],
+            v: &[f64],
+            a: &[f64],
+        ) -> Result<(), String> {
+            self.0.push([u, v, a].concat());
+            Ok(())
+        }
+        fn save_state(&mut self, w: &mut StateWriter) -> Result<(), String> {
+            w.usize(self.0.len());
+            Ok(())
+        }
+        fn restore_state(&mut self, r: &mut StateReader<'_>) -> Result<(), String> {
+            let n = r.usize()?;
+            self.0.truncate(n);
+            Ok(())
+        }
+    }
+
+    /// No load.
+    pub struct NoLoad;
+    impl LoadHistory for NoLoad {
+        fn load_into(&mut self, _t: f64, f: &mut [f64]) {
+            f.fill(0.0);
+        }
+    }
+
+    impl Duffing {
+        pub fn new(k3: f64) -> Self {
+            let mut model = fe_core::Model::default();
+            let node = model.add_node(0.0, 0.0);
+            let d = fe_core::NodeDof::new(node, fe_core::Dof::Uz);
+            model.add_element(Box::new(Mass(d, 2.0)));
+            model.add_element(Box::new(Cubic(d, 50.0, k3)));
+            let dofs = fe_core::DofMap::build(&model).unwrap();
+            Self { model, dofs }
+        }
+
+        /// Newmark (¼, ½) with Newton (1e-12, at most `max_iter` iterations), the states
+        /// (u, v, a) recorded into `states`.
+        pub fn run(
+            &self,
+            (grid, max_iter): (TimeGrid, usize),
+            states: &mut States,
+            hooks: Hooks,
+        ) -> Result<usize, TransientError> {
+            let asm = fe_core::Assembler::new(&self.model, &self.dofs).unwrap();
+            let k = asm.assemble(&self.model, fe_core::Coeffs::STIFFNESS);
+            let m = asm.assemble(&self.model, fe_core::Coeffs::MASS);
+            let c = asm.assemble(&self.model, fe_core::Coeffs::DAMPING);
+            let nl = Nonlinear {
+                model: &self.model,
+                asm: &asm,
+                tol: 1e-12,
+                max_iter,
+            };
+            let sys = System {
+                k: &k,
+                m: &m,
+                c: &c,
+                nonlinear: Some(nl),
+            };
+            let p = AlphaParams::newmark(0.25, 0.5);
+            integrate_coupled(sys, p, grid, (&[0.3], &[0.0]), &mut NoLoad, states, hooks)
         }
     }
 }
