@@ -410,7 +410,7 @@ pub fn integrate_coupled(
     let mut vt = vec![0.0; n];
     let mut a = vec![0.0; n];
     let fused = one_pattern(&sys);
-    let mut bound_state = [0.0; 6];
+    let (mut energy_state, mut newton_state) = ([0.0; 2], [0.0; 4]);
     let first = match resume {
         Some(record) => {
             let parts = Parts {
@@ -420,7 +420,11 @@ pub fn integrate_coupled(
             };
             resume_from(
                 record,
-                ([&mut u, &mut v, &mut a, &mut f_old], &mut bound_state),
+                (
+                    [&mut u, &mut v, &mut a, &mut f_old],
+                    &mut energy_state,
+                    &mut newton_state,
+                ),
                 parts,
                 p,
                 dt,
@@ -453,15 +457,10 @@ pub fn integrate_coupled(
         .then(|| EnergyBound::new(sys.k, sys.m, &u, &v));
     if resume.is_some() {
         if let Some(b) = bound.as_mut() {
-            b.restore([bound_state[0], bound_state[1]]);
+            b.restore(energy_state);
         }
         if let Some(st) = newton_stats.as_deref_mut() {
-            st.restore([
-                bound_state[2],
-                bound_state[3],
-                bound_state[4],
-                bound_state[5],
-            ]);
+            st.restore(newton_state);
         }
     }
     let nc = coupling.as_deref().map_or(0, |c| c.contacts());
@@ -589,14 +588,13 @@ pub fn integrate_coupled(
                 controller: controller.as_deref_mut(),
                 obs: &mut *obs,
             };
-            let [e0, e1] = bound.as_ref().map_or([0.0; 2], |b| b.state());
-            let [n0, n1, n2, n3] = newton_stats.as_deref().map_or([0.0; 4], |st| st.state());
-            let extra = [e0, e1, n0, n1, n2, n3];
+            let energy = bound.as_ref().map_or([0.0; 2], |b| b.state());
+            let newton = newton_stats.as_deref().map_or([0.0; 4], |st| st.state());
             write_checkpoint(
                 ck,
                 &mut record,
                 (step, t),
-                ([&u, &v, &a, &f_old], &extra),
+                ([&u, &v, &a, &f_old], &energy, &newton),
                 parts,
             )?;
         }
@@ -709,7 +707,7 @@ fn effective_matrix(sys: System, p: AlphaParams, dt: f64) -> (SpMat, f64) {
 /// step it was written at.
 fn resume_from(
     record: &[u8],
-    (state, extra): ([&mut Vec<f64>; 4], &mut [f64; 6]),
+    (state, energy, newton): ([&mut Vec<f64>; 4], &mut [f64; 2], &mut [f64; 4]),
     parts: Parts,
     p: AlphaParams,
     dt: f64,
@@ -724,7 +722,8 @@ fn resume_from(
     for x in state {
         r.f64s_into(x).map_err(setup)?;
     }
-    r.f64s_into(extra).map_err(setup)?;
+    r.f64s_into(energy).map_err(setup)?;
+    r.f64s_into(newton).map_err(setup)?;
     if let Some(cp) = parts.coupling {
         cp.restore_state(&mut r).map_err(setup)?;
         cp.prepare(p, dt).map_err(SolveError::BadRequest)?;
@@ -748,7 +747,7 @@ fn write_checkpoint(
     ck: &mut Checkpoints,
     record: &mut StateWriter,
     (step, t): (usize, f64),
-    (state, extra): ([&Vec<f64>; 4], &[f64; 6]),
+    (state, energy, newton): ([&Vec<f64>; 4], &[f64; 2], &[f64; 4]),
     parts: Parts,
 ) -> Result<(), TransientError> {
     let out = |message: String| TransientError::Output {
@@ -761,7 +760,8 @@ fn write_checkpoint(
     for x in state {
         record.f64s(x);
     }
-    record.f64s(extra);
+    record.f64s(energy);
+    record.f64s(newton);
     if let Some(cp) = parts.coupling {
         cp.save_state(record).map_err(out)?;
     }

@@ -157,13 +157,18 @@ pub(super) fn run(run: &Run, warnings: &mut Vec<String>) -> Result<Outcome, RunE
         _ => {
             let parts = DirectParts {
                 model,
-                trains,
-                contact: *contact,
+                trains: crate::train::TrainRun {
+                    names: trains,
+                    speed: *speed,
+                    duration: *duration,
+                    mode: *contact,
+                },
                 controller: controller.as_deref(),
                 frames,
                 checkpoint: &ckpt,
                 resume: resume.as_ref().map(|r| r.1.as_slice()),
                 out,
+                every: *output_every as usize,
             };
             let o = direct_integration(run, (sys, params, grid), &mut loads, &mut obs, parts)?;
             (o.result, o.vehicle, o.control, o.newton)
@@ -274,13 +279,14 @@ fn modal_superposition(
 /// resume from and the output folder.
 struct DirectParts<'a> {
     model: crate::deck::ModelView<'a>,
-    trains: &'a [String],
-    contact: Option<crate::deck::ContactOverride>,
+    trains: crate::train::TrainRun<'a>,
     controller: Option<&'a str>,
     frames: Option<crate::vtk::VehicleFrames>,
     checkpoint: &'a std::path::Path,
     resume: Option<&'a [u8]>,
     out: &'a std::path::Path,
+    /// Steps between written rows of the streamed files.
+    every: usize,
 }
 
 /// The integration's outcome with the vehicles' and the controller's results and the
@@ -305,30 +311,14 @@ fn direct_integration(
     obs: &mut crate::transient::Observers,
     parts: DirectParts,
 ) -> Result<DirectOutcome, RunError> {
-    let Analysis::Transient {
-        speed,
-        duration,
-        output_every,
-        ..
-    } = run.a
-    else {
-        return Err(run.fail("not a transient analysis".into()));
-    };
-    let (out, name) = (parts.out, &run.name);
-    let every = *output_every as usize;
-    let mut tc = match parts.trains.is_empty() {
+    let (out, name, every) = (parts.out, &run.name, parts.every);
+    let mut tc = match parts.trains.names.is_empty() {
         true => None,
         false => {
-            let train_run = crate::train::TrainRun {
-                names: parts.trains,
-                speed: *speed,
-                duration: *duration,
-                mode: parts.contact,
-            };
             let vfile = format!("{name}_vehicle.csv");
             let coupling = crate::train::TrackCoupling::new(
                 parts.model,
-                &train_run,
+                &parts.trains,
                 StreamSpec {
                     path: &out.join(&vfile),
                     file: vfile.clone(),
