@@ -282,6 +282,8 @@ struct LateralChannels {
     coupled: bool,
     rail_y: Vec<f64>,
     rail_vy: Vec<f64>,
+    /// The rails' lateral displacement at the balance point of the step tried.
+    rail_y_next: Vec<f64>,
     w0v: Vec<f64>,
     /// Largest |Y| (N) and |Y/Q| per wheel.
     peaks: Vec<(f64, f64)>,
@@ -463,6 +465,7 @@ impl TrackCoupling {
             coupled: track.right_rail.is_some(),
             rail_y: vec![0.0; nc],
             rail_vy: vec![0.0; nc],
+            rail_y_next: vec![0.0; nc],
             w0v: vec![0.0; nc],
             peaks: vec![(0.0, 0.0); nc],
             y: vec![0.0; nb],
@@ -672,7 +675,7 @@ impl PointCoupling for TrackCoupling {
         self.fleet.prepare(p, dt).map_err(|e| e.to_string())
     }
 
-    fn advance(
+    fn try_step(
         &mut self,
         step: usize,
         t_f: f64,
@@ -688,14 +691,12 @@ impl PointCoupling for TrackCoupling {
                 .map_err(|e| e.to_string())?;
         }
         let Some(l) = self.lateral.as_mut().filter(|l| l.coupled) else {
-            p.copy_from_slice(
-                self.fleet
-                    .advance(step, t_f, w0, s)
-                    .map_err(|e| e.to_string())?,
-            );
-            return self
-                .record(step, step as f64 * self.dt)
-                .map_err(|e| format!("cannot write the vehicle history: {e}"));
+            let pv = self
+                .fleet
+                .try_step(step, t_f, w0, s)
+                .map_err(|e| e.to_string())?;
+            p.copy_from_slice(pv);
+            return Ok(());
         };
         // the vertical contacts with the rails' vertical response to the lateral forces
         p[nv..].copy_from_slice(self.fleet.lateral());
@@ -704,14 +705,23 @@ impl PointCoupling for TrackCoupling {
         }
         let pv = self
             .fleet
-            .advance(step, t_f, &l.w0v, s.submatrix(0, 0, nv, nv))
+            .try_step(step, t_f, &l.w0v, s.submatrix(0, 0, nv, nv))
             .map_err(|e| e.to_string())?;
         p[..nv].copy_from_slice(pv);
-        // the rails' lateral displacement at this balance point, and its rate
+        // the rails' lateral displacement at this balance point
         for j in 0..nv {
-            let y = w0[nv + j] - (0..2 * nv).map(|k| s[(nv + j, k)] * p[k]).sum::<f64>();
-            l.rail_vy[j] = (y - l.rail_y[j]) / self.dt;
-            l.rail_y[j] = y;
+            l.rail_y_next[j] = w0[nv + j] - (0..2 * nv).map(|k| s[(nv + j, k)] * p[k]).sum::<f64>();
+        }
+        Ok(())
+    }
+
+    fn commit(&mut self, step: usize) -> Result<(), String> {
+        self.fleet.commit();
+        if let Some(l) = self.lateral.as_mut().filter(|l| l.coupled) {
+            for ((y, vy), &y1) in l.rail_y.iter_mut().zip(&mut l.rail_vy).zip(&l.rail_y_next) {
+                *vy = (y1 - *y) / self.dt;
+                *y = y1;
+            }
         }
         self.record(step, step as f64 * self.dt)
             .map_err(|e| format!("cannot write the vehicle history: {e}"))

@@ -462,22 +462,6 @@ fn beam_on_supports(extra: &str) -> String {
     )
 }
 
-/// The largest difference between two runs' histories, over the largest |value|.
-fn history_misfit(a: &std::path::Path, b: &std::path::Path) -> f64 {
-    let (ha, hb) = (history(a), history(b));
-    let mut worst = 0.0f64;
-    for (col, x) in &ha {
-        let y = &hb[col];
-        let peak = x.iter().fold(0.0f64, |m, v| m.max(v.abs())).max(1e-300);
-        let d = x
-            .iter()
-            .zip(y)
-            .fold(0.0f64, |m, (p, q)| m.max((p - q).abs()));
-        worst = worst.max(d / peak);
-    }
-    worst
-}
-
 #[test]
 fn a_tensionless_support_that_lifts_off_carries_nothing() {
     // issue 19 (a nonlinear element under moving loads): a tensionless midspan support

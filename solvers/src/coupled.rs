@@ -7,6 +7,11 @@
 //! its own step together with the contact laws given w₀ and S: the coupled step is
 //! monolithic, and H is never refactored. The columns H⁻¹ e_d for the rail DOFs d under
 //! the contacts are computed once each (one substitution) and kept while memory allows.
+//!
+//! A structure with nonlinear elements is linearised by its Newton iterations: each
+//! correction is the same coupled step on the tangent H (its columns recomputed,
+//! [`Influence::clear`]) with the subsystem tried again ([`PointCoupling::try_step`]) from
+//! the state of its last committed step.
 
 use crate::{SolveError, SymmetricFactor};
 use faer::{Mat, MatMut, MatRef};
@@ -47,9 +52,11 @@ pub trait PointCoupling {
     fn equilibrate(&mut self, w0: &[f64], s: MatRef<'_, f64>, p: &mut [f64]) -> Result<(), String>;
     /// Fixes the integrator and Δt (s) before the first step.
     fn prepare(&mut self, p: AlphaParams, dt: f64) -> Result<(), String>;
-    /// Advances the subsystem to the balance point t_f of step `step` given the free
-    /// rail displacement w₀ and the flexibility S; writes P.
-    fn advance(
+    /// Tries step `step` of the subsystem, to the balance point t_f, given the free rail
+    /// displacement w₀ and the flexibility S; writes P. It may be tried again with
+    /// other w₀ and S (a nonlinear structure iterates), each try from the state of the
+    /// last committed step.
+    fn try_step(
         &mut self,
         step: usize,
         t_f: f64,
@@ -57,6 +64,10 @@ pub trait PointCoupling {
         s: MatRef<'_, f64>,
         p: &mut [f64],
     ) -> Result<(), String>;
+
+    /// Accepts the last try of step `step` (s at its end, time t): the subsystem moves
+    /// on (and writes its output).
+    fn commit(&mut self, step: usize) -> Result<(), String>;
 
     /// Appends the subsystem's state to a checkpoint; by default it cannot be.
     fn save_state(&mut self, _: &mut fe_core::StateWriter) -> Result<(), String> {
@@ -83,6 +94,9 @@ pub struct Influence {
     n: usize,
     /// The slots of each site's entries in this step.
     site_slots: Vec<[usize; 4]>,
+    /// Slots holding columns of the present matrix (the rest are spare, see
+    /// [`Influence::clear`]).
+    used: usize,
     /// Columns computed so far (substitutions made).
     pub computed: usize,
 }
@@ -97,8 +111,16 @@ impl Influence {
             budget: (bytes / (8 * n.max(1))).max(64),
             n,
             site_slots: Vec::new(),
+            used: 0,
             computed: 0,
         }
+    }
+
+    /// Forgets every column (the matrix was refactored with other values, a Newton
+    /// tangent); their storage is kept for the next ones.
+    pub fn clear(&mut self) {
+        self.index.clear();
+        self.used = 0;
     }
 
     /// Makes sure the columns of every equation of `sites` are present and notes their
@@ -121,8 +143,12 @@ impl Influence {
     /// Computes the column of `eq` into a new slot, or into the least recently used one
     /// not needed in this step when the budget is spent; returns the slot.
     fn fill(&mut self, fac: &mut SymmetricFactor, eq: usize) -> usize {
-        let slot = if self.slots.len() < self.budget {
+        let slot = if self.used < self.slots.len() {
+            self.used += 1;
+            self.used - 1
+        } else if self.slots.len() < self.budget {
             self.slots.push((vec![0.0; self.n], eq, 0));
+            self.used += 1;
             self.slots.len() - 1
         } else {
             let (k, _) = self
@@ -133,9 +159,9 @@ impl Influence {
                 .min_by_key(|(_, c)| c.2)
                 .expect("a column not used in this step");
             self.index.remove(&self.slots[k].1);
-            self.slots[k].1 = eq;
             k
         };
+        self.slots[slot].1 = eq;
         let col = &mut self.slots[slot].0;
         col.fill(0.0);
         col[eq] = 1.0;

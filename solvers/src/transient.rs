@@ -344,13 +344,8 @@ fn initial_state(
     loads.load_into(0.0, f0);
     let rhs = a;
     rhs.copy_from_slice(f0);
+    let coupled = coupling.is_some();
     if let Some(cp) = coupling {
-        if sys.nonlinear.is_some_and(|nl| nl.asm.has_nonlinear()) {
-            return Err(SolveError::BadRequest(
-                "moving contacts need a linear structure (the model has nonlinear elements)".into(),
-            )
-            .into());
-        }
         let (us, p0) = static_state(sys.k, f0, cp)?;
         *u = us;
         for (j, pj) in p0.iter().enumerate() {
@@ -360,6 +355,7 @@ fn initial_state(
         }
         cp.prepare(p, dt).map_err(SolveError::BadRequest)?;
     }
+    let loads_norm = norm(rhs);
     axpy(rhs, sys.c, v, -1.0);
     axpy(rhs, sys.k, u, -1.0);
     if let Some(nl) = sys.nonlinear {
@@ -367,6 +363,9 @@ fn initial_state(
         let mut tmp = vec![0.0; n];
         nl.asm
             .add_nonlinear_force_change(nl.model, 0.0, u, v, &mut tmp);
+        if coupled {
+            static_branches(&tmp, loads_norm)?;
+        }
         rhs.iter_mut().zip(&tmp).for_each(|(r, d)| *r -= d);
     }
     let mut mfac = SymmetricFactor::analyze(sys.m.symbolic())?;
@@ -375,10 +374,26 @@ fn initial_state(
     Ok(())
 }
 
-/// [`integrate`] with a subsystem riding on the (linear) structure through moving
+/// The static state with the vehicles standing is solved with the initial stiffness of
+/// the nonlinear elements (a bilinear spring compressed): refused when it leaves that
+/// branch somewhere, the nonlinear force change `misfit` beyond round-off of the loads
+/// (N, ‖f(0) − Nᵀ P‖ with the vehicles' weight).
+fn static_branches(misfit: &[f64], fref: f64) -> Result<(), SolveError> {
+    let m = norm(misfit);
+    if m > 1e-12 * fref.max(f64::MIN_POSITIVE) {
+        return Err(SolveError::BadRequest(format!(
+            "the static state with the vehicles standing stretches bilinear springs off their compression branch (internal-force misfit {m:.3e} N against loads of {fref:.3e} N): start the trains on the rigid track before the structure"
+        )));
+    }
+    Ok(())
+}
+
+/// [`integrate`] with a subsystem riding on the structure through moving
 /// contacts ([`crate::coupled`]). With a coupling, u0 is replaced by the static
 /// equilibrium of the structure and the subsystem under f(0) (no start-up jolt), and
-/// each step is solved monolithically at the balance point without refactoring H.
+/// each step is solved monolithically at the balance point without refactoring H; with
+/// nonlinear elements too, each Newton correction is such a coupled step on the tangent,
+/// and the subsystem is committed when the step has converged.
 /// It starts from (u0, v0) at t = 0.
 pub fn integrate_coupled(
     sys: System,
@@ -447,8 +462,12 @@ pub fn integrate_coupled(
     let mut fac = SymmetricFactor::analyze(h.symbolic())?;
     fac.factor(h.as_ref())?;
     // Newton workspace (only with nonlinear elements): its own factor of the tangent
+    let nc = coupling.as_deref().map_or(0, |c| c.contacts());
     let mut newton = match sys.nonlinear {
-        Some(nl) if nl.asm.has_nonlinear() => Some((nl, Newton::new(&h)?)),
+        Some(nl) if nl.asm.has_nonlinear() => {
+            let contacts = coupling.is_some().then(|| Contacts::new(n, nc, true));
+            Some((nl, Newton::new(&h, contacts)?))
+        }
         _ => None,
     };
     // K holds only the initial stiffness of nonlinear elements: no bound for them
@@ -463,7 +482,6 @@ pub fn integrate_coupled(
             st.restore(newton_state);
         }
     }
-    let nc = coupling.as_deref().map_or(0, |c| c.contacts());
     let mut contact = Contacts::new(n, nc, coupling.is_some());
     if first == 1 {
         obs.observe(0, 0.0, &u, &v, &a)
@@ -524,24 +542,31 @@ pub fn integrate_coupled(
         fac.solve_in_place(MatMut::from_column_major_slice_mut(&mut rhs, n, 1));
         // rhs now holds a_{n+1} of the linear part; Newton corrects it
         if let Some((nl, ws)) = newton.as_mut() {
-            let f_f: &[f64] = &f_new;
-            let (iterations, residual) = ws
-                .iterate(
-                    sys,
-                    *nl,
-                    p,
-                    dt,
-                    t,
-                    (&u, &v, &a),
-                    (f_f, &f_old),
-                    &h,
-                    &mut rhs,
-                )
-                .map_err(|(residual, iterations)| TransientError::NewtonFailed {
-                    step,
-                    time: t,
-                    residual,
-                    iterations,
+            let data = StepData {
+                sys,
+                nl: *nl,
+                p,
+                dt,
+                step,
+                t,
+                last: (&u, &v, &a),
+                loads: (&f_new, &f_old),
+                h_lin: &h,
+            };
+            let coupled = coupling.as_deref_mut().map(|cp| (cp, &contact));
+            let (iterations, residual) =
+                ws.iterate(&data, coupled, &mut rhs).map_err(|e| match e {
+                    NewtonFailure::Residual(residual, iterations) => TransientError::NewtonFailed {
+                        step,
+                        time: t,
+                        residual,
+                        iterations,
+                    },
+                    NewtonFailure::Coupling(message) => TransientError::Coupling {
+                        step,
+                        time: t,
+                        message,
+                    },
                 })?;
             if let Some(st) = newton_stats.as_deref_mut() {
                 st.record(iterations, residual);
@@ -562,6 +587,14 @@ pub fn integrate_coupled(
         }
         if !finite {
             return Err(TransientError::NotFinite { step, time: t });
+        }
+        if let Some(cp) = coupling.as_deref_mut() {
+            cp.commit(step)
+                .map_err(|message| TransientError::Coupling {
+                    step,
+                    time: t,
+                    message,
+                })?;
         }
         if let Some(b) = bound.as_mut() {
             b.add_work(work - contact.work(&tmp));
@@ -653,13 +686,18 @@ impl Contacts {
             &mut self.w0,
             self.s.as_mut(),
         );
-        cp.advance(step, t_f, &self.w0, self.s.as_ref(), &mut self.p)?;
+        cp.try_step(step, t_f, &self.w0, self.s.as_ref(), &mut self.p)?;
+        self.apply(rhs);
+        Ok(())
+    }
+
+    /// The contact loads on the structure, −Nᵀ P, added into `f`.
+    fn apply(&self, f: &mut [f64]) {
         for (site, pj) in self.sites.iter().zip(self.p.iter()) {
             for (e, w) in site.entries() {
-                rhs[e] -= w * pj;
+                f[e] -= w * pj;
             }
         }
-        Ok(())
     }
 
     /// The work of the contact forces on the structure over a step of displacement
@@ -772,6 +810,29 @@ fn write_checkpoint(
     (ck.sink)(step, &record.bytes).map_err(out)
 }
 
+/// What one step's Newton iterations read: the system, the settings, the step and its
+/// time t (s), the last state (u, v, a), the loads (f_{n+1}, f_n) and the linear
+/// effective matrix.
+struct StepData<'a> {
+    sys: System<'a>,
+    nl: Nonlinear<'a>,
+    p: AlphaParams,
+    dt: f64,
+    step: usize,
+    t: f64,
+    last: (&'a [f64], &'a [f64], &'a [f64]),
+    loads: (&'a [f64], &'a [f64]),
+    h_lin: &'a SpMat,
+}
+
+/// Why a step's Newton iterations failed.
+enum NewtonFailure {
+    /// No convergence: the last relative residual and the iterations made.
+    Residual(f64, usize),
+    /// The coupled subsystem failed in a try.
+    Coupling(String),
+}
+
 /// Buffers of the Newton iterations (allocated once per run).
 struct Newton {
     h: SpMat,
@@ -780,10 +841,13 @@ struct Newton {
     vf: Vec<f64>,
     r: Vec<f64>,
     tmp: Vec<f64>,
+    /// With moving contacts: the predictor ũ_f and the contacts on the tangent.
+    ut: Vec<f64>,
+    contacts: Option<Contacts>,
 }
 
 impl Newton {
-    fn new(h: &SpMat) -> Result<Self, SolveError> {
+    fn new(h: &SpMat, contacts: Option<Contacts>) -> Result<Self, SolveError> {
         let n = h.nrows();
         Ok(Self {
             h: h.clone(),
@@ -792,71 +856,121 @@ impl Newton {
             vf: vec![0.0; n],
             r: vec![0.0; n],
             tmp: vec![0.0; n],
+            ut: vec![0.0; if contacts.is_some() { n } else { 0 }],
+            contacts,
         })
     }
 
     /// Newton on a_{n+1} (in `a1`): R(a) = f_f − M a_m − C v_f − K u_f − Δf_nl(u_f, v_f)
-    /// with H = H_lin + (1 − αf)βΔt²(K_t − K_e). Err((residual, iterations)) when it fails.
-    #[allow(clippy::too_many_arguments)]
+    /// − Nᵀ P with the tangent H = H_lin + (1 − αf)βΔt²(K_t − K_e). Without contacts the
+    /// correction is H Δa = R. With a subsystem on moving contacts (`coupled`: it and the
+    /// contacts of the linear step) each iteration is the coupled step on the
+    /// linearised structure, H a = R + H a − Nᵀ P with P from a new try of the
+    /// subsystem against H's flexibility (its influence columns recomputed). Returns the
+    /// corrections made and the converged relative residual.
     fn iterate(
         &mut self,
-        sys: System,
-        nl: Nonlinear,
-        p: AlphaParams,
-        dt: f64,
-        t: f64,
-        (u, v, a): (&[f64], &[f64], &[f64]),
-        (f_new, f_old): (&[f64], &[f64]),
-        h_lin: &SpMat,
+        d: &StepData,
+        mut coupled: Option<(&mut (dyn PointCoupling + '_), &Contacts)>,
         a1: &mut [f64],
-    ) -> Result<(usize, f64), (f64, usize)> {
-        let (af, am) = (p.alpha_f, p.alpha_m);
-        let ck = (1.0 - af) * p.beta * dt * dt;
-        let tf = t - af * dt;
+    ) -> Result<(usize, f64), NewtonFailure> {
+        let (nl, p, dt) = (d.nl, d.p, d.dt);
+        let ck = (1.0 - p.alpha_f) * p.beta * dt * dt;
+        let tf = d.t - p.alpha_f * dt;
+        if let (Some(own), Some((_, linear))) = (self.contacts.as_mut(), coupled.as_ref()) {
+            own.sites.copy_from_slice(&linear.sites);
+            own.p.copy_from_slice(&linear.p);
+        }
         let mut rel = f64::INFINITY;
         for iter in 0..=nl.max_iter {
-            for i in 0..u.len() {
-                let (du, dv) = p.increments(dt, (v[i], a[i], a1[i]));
-                let (u1, v1) = (u[i] + du, v[i] + dv);
-                self.uf[i] = (1.0 - af) * u1 + af * u[i];
-                self.vf[i] = (1.0 - af) * v1 + af * v[i];
-                self.tmp[i] = (1.0 - am) * a1[i] + am * a[i];
-                self.r[i] = (1.0 - af) * f_new[i] + af * f_old[i];
-            }
-            let scale = norm(&self.r);
-            axpy(&mut self.r, sys.m, &self.tmp, -1.0);
-            let inertia = norm(&self.tmp);
-            axpy(&mut self.r, sys.c, &self.vf, -1.0);
-            // full elastic internal force K u_f + Δf_nl(u_f, v_f)
-            self.tmp.fill(0.0);
-            axpy(&mut self.tmp, sys.k, &self.uf, 1.0);
-            nl.asm
-                .add_nonlinear_force_change(nl.model, tf, &self.uf, &self.vf, &mut self.tmp);
-            let elastic = norm(&self.tmp);
-            for (r, f) in self.r.iter_mut().zip(&self.tmp) {
-                *r -= f;
-            }
-            rel = norm(&self.r) / (scale + inertia + elastic).max(f64::MIN_POSITIVE);
+            rel = self.residual(d, a1);
             if rel <= nl.tol {
                 return Ok((iter, rel));
             }
             if iter == nl.max_iter || !rel.is_finite() {
                 break;
             }
-            self.h.val_mut().copy_from_slice(h_lin.val());
+            self.h.val_mut().copy_from_slice(d.h_lin.val());
             nl.asm
                 .add_nonlinear_tangent_change(nl.model, tf, &self.uf, &self.vf, ck, &mut self.h);
             if self.fac.factor(self.h.as_ref()).is_err() {
                 break;
             }
             let n = self.r.len();
-            self.fac
-                .solve_in_place(MatMut::from_column_major_slice_mut(&mut self.r, n, 1));
-            for (x, d) in a1.iter_mut().zip(&self.r) {
-                *x += d;
+            match (coupled.as_mut(), self.contacts.as_mut()) {
+                (Some((cp, _)), Some(own)) => {
+                    // R + H a + Nᵀ P: the structure's rhs without the contact loads
+                    axpy(&mut self.r, &self.h, a1, 1.0);
+                    for (e, pj) in own.sites.iter().zip(&own.p) {
+                        e.entries().for_each(|(q, w)| self.r[q] += w * pj);
+                    }
+                    for i in 0..n {
+                        self.ut[i] = p.predict_balance(dt, d.last_at(i)).0;
+                    }
+                    own.influence.clear();
+                    own.step(
+                        &mut **cp,
+                        &mut self.fac,
+                        (&mut self.r, &self.ut),
+                        ck,
+                        (d.step, tf),
+                    )
+                    .map_err(NewtonFailure::Coupling)?;
+                    self.fac
+                        .solve_in_place(MatMut::from_column_major_slice_mut(&mut self.r, n, 1));
+                    a1.copy_from_slice(&self.r);
+                }
+                _ => {
+                    self.fac
+                        .solve_in_place(MatMut::from_column_major_slice_mut(&mut self.r, n, 1));
+                    for (x, dx) in a1.iter_mut().zip(&self.r) {
+                        *x += dx;
+                    }
+                }
             }
         }
-        Err((rel, nl.max_iter))
+        Err(NewtonFailure::Residual(rel, nl.max_iter))
+    }
+
+    /// The residual R(a1) into `r` (u_f, v_f into their buffers), contact loads of the
+    /// last try included; returns ‖R‖ / (‖f_f‖ + ‖M a_m‖ + ‖f_int‖).
+    fn residual(&mut self, d: &StepData, a1: &[f64]) -> f64 {
+        let (af, am) = (d.p.alpha_f, d.p.alpha_m);
+        let (f_new, f_old) = d.loads;
+        let a = d.last.2;
+        for i in 0..a1.len() {
+            let (u, v, _) = d.last_at(i);
+            let (du, dv) = d.p.increments(d.dt, (v, a[i], a1[i]));
+            self.uf[i] = (1.0 - af) * (u + du) + af * u;
+            self.vf[i] = (1.0 - af) * (v + dv) + af * v;
+            self.tmp[i] = (1.0 - am) * a1[i] + am * a[i];
+            self.r[i] = (1.0 - af) * f_new[i] + af * f_old[i];
+        }
+        if let Some(own) = &self.contacts {
+            own.apply(&mut self.r);
+        }
+        let scale = norm(&self.r);
+        axpy(&mut self.r, d.sys.m, &self.tmp, -1.0);
+        let inertia = norm(&self.tmp);
+        axpy(&mut self.r, d.sys.c, &self.vf, -1.0);
+        // full elastic internal force K u_f + Δf_nl(u_f, v_f)
+        self.tmp.fill(0.0);
+        axpy(&mut self.tmp, d.sys.k, &self.uf, 1.0);
+        let tf = d.t - af * d.dt;
+        d.nl.asm
+            .add_nonlinear_force_change(d.nl.model, tf, &self.uf, &self.vf, &mut self.tmp);
+        let elastic = norm(&self.tmp);
+        for (r, f) in self.r.iter_mut().zip(&self.tmp) {
+            *r -= f;
+        }
+        norm(&self.r) / (scale + inertia + elastic).max(f64::MIN_POSITIVE)
+    }
+}
+
+impl StepData<'_> {
+    /// (u, v, a) of the last step at equation i.
+    fn last_at(&self, i: usize) -> (f64, f64, f64) {
+        (self.last.0[i], self.last.1[i], self.last.2[i])
     }
 }
 

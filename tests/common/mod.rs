@@ -199,6 +199,22 @@ pub fn history(path: &std::path::Path) -> std::collections::HashMap<String, Vec<
     header.into_iter().zip(cols).collect()
 }
 
+/// The largest difference between two runs' histories, over the largest |value|.
+pub fn history_misfit(a: &std::path::Path, b: &std::path::Path) -> f64 {
+    let (ha, hb) = (history(a), history(b));
+    let mut worst = 0.0f64;
+    for (col, x) in &ha {
+        let y = &hb[col];
+        let peak = x.iter().fold(0.0f64, |m, v| m.max(v.abs())).max(1e-300);
+        let d = x
+            .iter()
+            .zip(y)
+            .fold(0.0f64, |m, (p, q)| m.max((p - q).abs()));
+        worst = worst.max(d / peak);
+    }
+    worst
+}
+
 /// Runs a deck text in a scratch folder; returns (summary, output folder).
 pub fn run(test: &str, text: &str) -> (serde_json::Value, std::path::PathBuf) {
     let (code, err, summary) = run_text(test, text);

@@ -194,6 +194,10 @@ pub struct Fleet {
     profile: Option<Profile>,
     stepping: Option<Stepping>,
     stats: CouplingStats,
+    /// The tried step not yet committed: (step, t_f, contact iterations) and the motion
+    /// it ends in (u, v, a), see [`Fleet::try_step`].
+    pending: Option<(usize, f64, usize)>,
+    next: [Vec<f64>; 3],
     // work buffers of a step (allocated once)
     uf: Vec<f64>,
     vf: Vec<f64>,
@@ -425,6 +429,8 @@ impl Fleet {
             profile: None,
             stepping: None,
             stats: CouplingStats::default(),
+            pending: None,
+            next: [vec![0.0; n], vec![0.0; n], vec![0.0; n]],
             uf: vec![0.0; n],
             vf: vec![0.0; n],
             rhs: vec![0.0; n],
@@ -946,7 +952,7 @@ impl Fleet {
     /// One coupled step to the balance point t_f = t_{n+1} − αf Δt: the free rail
     /// displacement w₀ (m) under each contact and the structure's flexibility S (m/N,
     /// w = w₀ − S P) in; the contact forces P out (also kept, see [`Fleet::forces`]).
-    /// Allocation-free.
+    /// [`Fleet::try_step`] then [`Fleet::commit`]. Allocation-free.
     pub fn advance(
         &mut self,
         step: usize,
@@ -954,21 +960,61 @@ impl Fleet {
         w0: &[f64],
         s: MatRef<'_, f64>,
     ) -> Result<&[f64], FleetError> {
-        let st = self.stepping.take().ok_or(FleetError::NotPrepared)?;
-        let r = self.step_with(&st, step, t_f, w0, s);
-        self.stepping = Some(st);
-        r?;
+        self.try_step(step, t_f, w0, s)?;
+        self.commit();
         Ok(&self.p)
+    }
+
+    /// Tries step `step` (to its balance point t_f) with the free rail displacement w₀
+    /// and the flexibility S, as [`Fleet::advance`], without moving the vehicles on: it
+    /// may be tried again (a structure iterating on its own nonlinearity changes w₀ and
+    /// S), each try from the state of the last committed step; the contact forces P of
+    /// the last try are returned and kept.
+    pub fn try_step(
+        &mut self,
+        step: usize,
+        t_f: f64,
+        w0: &[f64],
+        s: MatRef<'_, f64>,
+    ) -> Result<&[f64], FleetError> {
+        let st = self.stepping.take().ok_or(FleetError::NotPrepared)?;
+        let r = self.step_with(&st, t_f, w0, s);
+        self.stepping = Some(st);
+        self.pending = Some((step, t_f, r?));
+        Ok(&self.p)
+    }
+
+    /// Moves the vehicles on to the state of the last [`Fleet::try_step`] and counts its
+    /// contact statistics (lift-off, tension, iterations); nothing without a try.
+    pub fn commit(&mut self) {
+        let Some((step, t_f, iterations)) = self.pending.take() else {
+            return;
+        };
+        let [u, v, a] = &mut self.next;
+        std::mem::swap(&mut self.u, u);
+        std::mem::swap(&mut self.v, v);
+        std::mem::swap(&mut self.a, a);
+        self.stats.iterations_max = self.stats.iterations_max.max(iterations);
+        for (c, &p) in self.contacts.iter().zip(&self.p) {
+            if c.law.unilateral() && p == 0.0 {
+                self.stats.separated += 1;
+                if self.stats.first_lift_off.is_none() {
+                    self.stats.first_lift_off = Some((step, t_f, c.name.clone()));
+                }
+            }
+            if !c.law.unilateral() && p < 0.0 && self.stats.first_tension.is_none() {
+                self.stats.first_tension = Some((step, t_f, c.name.clone()));
+            }
+        }
     }
 
     fn step_with(
         &mut self,
         st: &Stepping,
-        step: usize,
         t_f: f64,
         w0: &[f64],
         s: MatRef<'_, f64>,
-    ) -> Result<(), FleetError> {
+    ) -> Result<usize, FleetError> {
         let (n, nc) = (self.n, self.contacts.len());
         let (p, dt) = (st.p, st.dt);
         let (af, am) = (p.alpha_f, p.alpha_m);
@@ -995,28 +1041,16 @@ impl Fleet {
             }
         }
         let iterations = self.solve_contacts(t_f)?;
-        self.stats.iterations_max = self.stats.iterations_max.max(iterations);
-        // a_{n+1} = a_lin + H_v⁻¹ Bᵀ P, then the Newmark updates
+        // a_{n+1} = a_lin + H_v⁻¹ Bᵀ P, then the Newmark updates (into the tried state)
+        let [u1, v1, a1] = &mut self.next;
         for i in 0..n {
             let an = self.alin[i] + st.g.row(i).map(|(j, g)| g[0] * self.p[j]).sum::<f64>();
             let (du, dv) = p.increments(dt, (self.v[i], self.a[i], an));
-            self.u[i] += du;
-            self.v[i] += dv;
-            self.a[i] = an;
+            u1[i] = self.u[i] + du;
+            v1[i] = self.v[i] + dv;
+            a1[i] = an;
         }
-        for j in 0..nc {
-            let c = &self.contacts[j];
-            if c.law.unilateral() && self.p[j] == 0.0 {
-                self.stats.separated += 1;
-                if self.stats.first_lift_off.is_none() {
-                    self.stats.first_lift_off = Some((step, t_f, c.name.clone()));
-                }
-            }
-            if !c.law.unilateral() && self.p[j] < 0.0 && self.stats.first_tension.is_none() {
-                self.stats.first_tension = Some((step, t_f, c.name.clone()));
-            }
-        }
-        Ok(())
+        Ok(iterations)
     }
 
     /// Newton's method on the contact forces from the last step's, with the step halved
