@@ -11,7 +11,6 @@ use std::collections::HashSet;
 /// the model, for mode requests).
 pub(super) fn check(c: &mut Checker, d: &Deck, beams: &Beams, max_dofs: f64) {
     let root = KeyPath::default();
-    let layers: HashSet<&str> = d.layer.iter().map(|s| s.name.as_str()).collect();
     if d.analysis.is_empty() {
         c.fail(
             root.key("analysis"),
@@ -20,244 +19,273 @@ pub(super) fn check(c: &mut Checker, d: &Deck, beams: &Beams, max_dofs: f64) {
     }
     for (i, a) in d.analysis.iter().enumerate() {
         let k = root.key("analysis").index(i);
-        for (name, o) in a.layers() {
-            let kl = k.key("layers").key(name);
-            if !layers.contains(name.as_str()) {
-                c.fail(
-                    kl.clone(),
-                    format!("expected the name of a [[layer]], found \"{name}\""),
-                );
-            }
-            if let Some(v) = o.k {
-                c.non_negative(kl.key("k"), v, "N/m^2");
-            }
-            if let Some(v) = o.c {
-                c.non_negative(kl.key("c"), v, "N·s/m^2");
-            }
-        }
-        if let Analysis::Transient {
-            dt,
-            duration,
-            trains,
-            speed,
-            integrator,
-            daf,
-            controller,
-            speeds_kmh,
-            moving_train,
-            acceleration_cutoff_hz,
-            checks,
-            determinant_length,
-            ..
-        } = a
-        {
-            if let Some(t) = moving_train {
-                if super::super::hslm(t).is_none() {
-                    c.fail(
-                        k.key("moving_train"),
-                        format!("expected \"hslm_a1\" … \"hslm_a10\", found \"{t}\""),
-                    );
-                }
-            }
-            if let Some(fc) = acceleration_cutoff_hz {
-                if !(fc.is_finite() && *fc > 0.0 && fc * dt < 0.5) {
-                    c.fail(k.key("acceleration_cutoff_hz"), format!("expected a cut-off (Hz) between 0 and the Nyquist frequency 1/(2 dt) = {}, found {fc}", 0.5 / dt));
-                }
-            }
-            if checks.is_some() && 30.0 * dt >= 0.5 {
-                c.fail(k.key("dt"), format!("the EN deck-acceleration check filters at 30 Hz or more (EN 1990 A2.4.4.2.1): expected dt < 1/60 s, found {dt}"));
-            }
-            if checks.is_some() && speeds_kmh.is_none() {
-                c.fail(
-                    k.key("checks"),
-                    "EN checks summarise a speed sweep: give `speeds_kmh`".into(),
-                );
-            }
-            if let Some(l) = determinant_length {
-                c.positive(k.key("determinant_length"), *l, "m");
-            }
-            c.controller_run(d, k.clone(), controller, *integrator);
-            if let Some([from, to, step]) = speeds_kmh {
-                let n = (to - from) / step;
-                if !(from.is_finite() && *from > 0.0 && to >= from && *step > 0.0 && n <= 10_000.0)
-                {
-                    c.fail(k.key("speeds_kmh"), format!("expected [from, to, step] in km/h with 0 < from ≤ to, step > 0 and at most 10 000 speeds, found [{from}, {to}, {step}]"));
-                }
-                if !trains.is_empty() {
-                    c.fail(k.key("speeds_kmh"), "speed sweeps run moving loads; for trains give each speed its own analysis (train `speed` or the analysis' `speed`)".into());
-                }
-            }
-            c.positive(k.key("dt"), *dt, "s");
-            if dt > duration {
-                c.fail(k.key("dt"), format!("expected a time step no longer than the duration ({duration} s), found {dt}"));
-            }
-            if *daf && !trains.is_empty() {
-                c.fail(k.key("daf"), "the DAF's quasi-static reference covers the deck's moving loads, not trains: run the trains' axle loads as a moving load for the DAF".into());
-            }
-            c.positive(k.key("duration"), *duration, "s");
-            if let Some(v) = speed {
-                c.positive(k.key("speed"), *v, "m/s");
-            }
-            c.step_count(d, &beams.meshes, &k, a);
-        }
-        if let Analysis::Transient {
-            rayleigh: Some(r), ..
-        }
-        | Analysis::FrequencyResponse {
-            rayleigh: Some(r), ..
-        } = a
-        {
-            c.rayleigh(k.key("rayleigh"), r);
-        }
-        if let Analysis::Transient {
-            trains,
-            speed,
-            duration,
-            integrator,
-            contact,
-            ..
-        } = a
-        {
-            c.train_run(
-                d,
-                k.clone(),
-                trains,
-                *speed,
-                *duration,
-                *integrator,
-                *contact,
-                &beams.meshes,
+        layer_overrides(c, d, &k, a);
+        transient(c, d, beams, &k, a);
+        output_points(c, d, beams, &k, a);
+        frequency_list(c, &k, a);
+        modes(c, &k, a, max_dofs);
+    }
+}
+
+/// The analysis' layer overrides: existing layers, k and c ≥ 0.
+fn layer_overrides(c: &mut Checker, d: &Deck, k: &KeyPath, a: &Analysis) {
+    let layers: HashSet<&str> = d.layer.iter().map(|s| s.name.as_str()).collect();
+    for (name, o) in a.layers() {
+        let kl = k.key("layers").key(name);
+        if !layers.contains(name.as_str()) {
+            c.fail(
+                kl.clone(),
+                format!("expected the name of a [[layer]], found \"{name}\""),
             );
         }
-        // output points: on existing beams (layers), within them, each name once
-        let (points, layer_points): (&[PointSpec], &[LayerPointSpec]) = match a {
-            Analysis::Transient {
-                points,
-                layer_points,
-                ..
-            } => (points, layer_points),
-            Analysis::FrequencyResponse { points, .. } => (points, &[]),
-            _ => (&[], &[]),
-        };
-        let mut seen = HashSet::new();
-        for (j, p) in points.iter().enumerate() {
-            let kp = k.key("points").index(j);
-            if !seen.insert(p.name.as_str()) {
+        if let Some(v) = o.k {
+            c.non_negative(kl.key("k"), v, "N/m^2");
+        }
+        if let Some(v) = o.c {
+            c.non_negative(kl.key("c"), v, "N·s/m^2");
+        }
+    }
+}
+
+/// A transient's steps, sweeps, checks, controller, damping and trains.
+fn transient(c: &mut Checker, d: &Deck, beams: &Beams, k: &KeyPath, a: &Analysis) {
+    if let Analysis::Transient {
+        dt,
+        duration,
+        trains,
+        speed,
+        integrator,
+        daf,
+        controller,
+        speeds_kmh,
+        moving_train,
+        acceleration_cutoff_hz,
+        checks,
+        determinant_length,
+        ..
+    } = a
+    {
+        if let Some(t) = moving_train {
+            if super::super::hslm(t).is_none() {
                 c.fail(
-                    kp.key("name"),
-                    format!("duplicate point name \"{}\"", p.name),
+                    k.key("moving_train"),
+                    format!("expected \"hslm_a1\" … \"hslm_a10\", found \"{t}\""),
                 );
-            }
-            if let Some(m) = beams.get(c, kp.key("beam"), &p.beam) {
-                if !p.x.is_finite() || m.locate(p.x).is_none() {
-                    c.fail(
-                        kp.key("x"),
-                        format!(
-                            "expected x (m) on beam \"{}\" ({}..{}), found {}",
-                            p.beam,
-                            m.x[0],
-                            m.x[m.x.len() - 1],
-                            p.x
-                        ),
-                    );
-                }
             }
         }
-        for (j, p) in layer_points.iter().enumerate() {
-            let kp = k.key("layer_points").index(j);
-            if !seen.insert(p.name.as_str()) {
-                c.fail(
-                    kp.key("name"),
-                    format!("duplicate point name \"{}\"", p.name),
-                );
+        if let Some(fc) = acceleration_cutoff_hz {
+            if !(fc.is_finite() && *fc > 0.0 && fc * dt < 0.5) {
+                c.fail(k.key("acceleration_cutoff_hz"), format!("expected a cut-off (Hz) between 0 and the Nyquist frequency 1/(2 dt) = {}, found {fc}", 0.5 / dt));
             }
-            match d.layer.iter().find(|l| l.name == p.layer) {
-                None => c.fail(
-                    kp.key("layer"),
-                    format!("expected the name of a [[layer]], found \"{}\"", p.layer),
+        }
+        if checks.is_some() && 30.0 * dt >= 0.5 {
+            c.fail(k.key("dt"), format!("the EN deck-acceleration check filters at 30 Hz or more (EN 1990 A2.4.4.2.1): expected dt < 1/60 s, found {dt}"));
+        }
+        if checks.is_some() && speeds_kmh.is_none() {
+            c.fail(
+                k.key("checks"),
+                "EN checks summarise a speed sweep: give `speeds_kmh`".into(),
+            );
+        }
+        if let Some(l) = determinant_length {
+            c.positive(k.key("determinant_length"), *l, "m");
+        }
+        c.controller_run(d, k.clone(), controller, *integrator);
+        if let Some([from, to, step]) = speeds_kmh {
+            let n = (to - from) / step;
+            if !(from.is_finite() && *from > 0.0 && to >= from && *step > 0.0 && n <= 10_000.0) {
+                c.fail(k.key("speeds_kmh"), format!("expected [from, to, step] in km/h with 0 < from ≤ to, step > 0 and at most 10 000 speeds, found [{from}, {to}, {step}]"));
+            }
+            if !trains.is_empty() {
+                c.fail(k.key("speeds_kmh"), "speed sweeps run moving loads; for trains give each speed its own analysis (train `speed` or the analysis' `speed`)".into());
+            }
+        }
+        c.positive(k.key("dt"), *dt, "s");
+        if dt > duration {
+            c.fail(
+                k.key("dt"),
+                format!(
+                    "expected a time step no longer than the duration ({duration} s), found {dt}"
                 ),
-                Some(l) => {
-                    if let Some(m) = beams.meshes.get(l.upper.as_str()) {
-                        if !p.x.is_finite() || m.locate(p.x).is_none() {
-                            c.fail(
-                                kp.key("x"),
-                                format!(
-                                    "expected x (m) along layer \"{}\" ({}..{}), found {}",
-                                    p.layer,
-                                    m.x[0],
-                                    m.x[m.x.len() - 1],
-                                    p.x
-                                ),
-                            );
-                        }
-                    }
-                }
-            }
+            );
         }
-        if let Analysis::Transient { output_every, .. } = a {
-            if *output_every < 1 {
-                c.fail(
-                    k.key("output_every"),
-                    format!("expected a whole number of steps ≥ 1, found {output_every}"),
-                );
-            }
+        if *daf && !trains.is_empty() {
+            c.fail(k.key("daf"), "the DAF's quasi-static reference covers the deck's moving loads, not trains: run the trains' axle loads as a moving load for the DAF".into());
         }
-        if let Analysis::FrequencyResponse {
-            omega_rad_s,
-            omega_range_rad_s,
+        c.positive(k.key("duration"), *duration, "s");
+        if let Some(v) = speed {
+            c.positive(k.key("speed"), *v, "m/s");
+        }
+        c.step_count(d, &beams.meshes, k, a);
+    }
+    if let Analysis::Transient {
+        rayleigh: Some(r), ..
+    }
+    | Analysis::FrequencyResponse {
+        rayleigh: Some(r), ..
+    } = a
+    {
+        c.rayleigh(k.key("rayleigh"), r);
+    }
+    if let Analysis::Transient {
+        trains,
+        speed,
+        duration,
+        integrator,
+        contact,
+        ..
+    } = a
+    {
+        c.train_run(
+            d,
+            k.clone(),
+            trains,
+            *speed,
+            *duration,
+            *integrator,
+            *contact,
+            &beams.meshes,
+        );
+    }
+    if let Analysis::Transient { output_every, .. } = a {
+        if *output_every < 1 {
+            c.fail(
+                k.key("output_every"),
+                format!("expected a whole number of steps ≥ 1, found {output_every}"),
+            );
+        }
+    }
+}
+
+/// Output points: on existing beams (layers), within them, each name once.
+fn output_points(c: &mut Checker, d: &Deck, beams: &Beams, k: &KeyPath, a: &Analysis) {
+    let (points, layer_points): (&[PointSpec], &[LayerPointSpec]) = match a {
+        Analysis::Transient {
+            points,
+            layer_points,
             ..
-        } = a
-        {
-            match (omega_rad_s, omega_range_rad_s) {
-                (Some(list), None) => {
-                    if list.is_empty() || list.iter().any(|w| !(w.is_finite() && *w >= 0.0)) {
-                        c.fail(k.key("omega_rad_s"), format!("expected a non-empty list of frequencies Ω ≥ 0 (rad/s), found {list:?}"));
-                    }
-                }
-                (None, Some([from, to, count])) => {
-                    if !(from.is_finite() && to.is_finite() && *from >= 0.0 && to >= from && *count >= 1.0 && count.fract() == 0.0 && *count <= 1e6) {
-                        c.fail(k.key("omega_range_rad_s"), format!("expected [from, to, count] with 0 ≤ from ≤ to (rad/s) and a whole count from 1 to 1e6, found [{from}, {to}, {count}]"));
-                    }
-                }
-                _ => c.fail(k.clone(), "expected exactly one of `omega_rad_s` (a list, rad/s) or `omega_range_rad_s` ([from, to, count])".into()),
+        } => (points, layer_points),
+        Analysis::FrequencyResponse { points, .. } => (points, &[]),
+        _ => (&[], &[]),
+    };
+    let mut seen = HashSet::new();
+    for (j, p) in points.iter().enumerate() {
+        let kp = k.key("points").index(j);
+        if !seen.insert(p.name.as_str()) {
+            c.fail(
+                kp.key("name"),
+                format!("duplicate point name \"{}\"", p.name),
+            );
+        }
+        if let Some(m) = beams.get(c, kp.key("beam"), &p.beam) {
+            if !p.x.is_finite() || m.locate(p.x).is_none() {
+                c.fail(
+                    kp.key("x"),
+                    format!(
+                        "expected x (m) on beam \"{}\" ({}..{}), found {}",
+                        p.beam,
+                        m.x[0],
+                        m.x[m.x.len() - 1],
+                        p.x
+                    ),
+                );
             }
         }
-        if let Analysis::Modal {
-            modes,
-            band_hz,
-            shift,
-            ..
-        } = a
-        {
-            match (modes, band_hz) {
-                (Some(n), None) if *n as f64 > max_dofs => c.fail(
-                    k.key("modes"),
-                    format!("expected at most as many modes as the model has DOFs (at most {max_dofs}), found {n}"),
-                ),
-                (Some(n), None) if *n < 1 => c.fail(
-                    k.key("modes"),
-                    format!("expected a number of modes ≥ 1, found {n}"),
-                ),
-                (None, Some(b)) => {
-                    if b.len() != 2
-                        || !(b[0].is_finite() && b[1].is_finite() && 0.0 <= b[0] && b[0] < b[1])
-                    {
+    }
+    for (j, p) in layer_points.iter().enumerate() {
+        let kp = k.key("layer_points").index(j);
+        if !seen.insert(p.name.as_str()) {
+            c.fail(
+                kp.key("name"),
+                format!("duplicate point name \"{}\"", p.name),
+            );
+        }
+        match d.layer.iter().find(|l| l.name == p.layer) {
+            None => c.fail(
+                kp.key("layer"),
+                format!("expected the name of a [[layer]], found \"{}\"", p.layer),
+            ),
+            Some(l) => {
+                if let Some(m) = beams.meshes.get(l.upper.as_str()) {
+                    if !p.x.is_finite() || m.locate(p.x).is_none() {
                         c.fail(
-                            k.key("band_hz"),
-                            format!("expected [f_lo, f_hi] with 0 ≤ f_lo < f_hi (Hz), found {b:?}"),
+                            kp.key("x"),
+                            format!(
+                                "expected x (m) along layer \"{}\" ({}..{}), found {}",
+                                p.layer,
+                                m.x[0],
+                                m.x[m.x.len() - 1],
+                                p.x
+                            ),
                         );
                     }
                 }
-                (Some(_), None) => {}
-                _ => c.fail(
-                    k.clone(),
-                    "expected exactly one of `modes` (count) or `band_hz` ([f_lo, f_hi] in Hz)"
-                        .into(),
-                ),
             }
-            if let Some(s) = shift {
-                c.finite(k.key("shift"), *s, "rad^2/s^2");
+        }
+    }
+}
+
+/// A frequency response's frequencies: a list or a range, exactly one.
+fn frequency_list(c: &mut Checker, k: &KeyPath, a: &Analysis) {
+    if let Analysis::FrequencyResponse {
+        omega_rad_s,
+        omega_range_rad_s,
+        ..
+    } = a
+    {
+        match (omega_rad_s, omega_range_rad_s) {
+            (Some(list), None) => {
+                if list.is_empty() || list.iter().any(|w| !(w.is_finite() && *w >= 0.0)) {
+                    c.fail(k.key("omega_rad_s"), format!("expected a non-empty list of frequencies Ω ≥ 0 (rad/s), found {list:?}"));
+                }
             }
+            (None, Some([from, to, count])) => {
+                if !(from.is_finite() && to.is_finite() && *from >= 0.0 && to >= from && *count >= 1.0 && count.fract() == 0.0 && *count <= 1e6) {
+                    c.fail(k.key("omega_range_rad_s"), format!("expected [from, to, count] with 0 ≤ from ≤ to (rad/s) and a whole count from 1 to 1e6, found [{from}, {to}, {count}]"));
+                }
+            }
+            _ => c.fail(k.clone(), "expected exactly one of `omega_rad_s` (a list, rad/s) or `omega_range_rad_s` ([from, to, count])".into()),
+        }
+    }
+}
+
+/// A modal analysis' request: a count or a band, exactly one; the shift finite.
+fn modes(c: &mut Checker, k: &KeyPath, a: &Analysis, max_dofs: f64) {
+    if let Analysis::Modal {
+        modes,
+        band_hz,
+        shift,
+        ..
+    } = a
+    {
+        match (modes, band_hz) {
+            (Some(n), None) if *n as f64 > max_dofs => c.fail(
+                k.key("modes"),
+                format!("expected at most as many modes as the model has DOFs (at most {max_dofs}), found {n}"),
+            ),
+            (Some(n), None) if *n < 1 => c.fail(
+                k.key("modes"),
+                format!("expected a number of modes ≥ 1, found {n}"),
+            ),
+            (None, Some(b)) => {
+                if b.len() != 2
+                    || !(b[0].is_finite() && b[1].is_finite() && 0.0 <= b[0] && b[0] < b[1])
+                {
+                    c.fail(
+                        k.key("band_hz"),
+                        format!("expected [f_lo, f_hi] with 0 ≤ f_lo < f_hi (Hz), found {b:?}"),
+                    );
+                }
+            }
+            (Some(_), None) => {}
+            _ => c.fail(
+                k.clone(),
+                "expected exactly one of `modes` (count) or `band_hz` ([f_lo, f_hi] in Hz)"
+                    .into(),
+            ),
+        }
+        if let Some(s) = shift {
+            c.finite(k.key("shift"), *s, "rad^2/s^2");
         }
     }
 }
