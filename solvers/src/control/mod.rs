@@ -4,7 +4,12 @@
 //! Kleinman's Newton iteration (Kleinman 1968, IEEE TAC 13(1):114–115): from a
 //! stabilising gain K₀, solve the Lyapunov equation (A − BKᵢ)ᵀPᵢ + Pᵢ(A − BKᵢ) + Q +
 //! KᵢᵀRKᵢ = 0 (Kronecker form, dense) and set Kᵢ₊₁ = R⁻¹BᵀPᵢ; convergence is quadratic.
-//! [`modal_gains`] is the seed's per-mode design (Eqs. 4-12 to 4-17).
+//! [`modal_gains`] is the seed's per-mode design (Eqs. 4-12 to 4-17). [`LayerControl`]
+//! runs the laws on a layer in the time loop.
+
+mod layer;
+
+pub use layer::{ControlledMode, InForce, Law, LayerControl, LayerOperator, LayerSettings};
 
 use crate::SolveError;
 use faer::linalg::solvers::Solve;
