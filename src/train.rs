@@ -1,24 +1,22 @@
-//! Trains in a transient analysis: the deck's vehicles and trains as a [`Fleet`], the
-//! rail beam as the track under their contacts ([`PointCoupling`]), the vehicle history
-//! CSV and its peaks.
+//! Trains in a transient analysis: the deck's vehicles and trains as a [`Fleet`] on the
+//! rail beams ([`FleetOnTrack`] over [`BeamRails`], a [`PointCoupling`]), and their
+//! output: the vehicle history CSV, the VTK frames and the peaks.
 
 use crate::deck::{
     read_profile, vehicle_length, ContactOverride, Deck, IrregularitySpec, LawSpec, ModelView,
     VehicleSpec,
 };
 use crate::stream::{CsvStream, StreamSpec};
-use crate::transient::ElementEqs;
-use elements::LineShape;
+use elements::{BeamRails, LineShape};
 use faer::MatRef;
 use fe_core::{AlphaParams, NodeDof};
 use fe_core::{StateReader, StateWriter};
-use meshes::LineMesh;
 use solvers::coupled::{PointCoupling, Site};
 use std::fmt::Write as _;
 use vehicle::irregularity::{Component, FraClass, Profile, Sample, Spectrum};
 use vehicle::{
-    hertz_constant, Body, Contact, ContactLaw, CouplingStats, Fleet, PlanarVehicle, SpatialContact,
-    Suspension, Train,
+    hertz_constant, Body, Contact, ContactLaw, CouplingStats, Fleet, FleetOnTrack, PlanarVehicle,
+    Simplification, SpatialContact, Suspension, Train,
 };
 
 /// The spatial car of a validated vehicle spec (a preset with a spatial model, or the
@@ -273,18 +271,9 @@ pub struct VehicleResult {
     pub bodies_lateral: Vec<(String, f64)>,
 }
 
-/// The lateral wheel forces of spatial cars: on two rail beams channels after the
-/// vertical ones, with the rails' lateral displacement and velocity under each wheel at
-/// the last balance point; on the one rail beam of a plane deck the rails stand still
-/// laterally (no channels, both zero).
-struct LateralChannels {
-    /// Whether the rails move laterally (two rail beams with lateral DOFs).
-    coupled: bool,
-    rail_y: Vec<f64>,
-    rail_vy: Vec<f64>,
-    /// The rails' lateral displacement at the balance point of the step tried.
-    rail_y_next: Vec<f64>,
-    w0v: Vec<f64>,
+/// The lateral outputs of spatial cars: the wheels' largest |Y| and |Y/Q|, the bodies'
+/// lateral motion and largest |a_y|.
+struct LateralPeaks {
     /// Largest |Y| (N) and |Y/Q| per wheel.
     peaks: Vec<(f64, f64)>,
     /// Body lateral displacement, acceleration and largest |a_y| (m/s²).
@@ -307,20 +296,14 @@ pub struct TrainRun<'a> {
     pub mode: Option<ContactOverride>,
 }
 
-/// The trains on the rail beam: positions → sites, the fleet's steps, streamed output.
+/// The trains on the rail beams ([`FleetOnTrack`]) with their streamed output: the
+/// vehicle history CSV, the VTK frames and the peaks.
 pub struct TrackCoupling {
-    fleet: Fleet,
-    mesh: LineMesh,
-    /// Per rail (one, or left and right), per element: the equations of its vertical
-    /// [uz, ry] and lateral [uy, rz] DOFs at both nodes, with the element's
-    /// interpolation of each plane.
-    rails: Vec<[Vec<ElementEqs>; 2]>,
-    /// Spatial track: the lateral channels and the rails' lateral motion.
-    lateral: Option<LateralChannels>,
-    mode: Option<ContactOverride>,
+    on_track: FleetOnTrack<BeamRails>,
+    /// Spatial cars: their lateral peaks.
+    lateral: Option<LateralPeaks>,
     out: CsvStream,
     every: usize,
-    dt: f64,
     frames: Option<crate::vtk::VehicleFrames>,
     /// Work rows: body z, vz, az, x, pitch, level, uy, ay; contact x, uz, y; suspension forces.
     z: Vec<f64>,
@@ -371,7 +354,7 @@ impl TrackCoupling {
                 .find(|b| &b.name == name)
                 .expect("validated rail")
         };
-        let mesh = beam(&track.rail).mesh.clone();
+        let stations = beam(&track.rail).mesh.x.clone();
         let rails = std::iter::once(&track.rail)
             .chain(track.right_rail.as_ref())
             .map(|r| {
@@ -461,26 +444,23 @@ impl TrackCoupling {
             lateral: Vec::new(),
             bodies_lateral: Vec::new(),
         };
-        let lateral = spatial.then(|| LateralChannels {
-            coupled: track.right_rail.is_some(),
-            rail_y: vec![0.0; nc],
-            rail_vy: vec![0.0; nc],
-            rail_y_next: vec![0.0; nc],
-            w0v: vec![0.0; nc],
+        let lateral = spatial.then(|| LateralPeaks {
             peaks: vec![(0.0, 0.0); nc],
             y: vec![0.0; nb],
             ay: vec![0.0; nb],
             ay_max: vec![0.0; nb],
         });
+        let mode = mode.and_then(|m| match m {
+            ContactOverride::AsDefined => None,
+            ContactOverride::Rigid => Some(Simplification::Rigid),
+            ContactOverride::Linearised => Some(Simplification::Linearised),
+            ContactOverride::ConstantForce => Some(Simplification::ConstantForce),
+        });
         Ok(Self {
-            fleet,
-            mesh,
-            rails,
+            on_track: FleetOnTrack::new(fleet, BeamRails { stations, rails }, mode),
             lateral,
-            mode,
             out,
             every: every.max(1),
-            dt: 0.0,
             frames,
             bx: vec![0.0; nb],
             pitch: vec![0.0; nb],
@@ -500,10 +480,16 @@ impl TrackCoupling {
 
     /// Tracks peaks and writes a row of the vehicle history.
     fn record(&mut self, step: usize, t: f64) -> std::io::Result<()> {
-        self.fleet
+        self.on_track
+            .fleet()
             .body_motion(&mut self.z, &mut self.vz, &mut self.az);
-        self.fleet.suspension_forces(&mut self.fs);
-        for (c, &p) in self.result.contacts.iter_mut().zip(self.fleet.forces()) {
+        self.on_track.fleet().suspension_forces(&mut self.fs);
+        for (c, &p) in self
+            .result
+            .contacts
+            .iter_mut()
+            .zip(self.on_track.fleet().forces())
+        {
             if step == 0 {
                 c.1 = p;
             }
@@ -517,11 +503,16 @@ impl TrackCoupling {
             s.1 = s.1.max(f.abs());
         }
         if let Some(l) = self.lateral.as_mut() {
-            self.fleet.body_lateral(&mut l.y, &mut l.ay);
+            self.on_track.fleet().body_lateral(&mut l.y, &mut l.ay);
             for (m, a) in l.ay_max.iter_mut().zip(&l.ay) {
                 *m = m.max(a.abs());
             }
-            let forces = self.fleet.lateral().iter().zip(self.fleet.forces());
+            let forces = self
+                .on_track
+                .fleet()
+                .lateral()
+                .iter()
+                .zip(self.on_track.fleet().forces());
             for ((pk, (h, q)), c) in l.peaks.iter_mut().zip(forces).zip(&self.result.contacts) {
                 pk.0 = pk.0.max(h.abs());
                 // the quotient of a wheel carrying at least a tenth of its static load
@@ -531,13 +522,16 @@ impl TrackCoupling {
             }
         }
         if let Some(frames) = self.frames.as_mut() {
-            self.fleet
+            self.on_track
+                .fleet()
                 .body_placement(t, &mut self.bx, &mut self.pitch, &mut self.level);
-            self.fleet.contact_displacements(&mut self.cz);
-            self.fleet.contact_lateral(&mut self.cy);
-            self.fleet.body_lateral(&mut self.uy, &mut self.ay);
+            self.on_track.fleet().contact_displacements(&mut self.cz);
+            self.on_track.fleet().contact_lateral(&mut self.cy);
+            self.on_track
+                .fleet()
+                .body_lateral(&mut self.uy, &mut self.ay);
             for (j, x) in self.cx.iter_mut().enumerate() {
-                *x = self.fleet.contact_x(j, t);
+                *x = self.on_track.fleet().contact_x(j, t);
             }
             frames.frame(
                 step,
@@ -553,7 +547,7 @@ impl TrackCoupling {
                     contact_x: &self.cx,
                     contact_y: &self.cy,
                     contact_uz: &self.cz,
-                    contact_p: self.fleet.forces(),
+                    contact_p: self.on_track.fleet().forces(),
                 },
             )?;
         }
@@ -562,7 +556,7 @@ impl TrackCoupling {
         }
         let row = &mut self.out.row;
         let _ = write!(row, "{t:e}");
-        for p in self.fleet.forces() {
+        for p in self.on_track.fleet().forces() {
             let _ = write!(row, ",{p:e}");
         }
         for (z, a) in self.z.iter().zip(&self.az) {
@@ -572,7 +566,7 @@ impl TrackCoupling {
             let _ = write!(row, ",{f:e}");
         }
         if let Some(l) = &self.lateral {
-            for h in self.fleet.lateral() {
+            for h in self.on_track.fleet().lateral() {
                 let _ = write!(row, ",{h:e}");
             }
             for (y, a) in l.y.iter().zip(&l.ay) {
@@ -586,23 +580,25 @@ impl TrackCoupling {
     /// index (read back from the CSV, sampled every `every` steps).
     pub fn finish(mut self) -> std::io::Result<VehicleResult> {
         self.out.flush()?;
-        self.result.stats = self.fleet.stats().clone();
+        self.result.stats = self.on_track.fleet().stats().clone();
         if let Some(l) = &self.lateral {
             self.result.lateral = self
-                .fleet
+                .on_track
+                .fleet()
                 .contact_names()
                 .zip(&l.peaks)
                 .map(|(n, &(y, q))| (n.to_string(), y, q))
                 .collect();
             self.result.bodies_lateral = self
-                .fleet
+                .on_track
+                .fleet()
                 .body_names()
                 .zip(&l.ay_max)
                 .map(|(n, &a)| (n.to_string(), a))
                 .collect();
         }
         let (h, c) = crate::plot::read_csv(self.out.path()).map_err(std::io::Error::other)?;
-        let car_bodies: Vec<&str> = self.fleet.car_body_names().collect();
+        let car_bodies: Vec<&str> = self.on_track.fleet().car_body_names().collect();
         for (name, col) in h.iter().zip(&c) {
             if let Some(body) = name
                 .strip_suffix("_az_m_s2")
@@ -610,7 +606,7 @@ impl TrackCoupling {
             {
                 let wz = vehicle::comfort::sperling(
                     col,
-                    self.dt * self.every as f64,
+                    self.on_track.dt() * self.every as f64,
                     vehicle::comfort::Direction::Vertical,
                 );
                 self.result.sperling.push((body.to_string(), wz));
@@ -621,58 +617,22 @@ impl TrackCoupling {
 }
 
 impl PointCoupling for TrackCoupling {
-    /// The vertical channels, then on two rail beams one lateral channel per wheel.
     fn contacts(&self) -> usize {
-        let coupled = self.lateral.as_ref().is_some_and(|l| l.coupled);
-        self.fleet.contacts() * if coupled { 2 } else { 1 }
+        self.on_track.contacts()
     }
 
     fn site(&self, j: usize, t: f64) -> Site {
-        let nv = self.fleet.contacts();
-        let (wheel, plane) = if j < nv { (j, 0) } else { (j - nv, 1) };
-        let right = usize::from(self.fleet.contact_side(wheel) < 0.0);
-        let rail = right.min(self.rails.len() - 1);
-        let mut s = Site::default();
-        if let Some((e, xi)) = self.mesh.locate(self.fleet.contact_x(wheel, t)) {
-            let (eqs, shape) = &self.rails[rail][plane][e];
-            for (eq, w) in eqs.iter().zip(shape.deflection(xi)) {
-                if let Some(eq) = eq {
-                    s.eqs[s.len] = *eq;
-                    s.w[s.len] = w;
-                    s.len += 1;
-                }
-            }
-        }
-        s
+        self.on_track.site(j, t)
     }
 
+    /// The fleet's static equilibrium, recorded as step 0.
     fn equilibrate(&mut self, w0: &[f64], s: MatRef<'_, f64>, p: &mut [f64]) -> Result<(), String> {
-        if self.mode == Some(ContactOverride::Rigid) {
-            self.fleet.rigid_contacts();
-        }
-        let nv = self.fleet.contacts();
-        self.fleet
-            .equilibrate(&w0[..nv], s.submatrix(0, 0, nv, nv))
-            .map_err(|e| e.to_string())?;
-        match self.mode {
-            Some(ContactOverride::Linearised) => self.fleet.linearise_contacts(),
-            Some(ContactOverride::ConstantForce) => self.fleet.freeze_contact_forces(),
-            _ => {}
-        }
-        p.fill(0.0);
-        p[..nv].copy_from_slice(self.fleet.forces());
-        if let Some(l) = self.lateral.as_mut().filter(|l| l.coupled) {
-            // the rails' lateral displacement under the wheels at rest
-            for j in 0..nv {
-                l.rail_y[j] = w0[nv + j] - (0..nv).map(|k| s[(nv + j, k)] * p[k]).sum::<f64>();
-            }
-        }
+        self.on_track.equilibrate(w0, s, p)?;
         self.record(0, 0.0).map_err(|e| e.to_string())
     }
 
     fn prepare(&mut self, p: AlphaParams, dt: f64) -> Result<(), String> {
-        self.dt = dt;
-        self.fleet.prepare(p, dt).map_err(|e| e.to_string())
+        self.on_track.prepare(p, dt)
     }
 
     fn try_step(
@@ -683,56 +643,20 @@ impl PointCoupling for TrackCoupling {
         s: MatRef<'_, f64>,
         p: &mut [f64],
     ) -> Result<(), String> {
-        let nv = self.fleet.contacts();
-        if let Some(l) = &self.lateral {
-            // lateral forces from the predicted motion (explicit in the step)
-            self.fleet
-                .lateral_forces(t_f, &l.rail_y, &l.rail_vy)
-                .map_err(|e| e.to_string())?;
-        }
-        let Some(l) = self.lateral.as_mut().filter(|l| l.coupled) else {
-            let pv = self
-                .fleet
-                .try_step(step, t_f, w0, s)
-                .map_err(|e| e.to_string())?;
-            p.copy_from_slice(pv);
-            return Ok(());
-        };
-        // the vertical contacts with the rails' vertical response to the lateral forces
-        p[nv..].copy_from_slice(self.fleet.lateral());
-        for j in 0..nv {
-            l.w0v[j] = w0[j] - (0..nv).map(|k| s[(j, nv + k)] * p[nv + k]).sum::<f64>();
-        }
-        let pv = self
-            .fleet
-            .try_step(step, t_f, &l.w0v, s.submatrix(0, 0, nv, nv))
-            .map_err(|e| e.to_string())?;
-        p[..nv].copy_from_slice(pv);
-        // the rails' lateral displacement at this balance point
-        for j in 0..nv {
-            l.rail_y_next[j] = w0[nv + j] - (0..2 * nv).map(|k| s[(nv + j, k)] * p[k]).sum::<f64>();
-        }
-        Ok(())
+        self.on_track.try_step(step, t_f, w0, s, p)
     }
 
+    /// The fleet moved on, then its outputs recorded.
     fn commit(&mut self, step: usize) -> Result<(), String> {
-        self.fleet.commit();
-        if let Some(l) = self.lateral.as_mut().filter(|l| l.coupled) {
-            for ((y, vy), &y1) in l.rail_y.iter_mut().zip(&mut l.rail_vy).zip(&l.rail_y_next) {
-                *vy = (y1 - *y) / self.dt;
-                *y = y1;
-            }
-        }
-        self.record(step, step as f64 * self.dt)
+        self.on_track.commit(step)?;
+        self.record(step, step as f64 * self.on_track.dt())
             .map_err(|e| format!("cannot write the vehicle history: {e}"))
     }
 
     fn save_state(&mut self, w: &mut StateWriter) -> Result<(), String> {
         self.out.save_state(w)?;
-        self.fleet.save_state(w);
+        self.on_track.save_state(w)?;
         if let Some(l) = &self.lateral {
-            w.f64s(&l.rail_y);
-            w.f64s(&l.rail_vy);
             w.f64s(&l.ay_max);
             for pk in &l.peaks {
                 w.f64s(&[pk.0, pk.1]);
@@ -752,10 +676,8 @@ impl PointCoupling for TrackCoupling {
 
     fn restore_state(&mut self, r: &mut StateReader<'_>) -> Result<(), String> {
         self.out.restore_state(r)?;
-        self.fleet.restore_state(r)?;
+        self.on_track.restore_state(r)?;
         if let Some(l) = self.lateral.as_mut() {
-            r.f64s_into(&mut l.rail_y)?;
-            r.f64s_into(&mut l.rail_vy)?;
             r.f64s_into(&mut l.ay_max)?;
             for pk in &mut l.peaks {
                 let mut x = [0.0; 2];

@@ -4,20 +4,16 @@
 
 use crate::deck::{Built, Deck, LayerPointSpec, Load, PointSpec, TimeFunction};
 use crate::stream::CsvStream;
-use elements::{LayerHandle, LineShape};
+use elements::{LayerHandle, PlaneEqs};
 use fe_core::DofMap;
 use fe_core::{StateReader, StateWriter};
 use meshes::LineMesh;
 use solvers::transient::{LoadHistory, StepObserver};
 use std::fmt::Write as _;
 
-/// The equations of a beam element's four bending DOFs in one plane (`None` where
-/// fixed) with the element's interpolation of that plane.
-pub(crate) type ElementEqs = ([Option<usize>; 4], LineShape);
-
 /// Equation numbers of the four vertical bending DOFs of element `e` of beam `b`, with
 /// the element's interpolation.
-fn element_eqs(built: &Built, dofs: &DofMap, b: usize, e: usize) -> ElementEqs {
+fn element_eqs(built: &Built, dofs: &DofMap, b: usize, e: usize) -> PlaneEqs {
     let (d, shape) = built.beams[b].vertical[e];
     (d.map(|d| dofs.eq(d)), shape)
 }
@@ -26,7 +22,7 @@ fn element_eqs(built: &Built, dofs: &DofMap, b: usize, e: usize) -> ElementEqs {
 struct Moving {
     mesh: LineMesh,
     /// Per element: equations and interpolation.
-    elements: Vec<ElementEqs>,
+    elements: Vec<PlaneEqs>,
     /// Force of each axle (N, up) and its distance behind the first axle (m).
     axles: Vec<(f64, f64)>,
     speed: f64,

@@ -13,6 +13,7 @@
 //! * [`SpringDamper`]: discrete spring–dashpot, node–node or node–ground, on any DOF
 //!   (translational or rotational).
 //! * [`PointMass`]: a concentrated mass with optional rotary inertia.
+//! * [`BeamRails`]: beam lines as the rails of a track ([`fe_core::coupling::Track`]).
 //!
 //! The plane elements use `Uz` (m, up) and `Ry` (rad, θ = dw/dx); the spatial beam and
 //! the lateral and rocking layers add `Ux`, `Uy`, `Rx` and `Rz` (see [`fe_core::Dof`]).
@@ -24,6 +25,7 @@ pub mod hermite;
 pub mod layer;
 pub mod line;
 pub mod point_mass;
+pub mod rails;
 pub mod spring_damper;
 
 pub use beam2d::{Beam2d, MassKind};
@@ -32,6 +34,7 @@ pub use bending::{Bending, Shear};
 pub use layer::{ElasticLayer, LayerAction, LayerHandle, LayerOverlap};
 pub use line::{LineElement, LineShape, Plane};
 pub use point_mass::PointMass;
+pub use rails::{BeamRails, PlaneEqs};
 pub use spring_damper::SpringDamper;
 
 #[cfg(test)]

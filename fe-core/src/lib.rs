@@ -11,6 +11,7 @@
 
 mod alpha;
 mod assembly;
+pub mod coupling;
 mod dof;
 mod dof_map;
 mod element;

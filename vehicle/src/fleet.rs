@@ -194,10 +194,12 @@ pub struct Fleet {
     profile: Option<Profile>,
     stepping: Option<Stepping>,
     stats: CouplingStats,
-    /// The tried step not yet committed: (step, t_f, contact iterations) and the motion
-    /// it ends in (u, v, a), see [`Fleet::try_step`].
-    pending: Option<(usize, f64, usize)>,
+    /// The tried step not yet committed: (step, t_f, contact iterations and last
+    /// correction) and the motion it ends in (u, v, a), see [`Fleet::try_step`]; the
+    /// contact forces of the last committed step, every try's start.
+    pending: Option<(usize, f64, (usize, f64))>,
     next: [Vec<f64>; 3],
+    p_start: Vec<f64>,
     // work buffers of a step (allocated once)
     uf: Vec<f64>,
     vf: Vec<f64>,
@@ -431,6 +433,7 @@ impl Fleet {
             stats: CouplingStats::default(),
             pending: None,
             next: [vec![0.0; n], vec![0.0; n], vec![0.0; n]],
+            p_start: vec![0.0; nc],
             uf: vec![0.0; n],
             vf: vec![0.0; n],
             rhs: vec![0.0; n],
@@ -978,6 +981,11 @@ impl Fleet {
         s: MatRef<'_, f64>,
     ) -> Result<&[f64], FleetError> {
         let st = self.stepping.take().ok_or(FleetError::NotPrepared)?;
+        match self.pending {
+            // a try again: the contact iterations start where the first try did
+            Some(_) => self.p.copy_from_slice(&self.p_start),
+            None => self.p_start.copy_from_slice(&self.p),
+        }
         let r = self.step_with(&st, t_f, w0, s);
         self.stepping = Some(st);
         self.pending = Some((step, t_f, r?));
@@ -987,9 +995,10 @@ impl Fleet {
     /// Moves the vehicles on to the state of the last [`Fleet::try_step`] and counts its
     /// contact statistics (lift-off, tension, iterations); nothing without a try.
     pub fn commit(&mut self) {
-        let Some((step, t_f, iterations)) = self.pending.take() else {
+        let Some((step, t_f, (iterations, correction))) = self.pending.take() else {
             return;
         };
+        self.stats.last_correction_max = self.stats.last_correction_max.max(correction);
         let [u, v, a] = &mut self.next;
         std::mem::swap(&mut self.u, u);
         std::mem::swap(&mut self.v, v);
@@ -1014,7 +1023,7 @@ impl Fleet {
         t_f: f64,
         w0: &[f64],
         s: MatRef<'_, f64>,
-    ) -> Result<usize, FleetError> {
+    ) -> Result<(usize, f64), FleetError> {
         let (n, nc) = (self.n, self.contacts.len());
         let (p, dt) = (st.p, st.dt);
         let (af, am) = (p.alpha_f, p.alpha_m);
@@ -1054,8 +1063,9 @@ impl Fleet {
     }
 
     /// Newton's method on the contact forces from the last step's, with the step halved
-    /// until the residual decreases; returns the iterations made.
-    fn solve_contacts(&mut self, t_f: f64) -> Result<usize, FleetError> {
+    /// until the residual decreases; returns the iterations made and the last
+    /// correction (relative).
+    fn solve_contacts(&mut self, t_f: f64) -> Result<(usize, f64), FleetError> {
         let nc = self.contacts.len();
         let scale = self.p.iter().fold(self.p_ref, |m, p| m.max(p.abs()));
         let (cs, d0, a) = (&self.contacts, &self.d0, &self.amat);
@@ -1099,8 +1109,7 @@ impl Fleet {
                 break;
             }
             if correction <= TOL {
-                self.stats.last_correction_max = self.stats.last_correction_max.max(correction);
-                return Ok(iter);
+                return Ok((iter, correction));
             }
         }
         Err(FleetError::Contact {

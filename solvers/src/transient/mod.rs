@@ -56,8 +56,7 @@ pub trait StepObserver {
     }
 }
 
-/// The error of a part of a run that cannot be checkpointed.
-pub const NO_CHECKPOINT: &str = "a part of this analysis cannot be checkpointed";
+pub use fe_core::coupling::NO_CHECKPOINT;
 
 /// Why a transient run stopped.
 #[derive(Debug, thiserror::Error)]
