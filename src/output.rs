@@ -4,7 +4,7 @@
 //! Files are written to a temporary name and renamed, so a file present in the output
 //! folder is always complete.
 
-use crate::analysis::{AnalysisResult, Outcome};
+use crate::analysis::{AnalysisResult, FrequencyResult, Outcome, TransientResult};
 use serde_json::{json, Map, Value};
 use std::fmt::Write as _;
 use std::path::Path;
@@ -60,7 +60,6 @@ fn nodal_csv(
 
 /// Writes the analysis' CSV files into `dir` and returns its summary.json entry.
 pub fn write_analysis(dir: &Path, r: &AnalysisResult) -> std::io::Result<Value> {
-    use fe_core::{Dof, NodeDof};
     let mut e = Map::new();
     e.insert(
         "model".into(),
@@ -74,198 +73,229 @@ pub fn write_analysis(dir: &Path, r: &AnalysisResult) -> std::io::Result<Value> 
         .collect();
     e.insert("layers".into(), Value::Object(layers));
     match &r.outcome {
-        Outcome::Modal(m) => {
-            let n = m.len();
-            let file = format!("{}_modes.csv", r.name);
-            let mut header: Vec<String> = (1..=n).map(|i| format!("uz_mode{i}")).collect();
-            header.extend((1..=n).map(|i| format!("ry_mode{i}")));
-            let csv = nodal_csv(r, &header, |c, node| {
-                let (mode, dof) = if c < n {
-                    (c, Dof::Uz)
-                } else {
-                    (c - n, Dof::Ry)
-                };
-                r.dofs.value(
-                    m.shapes
-                        .col(mode)
-                        .try_as_col_major()
-                        .expect("contiguous")
-                        .as_slice(),
-                    NodeDof::new(node, dof),
-                )
-            });
-            write_atomic(&dir.join(&file), &csv)?;
-            e.insert("type".into(), json!("modal"));
-            e.insert("modes_csv".into(), json!(file));
-            e.insert("method".into(), json!(m.method));
-            e.insert("n_modes".into(), json!(n));
-            e.insert(
-                "omega_rad_s".into(),
-                Value::Array(m.omega().into_iter().map(num).collect()),
-            );
-            e.insert(
-                "freq_hz".into(),
-                Value::Array(m.freq_hz().into_iter().map(num).collect()),
-            );
-            e.insert(
-                "omega2_rad2_s2".into(),
-                Value::Array(m.omega2.iter().map(|&v| num(v)).collect()),
-            );
-            e.insert("max_backward_error".into(), num(m.max_backward_error));
-            e.insert("condition_estimate".into(), num(m.condition_estimate));
-            e.insert(
-                "sturm_check".into(),
-                m.sturm.map_or(Value::Null, |s| json!({"shift_rad2_s2": num(s.shift), "count_below": s.count, "found_below": s.found, "passed": s.count == s.found})),
-            );
-            e.insert("lanczos_steps".into(), json!(m.lanczos_steps));
-            e.insert("mode_shapes_csv".into(), json!(file));
-            e.insert(
-                "mode_shape_normalisation".into(),
-                json!("mass (phi^T M phi = 1, units m/sqrt(kg))"),
-            );
-        }
-        Outcome::DampedModal(dm) => {
-            let osc: Vec<_> = dm.iter().filter(|d| !d.over_damped()).collect();
-            e.insert("type".into(), json!("modal"));
-            e.insert("damped".into(), json!(true));
-            e.insert("method".into(), json!("dense state space"));
-            e.insert("n_modes".into(), json!(osc.len()));
-            e.insert(
-                "damped_omega_rad_s".into(),
-                Value::Array(osc.iter().map(|d| num(d.damped_frequency())).collect()),
-            );
-            e.insert(
-                "freq_hz".into(),
-                Value::Array(
-                    osc.iter()
-                        .map(|d| num(d.damped_frequency() / std::f64::consts::TAU))
-                        .collect(),
-                ),
-            );
-            e.insert(
-                "damping_ratio".into(),
-                Value::Array(osc.iter().map(|d| num(d.damping_ratio())).collect()),
-            );
-            e.insert(
-                "omega_rad_s".into(),
-                Value::Array(osc.iter().map(|d| num(d.omega())).collect()),
-            );
-            e.insert(
-                "over_damped_decay_rates_1_s".into(),
-                Value::Array(
-                    dm.iter()
-                        .filter(|d| d.over_damped())
-                        .map(|d| num(-d.lambda.re))
-                        .collect(),
-                ),
-            );
-        }
-        Outcome::FrequencyResponse(fr) => {
-            e.insert("type".into(), json!("frequency_response"));
-            e.insert("frequencies".into(), json!(fr.count));
-            e.insert("frf_csv".into(), json!(fr.csv));
-            let mut pts = Map::new();
-            for (name, amp, w) in &fr.peaks {
-                pts.insert(name.clone(), json!({"peak_amplitude_m": num(*amp), "omega_at_peak_rad_s": w, "freq_at_peak_hz": w / std::f64::consts::TAU}));
-            }
-            e.insert("points".into(), Value::Object(pts));
-        }
-        Outcome::Transient(tr) => {
-            e.insert("type".into(), json!("transient"));
-            e.insert("steps".into(), json!(tr.steps));
-            e.insert("dt_s".into(), json!(tr.dt));
-            e.insert("history_csv".into(), json!(tr.history_csv));
-            if let Some(n) = &tr.newton {
-                e.insert(
-                    "newton".into(),
-                    json!({
-                        "steps": n.steps,
-                        "iterations_max": n.iterations_max,
-                        "iterations_total": n.iterations_total,
-                        "converged_residual_max": num(n.residual_max),
-                    }),
-                );
-            }
-            let mut pts = Map::new();
-            for p in &tr.peaks {
-                let mut v = json!({
-                    "uz_max_m": num(p.uz_max.0), "t_at_uz_max_s": p.uz_max.1,
-                    "uz_min_m": num(p.uz_min.0), "t_at_uz_min_s": p.uz_min.1,
-                    "uz_abs_max_m": num(p.uz_abs_max()),
-                    "vz_abs_max_m_s": num(p.vz_abs_max), "az_abs_max_m_s2": num(p.az_abs_max),
-                    "my_abs_max_Nm": num(p.my_abs_max),
-                    "uz_rms_m": num(p.rms.0), "vz_rms_m_s": num(p.rms.1), "az_rms_m_s2": num(p.rms.2),
-                });
-                if let Some(a) = p.az_filtered_abs_max {
-                    v["az_filtered_abs_max_m_s2"] = num(a);
-                }
-                if let Some(s) = p.static_abs_max {
-                    v["static_uz_abs_max_m"] = num(s);
-                    v["daf"] = num(p.uz_abs_max() / s);
-                }
-                pts.insert(p.name.clone(), v);
-            }
-            e.insert("points".into(), Value::Object(pts));
-            let layers: Map<String, Value> = tr
-                .layer_peaks
-                .iter()
-                .map(|(n, q)| (n.clone(), json!({"q_abs_max_N_m": num(*q)})))
-                .collect();
-            e.insert("layer_points".into(), Value::Object(layers));
-            if let Some(v) = &tr.vehicle {
-                e.insert("vehicle".into(), vehicle_entry(v));
-            }
-            if let Some(f) = &tr.spectra {
-                e.insert("spectra_csv".into(), json!(f));
-            }
-            if let Some(c) = &tr.control {
-                e.insert(
-                    "control".into(),
-                    json!({
-                        "history_csv": c.csv,
-                        "type": c.kind,
-                        "layer_k_min_N_m2": num(c.k_range.0), "layer_k_max_N_m2": num(c.k_range.1),
-                        "layer_c_min_N_s_m2": num(c.c_range.0), "layer_c_max_N_s_m2": num(c.c_range.1),
-                        "current_min_A": num(c.current_range.0), "current_max_A": num(c.current_range.1),
-                        "actuator_q_abs_max_N_m": num(c.q_abs_max),
-                        "control_work_J": num(c.energy.0),
-                        "structure_energy_max_J": num(c.energy.1),
-                        "nominal": {"k_N_m2": c.nominal.0, "c_N_s_m2": c.nominal.1, "current_A": num(c.nominal.2)},
-                        "modes": c.modes.iter().map(|(n, w, g1, g2)| json!({"mode": n, "omega_rad_s": w, "g1": g1, "g2": g2})).collect::<Vec<_>>(),
-                    }),
-                );
-            }
-        }
-        Outcome::Static(u) => {
-            let file = format!("{}_displacements.csv", r.name);
-            let header = ["uz_m".to_string(), "ry_rad".to_string()];
-            let csv = nodal_csv(r, &header, |c, node| {
-                r.dofs.value(
-                    u,
-                    NodeDof::new(node, if c == 0 { Dof::Uz } else { Dof::Ry }),
-                )
-            });
-            write_atomic(&dir.join(&file), &csv)?;
-            e.insert("type".into(), json!("static"));
-            let mut beams = Map::new();
-            for b in &r.built.beams {
-                let w: Vec<f64> = b
-                    .nodes
-                    .iter()
-                    .map(|&n| r.dofs.value(u, NodeDof::new(n, Dof::Uz)))
-                    .collect();
-                let (imin, imax) = (argext(&w, |a, b| a < b), argext(&w, |a, b| a > b));
-                beams.insert(
-                    b.name.clone(),
-                    json!({"uz_min_m": num(w[imin]), "x_at_uz_min_m": b.mesh.x[imin], "uz_max_m": num(w[imax]), "x_at_uz_max_m": b.mesh.x[imax]}),
-                );
-            }
-            e.insert("beams".into(), Value::Object(beams));
-            e.insert("displacements_csv".into(), json!(file));
-        }
+        Outcome::Modal(m) => modal_entry(dir, r, m, &mut e)?,
+        Outcome::DampedModal(dm) => damped_entry(dm, &mut e),
+        Outcome::FrequencyResponse(fr) => frf_entry(fr, &mut e),
+        Outcome::Transient(tr) => transient_entry(tr, &mut e),
+        Outcome::Static(u) => static_entry(dir, r, u, &mut e)?,
     }
     e.insert("warnings".into(), json!(r.warnings));
     Ok(Value::Object(e))
+}
+
+/// A modal analysis: the mode shapes CSV (uz, ry at every node) and the modes.
+fn modal_entry(
+    dir: &Path,
+    r: &AnalysisResult,
+    m: &solvers::eigen::Modes,
+    e: &mut Map<String, Value>,
+) -> std::io::Result<()> {
+    use fe_core::{Dof, NodeDof};
+    let n = m.len();
+    let file = format!("{}_modes.csv", r.name);
+    let mut header: Vec<String> = (1..=n).map(|i| format!("uz_mode{i}")).collect();
+    header.extend((1..=n).map(|i| format!("ry_mode{i}")));
+    let csv = nodal_csv(r, &header, |c, node| {
+        let (mode, dof) = if c < n {
+            (c, Dof::Uz)
+        } else {
+            (c - n, Dof::Ry)
+        };
+        r.dofs.value(
+            m.shapes
+                .col(mode)
+                .try_as_col_major()
+                .expect("contiguous")
+                .as_slice(),
+            NodeDof::new(node, dof),
+        )
+    });
+    write_atomic(&dir.join(&file), &csv)?;
+    e.insert("type".into(), json!("modal"));
+    e.insert("modes_csv".into(), json!(file));
+    e.insert("method".into(), json!(m.method));
+    e.insert("n_modes".into(), json!(n));
+    e.insert(
+        "omega_rad_s".into(),
+        Value::Array(m.omega().into_iter().map(num).collect()),
+    );
+    e.insert(
+        "freq_hz".into(),
+        Value::Array(m.freq_hz().into_iter().map(num).collect()),
+    );
+    e.insert(
+        "omega2_rad2_s2".into(),
+        Value::Array(m.omega2.iter().map(|&v| num(v)).collect()),
+    );
+    e.insert("max_backward_error".into(), num(m.max_backward_error));
+    e.insert("condition_estimate".into(), num(m.condition_estimate));
+    e.insert(
+        "sturm_check".into(),
+        m.sturm.map_or(Value::Null, |s| json!({"shift_rad2_s2": num(s.shift), "count_below": s.count, "found_below": s.found, "passed": s.count == s.found})),
+    );
+    e.insert("lanczos_steps".into(), json!(m.lanczos_steps));
+    e.insert("mode_shapes_csv".into(), json!(file));
+    e.insert(
+        "mode_shape_normalisation".into(),
+        json!("mass (phi^T M phi = 1, units m/sqrt(kg))"),
+    );
+    Ok(())
+}
+
+/// Damped (complex) modes: the oscillating ones, the over-damped decay rates.
+fn damped_entry(dm: &[solvers::eigen::damped::DampedMode], e: &mut Map<String, Value>) {
+    let osc: Vec<_> = dm.iter().filter(|d| !d.over_damped()).collect();
+    e.insert("type".into(), json!("modal"));
+    e.insert("damped".into(), json!(true));
+    e.insert("method".into(), json!("dense state space"));
+    e.insert("n_modes".into(), json!(osc.len()));
+    e.insert(
+        "damped_omega_rad_s".into(),
+        Value::Array(osc.iter().map(|d| num(d.damped_frequency())).collect()),
+    );
+    e.insert(
+        "freq_hz".into(),
+        Value::Array(
+            osc.iter()
+                .map(|d| num(d.damped_frequency() / std::f64::consts::TAU))
+                .collect(),
+        ),
+    );
+    e.insert(
+        "damping_ratio".into(),
+        Value::Array(osc.iter().map(|d| num(d.damping_ratio())).collect()),
+    );
+    e.insert(
+        "omega_rad_s".into(),
+        Value::Array(osc.iter().map(|d| num(d.omega())).collect()),
+    );
+    e.insert(
+        "over_damped_decay_rates_1_s".into(),
+        Value::Array(
+            dm.iter()
+                .filter(|d| d.over_damped())
+                .map(|d| num(-d.lambda.re))
+                .collect(),
+        ),
+    );
+}
+
+/// A frequency response: its CSV and the peaks of the points.
+fn frf_entry(fr: &FrequencyResult, e: &mut Map<String, Value>) {
+    e.insert("type".into(), json!("frequency_response"));
+    e.insert("frequencies".into(), json!(fr.count));
+    e.insert("frf_csv".into(), json!(fr.csv));
+    let mut pts = Map::new();
+    for (name, amp, w) in &fr.peaks {
+        pts.insert(name.clone(), json!({"peak_amplitude_m": num(*amp), "omega_at_peak_rad_s": w, "freq_at_peak_hz": w / std::f64::consts::TAU}));
+    }
+    e.insert("points".into(), Value::Object(pts));
+}
+
+/// A transient: steps, Newton, the points' peaks, layer points, vehicles, control.
+fn transient_entry(tr: &TransientResult, e: &mut Map<String, Value>) {
+    e.insert("type".into(), json!("transient"));
+    e.insert("steps".into(), json!(tr.steps));
+    e.insert("dt_s".into(), json!(tr.dt));
+    e.insert("history_csv".into(), json!(tr.history_csv));
+    if let Some(n) = &tr.newton {
+        e.insert(
+            "newton".into(),
+            json!({
+                "steps": n.steps,
+                "iterations_max": n.iterations_max,
+                "iterations_total": n.iterations_total,
+                "converged_residual_max": num(n.residual_max),
+            }),
+        );
+    }
+    let mut pts = Map::new();
+    for p in &tr.peaks {
+        let mut v = json!({
+            "uz_max_m": num(p.uz_max.0), "t_at_uz_max_s": p.uz_max.1,
+            "uz_min_m": num(p.uz_min.0), "t_at_uz_min_s": p.uz_min.1,
+            "uz_abs_max_m": num(p.uz_abs_max()),
+            "vz_abs_max_m_s": num(p.vz_abs_max), "az_abs_max_m_s2": num(p.az_abs_max),
+            "my_abs_max_Nm": num(p.my_abs_max),
+            "uz_rms_m": num(p.rms.0), "vz_rms_m_s": num(p.rms.1), "az_rms_m_s2": num(p.rms.2),
+        });
+        if let Some(a) = p.az_filtered_abs_max {
+            v["az_filtered_abs_max_m_s2"] = num(a);
+        }
+        if let Some(s) = p.static_abs_max {
+            v["static_uz_abs_max_m"] = num(s);
+            v["daf"] = num(p.uz_abs_max() / s);
+        }
+        pts.insert(p.name.clone(), v);
+    }
+    e.insert("points".into(), Value::Object(pts));
+    let layers: Map<String, Value> = tr
+        .layer_peaks
+        .iter()
+        .map(|(n, q)| (n.clone(), json!({"q_abs_max_N_m": num(*q)})))
+        .collect();
+    e.insert("layer_points".into(), Value::Object(layers));
+    if let Some(v) = &tr.vehicle {
+        e.insert("vehicle".into(), vehicle_entry(v));
+    }
+    if let Some(f) = &tr.spectra {
+        e.insert("spectra_csv".into(), json!(f));
+    }
+    if let Some(c) = &tr.control {
+        e.insert("control".into(), control_entry(c));
+    }
+}
+
+/// The controller's ranges, work and modes.
+fn control_entry(c: &crate::control::ControlResult) -> Value {
+    json!({
+        "history_csv": c.csv,
+        "type": c.kind,
+        "layer_k_min_N_m2": num(c.k_range.0), "layer_k_max_N_m2": num(c.k_range.1),
+        "layer_c_min_N_s_m2": num(c.c_range.0), "layer_c_max_N_s_m2": num(c.c_range.1),
+        "current_min_A": num(c.current_range.0), "current_max_A": num(c.current_range.1),
+        "actuator_q_abs_max_N_m": num(c.q_abs_max),
+        "control_work_J": num(c.energy.0),
+        "structure_energy_max_J": num(c.energy.1),
+        "nominal": {"k_N_m2": c.nominal.0, "c_N_s_m2": c.nominal.1, "current_A": num(c.nominal.2)},
+        "modes": c.modes.iter().map(|(n, w, g1, g2)| json!({"mode": n, "omega_rad_s": w, "g1": g1, "g2": g2})).collect::<Vec<_>>(),
+    })
+}
+
+/// Linear statics: the displacements CSV and each beam's extremes.
+fn static_entry(
+    dir: &Path,
+    r: &AnalysisResult,
+    u: &[f64],
+    e: &mut Map<String, Value>,
+) -> std::io::Result<()> {
+    use fe_core::{Dof, NodeDof};
+    let file = format!("{}_displacements.csv", r.name);
+    let header = ["uz_m".to_string(), "ry_rad".to_string()];
+    let csv = nodal_csv(r, &header, |c, node| {
+        r.dofs.value(
+            u,
+            NodeDof::new(node, if c == 0 { Dof::Uz } else { Dof::Ry }),
+        )
+    });
+    write_atomic(&dir.join(&file), &csv)?;
+    e.insert("type".into(), json!("static"));
+    let mut beams = Map::new();
+    for b in &r.built.beams {
+        let w: Vec<f64> = b
+            .nodes
+            .iter()
+            .map(|&n| r.dofs.value(u, NodeDof::new(n, Dof::Uz)))
+            .collect();
+        let (imin, imax) = (argext(&w, |a, b| a < b), argext(&w, |a, b| a > b));
+        beams.insert(
+            b.name.clone(),
+            json!({"uz_min_m": num(w[imin]), "x_at_uz_min_m": b.mesh.x[imin], "uz_max_m": num(w[imax]), "x_at_uz_max_m": b.mesh.x[imax]}),
+        );
+    }
+    e.insert("beams".into(), Value::Object(beams));
+    e.insert("displacements_csv".into(), json!(file));
+    Ok(())
 }
 
 fn argext(v: &[f64], better: impl Fn(f64, f64) -> bool) -> usize {
