@@ -60,7 +60,7 @@ pub(super) fn run(run: &Run, warnings: &mut Vec<String>) -> Result<Outcome, RunE
     let fail = |message: String| run.fail(message);
     let failed = |e: (Failure, String)| run.failed(e);
 
-    use crate::transient::{DeckLoads, HistoryWriter, Probe};
+    use crate::transient::DeckLoads;
     use solvers::transient::{System, TimeGrid};
     let out = out.ok_or_else(|| fail("a transient analysis needs an output folder".into()))?;
     let direct = *integrator != IntegratorSpec::Modal;
@@ -72,28 +72,12 @@ pub(super) fn run(run: &Run, warnings: &mut Vec<String>) -> Result<Outcome, RunE
     let (m, c, (a0, a1)) = mass_and_damping(asm, built, rayleigh.as_ref());
     let params = alpha_params(*integrator, (*beta, *gamma), *alpha, *rho_inf)
         .map_err(|e| fail(e.to_string()))?;
-    // modal superposition needs proportional damping: no element dashpots
-    if *integrator == IntegratorSpec::Modal
-        && asm
-            .assemble(&built.model, Coeffs::DAMPING)
-            .val()
-            .iter()
-            .any(|&v| v != 0.0)
-    {
-        return Err(fail(
-                "the model has element dashpots (non-proportional damping): modal superposition covers modal and Rayleigh damping only; use a direct integrator".into(),
-            ));
+    if *integrator == IntegratorSpec::Modal {
+        no_element_dashpots(run)?;
     }
     let steps = (duration / dt).round().max(1.0) as usize;
     let mut loads = DeckLoads::with_train(d, built, dofs, *speed, moving_train.as_deref());
-    warnings.extend(sampling_warnings(d, *dt, &loads));
-    if loads.has_moving() && loads.crossing_time() > duration + 0.5 * dt {
-        warnings.push(format!(
-                "the moving loads leave the structure at t = {:.4} s, after the end of the run ({duration} s)",
-                loads.crossing_time()
-            ));
-    }
-    let probes: Vec<Probe> = points.iter().map(|p| Probe::new(built, dofs, p)).collect();
+    warnings.extend(load_warnings(d, (*dt, *duration), &loads));
     let file = format!("{name}_history.csv");
     let io = |e: std::io::Error| {
         failed((
@@ -101,19 +85,13 @@ pub(super) fn run(run: &Run, warnings: &mut Vec<String>) -> Result<Outcome, RunE
             format!("cannot write {}: {e}", out.join(&file).display()),
         ))
     };
-    let layer_probes = layer_points
-        .iter()
-        .map(|p| crate::transient::LayerProbe::new(d, built, dofs, p))
-        .collect();
-    let filter = acceleration_cutoff_hz.and_then(|fc| crate::transient::LowPass::new(fc, *dt));
-    let mut writer = HistoryWriter::create(
-        &out.join(&file),
-        probes,
-        layer_probes,
-        *output_every as usize,
-        filter,
-    )
-    .map_err(io)?;
+    let outputs = HistoryOutputs {
+        points,
+        layer_points,
+        every: *output_every as usize,
+        cutoff_hz: *acceleration_cutoff_hz,
+    };
+    let mut writer = history_writer(run, &out.join(&file), outputs, *dt).map_err(io)?;
     let sys = System {
         nonlinear: Some(solvers::transient::Nonlinear {
             model: &built.model,
@@ -127,14 +105,7 @@ pub(super) fn run(run: &Run, warnings: &mut Vec<String>) -> Result<Outcome, RunE
     };
     let grid = TimeGrid { dt: *dt, steps };
     let mut series = vtk_series(run, out, *output_every as usize)?;
-    let frames = series.as_ref().zip(d.track.as_ref()).map(|(s, t)| {
-        let z = built
-            .beams
-            .iter()
-            .find(|b| b.name == t.rail)
-            .map_or(0.0, |b| b.z);
-        crate::vtk::VehicleFrames::new(s, z)
-    });
+    let frames = series.as_ref().and_then(|s| vehicle_frames(run, s));
     let mut progress = crate::transient::Progress::new(name, steps);
     let mut stop = crate::interrupt::Check;
     let mut list: Vec<&mut dyn solvers::transient::StepObserver> =
@@ -204,6 +175,76 @@ pub(super) fn run(run: &Run, warnings: &mut Vec<String>) -> Result<Outcome, RunE
         spectra,
         newton,
     })))
+}
+
+/// Modal superposition needs proportional damping: a model with element dashpots is
+/// refused.
+fn no_element_dashpots(run: &Run) -> Result<(), RunError> {
+    let c = run.asm.assemble(&run.built.model, Coeffs::DAMPING);
+    if c.val().iter().any(|&v| v != 0.0) {
+        return Err(run.fail(
+            "the model has element dashpots (non-proportional damping): modal superposition covers modal and Rayleigh damping only; use a direct integrator".into(),
+        ));
+    }
+    Ok(())
+}
+
+/// The warnings on the loads of a run of Δt and duration (s): loads the time step
+/// cannot follow, moving loads still on the structure at the end.
+fn load_warnings(
+    d: &crate::deck::Deck,
+    (dt, duration): (f64, f64),
+    loads: &crate::transient::DeckLoads,
+) -> Vec<String> {
+    let mut w = sampling_warnings(d, dt, loads);
+    if loads.has_moving() && loads.crossing_time() > duration + 0.5 * dt {
+        w.push(format!(
+            "the moving loads leave the structure at t = {:.4} s, after the end of the run ({duration} s)",
+            loads.crossing_time()
+        ));
+    }
+    w
+}
+
+/// What the history CSV records: the output points, the layer points, every how many
+/// steps, and the cut-off (Hz) of the filtered accelerations.
+struct HistoryOutputs<'a> {
+    points: &'a [crate::deck::PointSpec],
+    layer_points: &'a [crate::deck::LayerPointSpec],
+    every: usize,
+    cutoff_hz: Option<f64>,
+}
+
+/// The history writer of the analysis at `path`, its points interpolated by the beam
+/// elements.
+fn history_writer(
+    run: &Run,
+    path: &std::path::Path,
+    o: HistoryOutputs,
+    dt: f64,
+) -> std::io::Result<crate::transient::HistoryWriter> {
+    let (d, built, dofs) = (run.d, &run.built, &run.dofs);
+    let probes = o
+        .points
+        .iter()
+        .map(|p| crate::transient::Probe::new(built, dofs, p))
+        .collect();
+    let layer_probes = o
+        .layer_points
+        .iter()
+        .map(|p| crate::transient::LayerProbe::new(d, built, dofs, p))
+        .collect();
+    let filter = o
+        .cutoff_hz
+        .and_then(|fc| crate::transient::LowPass::new(fc, dt));
+    crate::transient::HistoryWriter::create(path, probes, layer_probes, o.every, filter)
+}
+
+/// The vehicles' VTK frames of a series, at the rail beam's elevation.
+fn vehicle_frames(run: &Run, s: &crate::vtk::Series) -> Option<crate::vtk::VehicleFrames> {
+    let t = run.d.track.as_ref()?;
+    let rail = run.built.beams.iter().find(|b| b.name == t.rail);
+    Some(crate::vtk::VehicleFrames::new(s, rail.map_or(0.0, |b| b.z)))
 }
 
 /// The VTK series of the analysis when the deck asks for VTK (every `vtk_every` steps,

@@ -147,6 +147,45 @@ fn layer_values(
 pub fn build(d: &Deck, overrides: &BTreeMap<String, LayerOverride>) -> Built {
     let layers = layer_values(d, overrides);
     let mut model = Model::default();
+    let beams = mesh_beams(d, &mut model, &layers);
+    let (layer_cells, layer_values) = add_layers(d, &mut model, &beams, &layers);
+    add_springs(d, &mut model, &beams);
+    add_masses(d, &mut model, &beams);
+    let load_groups: Vec<(Vec<NodalLoad>, TimeFunction)> = d
+        .load
+        .iter()
+        .filter_map(|l| nodal_loads(l, &beams))
+        .collect();
+    model.loads = load_groups
+        .iter()
+        .flat_map(|g| g.0.iter().copied())
+        .collect();
+    Built {
+        model,
+        beams,
+        load_groups,
+        layers,
+        layer_values,
+        layer_cells,
+    }
+}
+
+/// The beam named `name` of a validated deck.
+fn beam_named<'b>(beams: &'b [BeamInfo], name: &str) -> &'b BeamInfo {
+    beams
+        .iter()
+        .find(|b| b.name == name)
+        .expect("validated beam reference")
+}
+
+/// The node of beam b nearest to x (m): a node, by validation.
+fn node_at(b: &BeamInfo, x: f64) -> NodeId {
+    b.nodes[b.mesh.nearest_station(x).0]
+}
+
+/// Meshes the beams into `model`: beams on the same stations share them (a double beam,
+/// rail–slab–girder), in order of first appearance; their elements and supports.
+fn mesh_beams(d: &Deck, model: &mut Model, layers: &BTreeMap<String, (f64, f64)>) -> Vec<BeamInfo> {
     // group beams by mesh identity, in order of first appearance
     let mut groups: Vec<(LineMesh, Vec<usize>)> = Vec::new();
     for (i, b) in d.beam.iter().enumerate() {
@@ -207,7 +246,7 @@ pub fn build(d: &Deck, overrides: &BTreeMap<String, LayerOverride>) -> Built {
                     j if j == last => &b.end,
                     _ => &b.supports,
                 };
-                support(&mut model, nodes[st], spec, &layers, spatial, j == 0);
+                support(model, nodes[st], spec, layers, spatial, j == 0);
             }
             beams[bi] = Some(BeamInfo {
                 name: b.name.clone(),
@@ -221,18 +260,21 @@ pub fn build(d: &Deck, overrides: &BTreeMap<String, LayerOverride>) -> Built {
             });
         }
     }
-    let beams: Vec<BeamInfo> = beams
+    beams
         .into_iter()
         .map(|b| b.expect("every beam meshed"))
-        .collect();
-    let find = |name: &str| {
-        beams
-            .iter()
-            .find(|b| b.name == name)
-            .expect("validated beam reference")
-    };
-    let node_at = |b: &BeamInfo, x: f64| b.nodes[b.mesh.nearest_station(x).0];
+        .collect()
+}
 
+/// The layers' elements between their beams (with the lateral and rocking layers of a
+/// spatial deck) and their cells for output and control; each layer's values in force.
+fn add_layers(
+    d: &Deck,
+    model: &mut Model,
+    beams: &[BeamInfo],
+    layers: &BTreeMap<String, (f64, f64)>,
+) -> (Vec<LayerCell>, Vec<LayerHandle>) {
+    let find = |name: &str| beam_named(beams, name);
     let mut layer_cells = Vec::new();
     let mut layer_values = Vec::new();
     for (li, l) in d.layer.iter().enumerate() {
@@ -284,6 +326,12 @@ pub fn build(d: &Deck, overrides: &BTreeMap<String, LayerOverride>) -> Built {
             });
         }
     }
+    (layer_cells, layer_values)
+}
+
+/// The discrete springs, to ground or between beams (with rigid offsets in space).
+fn add_springs(d: &Deck, model: &mut Model, beams: &[BeamInfo]) {
+    let find = |name: &str| beam_named(beams, name);
     for s in &d.spring {
         let dof = s.dof.dof();
         let from = find(&s.beam);
@@ -310,29 +358,16 @@ pub fn build(d: &Deck, overrides: &BTreeMap<String, LayerOverride>) -> Built {
             model.add_element(Box::new(el));
         }
     }
+}
+
+/// The point masses.
+fn add_masses(d: &Deck, model: &mut Model, beams: &[BeamInfo]) {
     for m in &d.mass {
         model.add_element(Box::new(PointMass::new(
-            node_at(find(&m.beam), m.x),
+            node_at(beam_named(beams, &m.beam), m.x),
             m.m,
             m.j,
         )));
-    }
-    let load_groups: Vec<(Vec<NodalLoad>, TimeFunction)> = d
-        .load
-        .iter()
-        .filter_map(|l| nodal_loads(l, &beams))
-        .collect();
-    model.loads = load_groups
-        .iter()
-        .flat_map(|g| g.0.iter().copied())
-        .collect();
-    Built {
-        model,
-        beams,
-        load_groups,
-        layers,
-        layer_values,
-        layer_cells,
     }
 }
 
