@@ -78,8 +78,13 @@ pub fn solve(
                 break;
             }
             let cols = ((4 * need + 40) * growth).min(room);
-            let (pairs, done) =
-                lanczos_run(&mut fac, m, &found, need, cols, opts.tol, run as u64, sigma);
+            let spec = RunSpec {
+                need,
+                max_cols: cols,
+                tol: opts.tol,
+                seed: run as u64,
+            };
+            let (pairs, done) = lanczos_run((&mut fac, sigma), m, &found, spec);
             total_steps += done;
             if pairs.is_empty() {
                 if cols == room {
@@ -741,20 +746,32 @@ fn top_converged(basis: &Basis, need: usize, tol: f64) -> bool {
     })
 }
 
-/// One block Lanczos run of at most `max_cols` vectors that stops once the `need`
-/// largest Ritz values have converged; returns every converged Ritz pair (as eigenpairs
-/// λ = σ + 1/θ, M-normalised) and the number of vectors built.
-#[allow(clippy::too_many_arguments)]
-fn lanczos_run(
-    fac: &mut SymmetricFactor,
-    m: &SpMat,
-    locked: &[Pair],
+/// What one Lanczos run is asked: the Ritz values it needs converged, at most how many
+/// vectors, the residual tolerance and the seed of its start block.
+#[derive(Copy, Clone, Debug)]
+struct RunSpec {
     need: usize,
     max_cols: usize,
     tol: f64,
     seed: u64,
-    sigma: f64,
+}
+
+/// One block Lanczos run on (K − σM)⁻¹M (`fac` factors K − σM) of at most `max_cols`
+/// vectors that stops once the `need` largest Ritz values have converged; returns every
+/// converged Ritz pair (as eigenpairs λ = σ + 1/θ, M-normalised) and the number of
+/// vectors built.
+fn lanczos_run(
+    (fac, sigma): (&mut SymmetricFactor, f64),
+    m: &SpMat,
+    locked: &[Pair],
+    spec: RunSpec,
 ) -> (Vec<Pair>, usize) {
+    let RunSpec {
+        need,
+        max_cols,
+        tol,
+        seed,
+    } = spec;
     let locked = Locked::new(m.nrows(), locked);
     let b = block_size(need).min(max_cols);
     let mut op = Operator {
