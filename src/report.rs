@@ -41,6 +41,21 @@ pub fn text(
     if let Some(t) = summary["title"].as_str().filter(|t| !t.is_empty()) {
         let _ = writeln!(s, "**{t}**\n");
     }
+    model_table(&mut s, summary, ran);
+    if !study.is_empty() {
+        let _ = write!(s, "\n{study}");
+    }
+    for r in ran {
+        analysis_section(&mut s, r, &summary["analyses"][&r.name], (plots, dir));
+    }
+    en_checks(&mut s, summary);
+    figures(&mut s, plots, dir);
+    let _ = writeln!(s, "\n## Deck\n\n```toml\n{}\n```", deck_text.trim_end());
+    s
+}
+
+/// The model and wall time of every analysis run.
+fn model_table(s: &mut String, summary: &Value, ran: &[Ran]) {
     let _ = writeln!(s, "## Model and wall times\n");
     let _ = writeln!(
         s,
@@ -62,91 +77,104 @@ pub fn text(
             r.wall_s
         );
     }
-    if !study.is_empty() {
-        let _ = write!(s, "\n{study}");
+}
+
+/// The section of one analysis: its table, its plots (in `dir`) and its warnings.
+fn analysis_section(
+    s: &mut String,
+    r: &Ran,
+    a: &Value,
+    (plots, dir): (&[(String, PathBuf)], &Path),
+) {
+    let _ = writeln!(s, "\n## Analysis \"{}\"\n", r.name);
+    if let Some(e) = a["error"].as_str() {
+        let _ = writeln!(s, "**Failed:** {e}\n");
+        return;
     }
-    for r in ran {
-        let a = &summary["analyses"][&r.name];
-        let _ = writeln!(s, "\n## Analysis \"{}\"\n", r.name);
-        if let Some(e) = a["error"].as_str() {
-            let _ = writeln!(s, "**Failed:** {e}\n");
-            continue;
+    match a["type"].as_str() {
+        Some("modal") => modal_section(s, a),
+        Some("transient") => transient_section(s, a),
+        _ => {
+            let _ = writeln!(s, "```text\n{}```", r.table);
         }
-        match a["type"].as_str() {
-            Some("modal") => {
-                let _ = writeln!(s, "| mode | ω (rad/s) | f (Hz) |\n|---|---|---|");
-                let w = a["omega_rad_s"].as_array().cloned().unwrap_or_default();
-                for (i, (w, fz)) in w
-                    .iter()
-                    .zip(a["freq_hz"].as_array().cloned().unwrap_or_default())
-                    .enumerate()
-                {
-                    let _ = writeln!(
-                        s,
-                        "| {} | {:.6} | {:.6} |",
-                        i + 1,
-                        w.as_f64().unwrap_or(f64::NAN),
-                        fz.as_f64().unwrap_or(f64::NAN)
-                    );
-                }
+    }
+    for (an, png) in plots.iter().filter(|p| p.0 == r.name) {
+        let rel = png.strip_prefix(dir).unwrap_or(png);
+        let _ = writeln!(s, "\n![{an}]({})", rel.display());
+    }
+    for w in a["warnings"].as_array().into_iter().flatten() {
+        let _ = writeln!(s, "\n> warning: {}", w.as_str().unwrap_or(""));
+    }
+}
+
+/// A modal analysis: the frequencies and the solver's figures.
+fn modal_section(s: &mut String, a: &Value) {
+    let _ = writeln!(s, "| mode | ω (rad/s) | f (Hz) |\n|---|---|---|");
+    let w = a["omega_rad_s"].as_array().cloned().unwrap_or_default();
+    for (i, (w, fz)) in w
+        .iter()
+        .zip(a["freq_hz"].as_array().cloned().unwrap_or_default())
+        .enumerate()
+    {
+        let _ = writeln!(
+            s,
+            "| {} | {:.6} | {:.6} |",
+            i + 1,
+            w.as_f64().unwrap_or(f64::NAN),
+            fz.as_f64().unwrap_or(f64::NAN)
+        );
+    }
+    let _ = writeln!(
+        s,
+        "\nSolver: {}, largest backward error {}, condition estimate {}, Lanczos steps {}.",
+        a["method"].as_str().unwrap_or("?"),
+        f(&a["max_backward_error"]),
+        f(&a["condition_estimate"]),
+        a["lanczos_steps"]
+    );
+}
+
+/// A transient: the points' peaks and the vehicles' contact forces.
+fn transient_section(s: &mut String, a: &Value) {
+    let _ = writeln!(s, "{} steps of {} s.\n", a["steps"], a["dt_s"]);
+    let _ = writeln!(s, "| point | max uz (m) | min uz (m) | max \\|vz\\| (m/s) | max \\|az\\| (m/s²) | max \\|M\\| (N·m) | DAF |\n|---|---|---|---|---|---|---|");
+    if let Some(p) = a["points"].as_object() {
+        for (n, v) in p {
+            let _ = writeln!(
+                s,
+                "| {n} | {} | {} | {} | {} | {} | {} |",
+                f(&v["uz_max_m"]),
+                f(&v["uz_min_m"]),
+                f(&v["vz_abs_max_m_s"]),
+                f(&v["az_abs_max_m_s2"]),
+                f(&v["my_abs_max_Nm"]),
+                v.get("daf").map_or("–".into(), f)
+            );
+        }
+    }
+    let v = &a["vehicle"];
+    if v.is_object() {
+        let _ = writeln!(s, "\nVehicles ({} DOFs): largest body |az| {} m/s²; contact iterations ≤ {}, last correction ≤ {} of the wheel load; first lift-off: {}.\n", v["dofs"], f(&v["az_abs_max_m_s2"]), v["contact_iterations_max"], f(&v["contact_last_correction_max"]), if v["first_lift_off"].is_null() { "none".to_string() } else { v["first_lift_off"].to_string() });
+        let _ = writeln!(
+            s,
+            "| contact | static (N) | max (N) | min (N) |\n|---|---|---|---|"
+        );
+        if let Some(c) = v["contacts"].as_object() {
+            for (n, c) in c {
                 let _ = writeln!(
                     s,
-                    "\nSolver: {}, largest backward error {}, condition estimate {}, Lanczos steps {}.",
-                    a["method"].as_str().unwrap_or("?"),
-                    f(&a["max_backward_error"]),
-                    f(&a["condition_estimate"]),
-                    a["lanczos_steps"]
+                    "| {n} | {} | {} | {} |",
+                    f(&c["static_N"]),
+                    f(&c["max_N"]),
+                    f(&c["min_N"])
                 );
             }
-            Some("transient") => {
-                let _ = writeln!(s, "{} steps of {} s.\n", a["steps"], a["dt_s"]);
-                let _ = writeln!(s, "| point | max uz (m) | min uz (m) | max \\|vz\\| (m/s) | max \\|az\\| (m/s²) | max \\|M\\| (N·m) | DAF |\n|---|---|---|---|---|---|---|");
-                if let Some(p) = a["points"].as_object() {
-                    for (n, v) in p {
-                        let _ = writeln!(
-                            s,
-                            "| {n} | {} | {} | {} | {} | {} | {} |",
-                            f(&v["uz_max_m"]),
-                            f(&v["uz_min_m"]),
-                            f(&v["vz_abs_max_m_s"]),
-                            f(&v["az_abs_max_m_s2"]),
-                            f(&v["my_abs_max_Nm"]),
-                            v.get("daf").map_or("–".into(), f)
-                        );
-                    }
-                }
-                let v = &a["vehicle"];
-                if v.is_object() {
-                    let _ = writeln!(s, "\nVehicles ({} DOFs): largest body |az| {} m/s²; contact iterations ≤ {}, last correction ≤ {} of the wheel load; first lift-off: {}.\n", v["dofs"], f(&v["az_abs_max_m_s2"]), v["contact_iterations_max"], f(&v["contact_last_correction_max"]), if v["first_lift_off"].is_null() { "none".to_string() } else { v["first_lift_off"].to_string() });
-                    let _ = writeln!(
-                        s,
-                        "| contact | static (N) | max (N) | min (N) |\n|---|---|---|---|"
-                    );
-                    if let Some(c) = v["contacts"].as_object() {
-                        for (n, c) in c {
-                            let _ = writeln!(
-                                s,
-                                "| {n} | {} | {} | {} |",
-                                f(&c["static_N"]),
-                                f(&c["max_N"]),
-                                f(&c["min_N"])
-                            );
-                        }
-                    }
-                }
-            }
-            _ => {
-                let _ = writeln!(s, "```text\n{}```", r.table);
-            }
-        }
-        for (an, png) in plots.iter().filter(|p| p.0 == r.name) {
-            let rel = png.strip_prefix(dir).unwrap_or(png);
-            let _ = writeln!(s, "\n![{an}]({})", rel.display());
-        }
-        for w in a["warnings"].as_array().into_iter().flatten() {
-            let _ = writeln!(s, "\n> warning: {}", w.as_str().unwrap_or(""));
         }
     }
+}
+
+/// The EN checks of the speed sweeps, when any were made.
+fn en_checks(s: &mut String, summary: &Value) {
     let sweeps: Vec<(&String, &Value)> = summary["analyses"].as_object().map_or(vec![], |m| {
         m.iter()
             .filter(|(_, a)| a["type"] == "speed_sweep")
@@ -186,6 +214,10 @@ pub fn text(
         }
         let _ = writeln!(s, "\nFirst natural frequency and cut-off: {}.", sweeps.first().map_or(String::new(), |(_, a)| format!("f₁ = {:.3} Hz, f₃ = {:.3} Hz, filter {:.2} Hz; resonance speeds n₀D/i (km/h) of the first sweep: {}", a["f1_hz"].as_f64().unwrap_or(f64::NAN), a["f3_hz"].as_f64().unwrap_or(f64::NAN), a["acceleration_cutoff_hz"].as_f64().unwrap_or(f64::NAN), a["resonance_speeds_kmh"])));
     }
+}
+
+/// The run's envelope, comparison and frequency figures (in `dir`).
+fn figures(s: &mut String, plots: &[(String, PathBuf)], dir: &Path) {
     for (_, png) in plots.iter().filter(|p| p.0 == "envelopes") {
         let rel = png.strip_prefix(dir).unwrap_or(png);
         let _ = writeln!(s, "\n![envelope]({})", rel.display());
@@ -206,6 +238,4 @@ pub fn text(
             rel.display()
         );
     }
-    let _ = writeln!(s, "\n## Deck\n\n```toml\n{}\n```", deck_text.trim_end());
-    s
 }
