@@ -382,6 +382,74 @@ fn run(
         Ok(l) => l,
         Err(code) => return code,
     };
+    let place = Place {
+        deck_path,
+        out,
+        shard,
+    };
+    let Analysed {
+        analyses,
+        ran,
+        mut code,
+    } = match run_analyses(&d, place, &opts) {
+        Ok(a) => a,
+        Err(code) => return code,
+    };
+    let mut summary = serde_json::json!({
+        "vbi_version": env!("CARGO_PKG_VERSION"),
+        "deck": deck_path.display().to_string(),
+        "deck_sha256": opts.deck_hash,
+        "seeds": output::seeds(&d),
+        "title": d.title,
+        "units": "SI (N, m, kg, s); omega in rad/s, freq in Hz",
+        "analyses": analyses,
+    });
+    let study_text = run_study(
+        &d,
+        place,
+        (&deck_text, &analyses),
+        (&mut summary, &mut code),
+    );
+    if let Err(code) = write_summary(out, &summary) {
+        return code;
+    }
+    if let Err(code) = write_report(&d, place, (&deck_text, &summary, &ran), &study_text) {
+        return code;
+    }
+    code
+}
+
+/// Where a run reads and writes: the deck, the output folder, and the shard of its
+/// sweeps it runs.
+#[derive(Copy, Clone)]
+struct Place<'a> {
+    deck_path: &'a std::path::Path,
+    out: &'a std::path::Path,
+    shard: Option<(usize, usize)>,
+}
+
+/// What the analyses of a run left: the summary entries, what ran (for the report) and
+/// the exit status.
+struct Analysed {
+    analyses: serde_json::Map<String, serde_json::Value>,
+    ran: Vec<vbi::report::Ran>,
+    code: ExitCode,
+}
+
+/// Runs every analysis of the deck (speed sweeps and wheelset analyses by their own
+/// runners, the others by `run_one_with`), printing their tables and writing their
+/// results; a failed analysis is reported and recorded, Ctrl-C stops the loop. Err:
+/// the results could not be written.
+fn run_analyses(
+    d: &deck::Deck,
+    place: Place,
+    opts: &analysis::RunOptions,
+) -> Result<Analysed, ExitCode> {
+    let Place {
+        deck_path,
+        out,
+        shard,
+    } = place;
     let mut analyses = serde_json::Map::new();
     let mut code = ExitCode::SUCCESS;
     let mut ran = Vec::new();
@@ -402,11 +470,11 @@ fn run(
             deck::Analysis::Transient {
                 speeds_kmh: Some(range),
                 ..
-            } => Some(vbi::sweep::run(&d, a, *range, out, shard)),
+            } => Some(vbi::sweep::run(d, a, *range, out, shard)),
             // a shard other than the first runs its share of the sweeps only
             _ if shard.is_some_and(|(i, _)| i != 1) => continue,
             deck::Analysis::WheelsetOscillation { .. } | deck::Analysis::Hunting { .. } => {
-                Some(vbi::lateral::run(&d, a, out))
+                Some(vbi::lateral::run(d, a, out))
             }
             _ => None,
         };
@@ -429,7 +497,7 @@ fn run(
             }
             continue;
         }
-        let result = analysis::run_one_with(&d, a, Some(out), &opts);
+        let result = analysis::run_one_with(d, a, Some(out), opts);
         let mut table = String::new();
         if let Ok(r) = &result {
             table = output::table(r);
@@ -457,7 +525,7 @@ fn run(
                             r.name,
                             out.display()
                         );
-                        return ExitCode::from(EXIT_IO);
+                        return Err(ExitCode::from(EXIT_IO));
                     }
                 }
             }
@@ -468,23 +536,34 @@ fn run(
             }
         }
     }
+    Ok(Analysed {
+        analyses,
+        ran,
+        code,
+    })
+}
+
+/// The deck's study (not in a shard, nor after Ctrl-C) into the summary; returns its
+/// report text. A failed study is recorded and sets the exit status.
+fn run_study(
+    d: &deck::Deck,
+    place: Place,
+    (deck_text, analyses): (&str, &serde_json::Map<String, serde_json::Value>),
+    (summary, code): (&mut serde_json::Value, &mut ExitCode),
+) -> String {
+    let Place {
+        deck_path,
+        out,
+        shard,
+    } = place;
     let mut study_text = String::new();
-    let mut summary = serde_json::json!({
-        "vbi_version": env!("CARGO_PKG_VERSION"),
-        "deck": deck_path.display().to_string(),
-        "deck_sha256": opts.deck_hash,
-        "seeds": output::seeds(&d),
-        "title": d.title,
-        "units": "SI (N, m, kg, s); omega in rad/s, freq in Hz",
-        "analyses": analyses,
-    });
     if let Some(spec) = d
         .study
         .as_ref()
         .filter(|_| !vbi::interrupt::requested() && shard.is_none())
     {
         let clock = std::time::Instant::now();
-        match vbi::study::run(&d, spec, deck_path, &deck_text, &analyses, out) {
+        match vbi::study::run(d, spec, deck_path, deck_text, analyses, out) {
             Ok(s) => {
                 summary["study"] = s.summary;
                 study_text = s.markdown;
@@ -498,7 +577,7 @@ fn run(
                 eprintln!("error: {}: study: {e}", deck_path.display());
                 summary["study"] = serde_json::json!({ "error": e });
                 // a Ctrl-C during the study's reruns is an interruption, not a model fault
-                code = ExitCode::from(if vbi::interrupt::requested() {
+                *code = ExitCode::from(if vbi::interrupt::requested() {
                     exit_status(analysis::Failure::Interrupted)
                 } else {
                     EXIT_SOLVE
@@ -506,36 +585,36 @@ fn run(
             }
         }
     }
-    if let Err(code) = write_summary(out, &summary) {
-        return code;
-    }
+    study_text
+}
+
+/// The plots (when the deck asks for them) and report.md.
+fn write_report(
+    d: &deck::Deck,
+    place: Place,
+    (deck_text, summary, ran): (&str, &serde_json::Value, &[vbi::report::Ran]),
+    study_text: &str,
+) -> Result<(), ExitCode> {
+    let (deck_path, out) = (place.deck_path, place.out);
     let mut plots = Vec::new();
     if d.output.as_ref().is_some_and(|o| o.plots) {
         match vbi::plot::plot_folder(out) {
             Ok(p) => plots = p,
             Err(e) => {
                 eprintln!("error: plots: {e}");
-                return ExitCode::from(EXIT_IO);
+                return Err(ExitCode::from(EXIT_IO));
             }
         }
     }
-    let report = vbi::report::text(
-        deck_path,
-        &deck_text,
-        &summary,
-        &ran,
-        &plots,
-        out,
-        &study_text,
-    );
+    let report = vbi::report::text(deck_path, deck_text, summary, ran, &plots, out, study_text);
     if let Err(e) = output::write_atomic(&out.join("report.md"), &report) {
         eprintln!(
             "error: cannot write {}: {e}",
             out.join("report.md").display()
         );
-        return ExitCode::from(EXIT_IO);
+        return Err(ExitCode::from(EXIT_IO));
     }
-    code
+    Ok(())
 }
 
 /// "I/N" with 1 ≤ I ≤ N.
