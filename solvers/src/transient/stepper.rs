@@ -181,12 +181,12 @@ impl<'s> Stepper<'s> {
     fn linear_part(&mut self, at: At, parts: &mut Parts) -> Result<(), TransientError> {
         let (p, dt, n) = (self.p, self.dt, self.u.len());
         let af = p.alpha_f;
-        for i in 0..n {
-            self.rhs[i] = (1.0 - af) * self.f_new[i] + af * self.f_old[i];
-        }
-        for i in 0..n {
-            (self.tmp[i], self.vt[i]) = p.predict_balance(dt, (self.u[i], self.v[i], self.a[i]));
-        }
+        balance_loads(af, &mut self.rhs, (&self.f_new, &self.f_old));
+        predict_balance(
+            (p, dt),
+            (&self.u, &self.v, &self.a),
+            (&mut self.tmp, &mut self.vt),
+        );
         let (a, vt, tmp) = (&self.a, &self.vt, &self.tmp);
         subtract_mck(&mut self.rhs, self.sys, self.fused, (p.alpha_m, a), vt, tmp);
         if let Some(cp) = parts.coupling.as_deref_mut() {
@@ -251,20 +251,13 @@ impl<'s> Stepper<'s> {
     /// subsystem's commit and the energy bound (with the work of the loads over the step,
     /// Δu·(f_n + f_{n+1})/2, less the contacts'); f_{n+1} becomes f_old.
     fn update(&mut self, at: At, parts: &mut Parts, last: bool) -> Result<(), TransientError> {
-        let (p, dt) = (self.p, self.dt);
-        let mut finite = true;
-        let mut work = 0.0;
-        for i in 0..self.u.len() {
-            let an = self.rhs[i];
-            let (du, dv) = p.increments(dt, (self.v[i], self.a[i], an));
-            self.u[i] += du;
-            self.v[i] += dv;
-            self.a[i] = an;
-            finite &= self.u[i].is_finite() && self.v[i].is_finite() && an.is_finite();
-            work += du * 0.5 * (self.f_new[i] + self.f_old[i]);
-            // tmp keeps Δu
-            self.tmp[i] = du;
-        }
+        let (finite, work) = newmark_update(
+            (self.p, self.dt),
+            (&mut self.u, &mut self.v, &mut self.a),
+            &self.rhs,
+            (&self.f_new, &self.f_old),
+            &mut self.tmp,
+        );
         if !finite {
             return Err(TransientError::NotFinite {
                 step: at.step,
@@ -282,6 +275,48 @@ impl<'s> Stepper<'s> {
         std::mem::swap(&mut self.f_old, &mut self.f_new);
         Ok(())
     }
+}
+
+/// rhs = (1 − αf) f_{n+1} + αf f_n (slices: the loop reads each once, unchecked).
+fn balance_loads(af: f64, rhs: &mut [f64], (f_new, f_old): (&[f64], &[f64])) {
+    for ((r, fnew), fold) in rhs.iter_mut().zip(f_new).zip(f_old) {
+        *r = (1.0 - af) * fnew + af * fold;
+    }
+}
+
+/// The predictors at the balance point, (ũ_f, ṽ_f), into (ut, vt).
+fn predict_balance(
+    (p, dt): (AlphaParams, f64),
+    (u, v, a): (&[f64], &[f64], &[f64]),
+    (ut, vt): (&mut [f64], &mut [f64]),
+) {
+    for ((((ut, vt), u), v), a) in ut.iter_mut().zip(vt.iter_mut()).zip(u).zip(v).zip(a) {
+        (*ut, *vt) = p.predict_balance(dt, (*u, *v, *a));
+    }
+}
+
+/// The Newmark updates of (u, v, a) with a_{n+1} = `a1`, Δu into `du`; returns whether
+/// the new state is finite and the loads' work over the step, Δu·(f_n + f_{n+1})/2.
+fn newmark_update(
+    (p, dt): (AlphaParams, f64),
+    (u, v, a): (&mut [f64], &mut [f64], &mut [f64]),
+    a1: &[f64],
+    (f_new, f_old): (&[f64], &[f64]),
+    du: &mut [f64],
+) -> (bool, f64) {
+    let (mut finite, mut work) = (true, 0.0);
+    let state = u.iter_mut().zip(v.iter_mut()).zip(a.iter_mut());
+    let rest = a1.iter().zip(f_new.iter().zip(f_old)).zip(du.iter_mut());
+    for (((u, v), a), ((&an, (fnew, fold)), d)) in state.zip(rest) {
+        let (du, dv) = p.increments(dt, (*v, *a, an));
+        *u += du;
+        *v += dv;
+        *a = an;
+        finite &= u.is_finite() && v.is_finite() && an.is_finite();
+        work += du * 0.5 * (fnew + fold);
+        *d = du;
+    }
+    (finite, work)
 }
 
 /// Whether M, C and K share one sparsity pattern (they do when one assembler built
