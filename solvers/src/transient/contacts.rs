@@ -57,15 +57,15 @@ impl Contacts {
             self.s.as_mut(),
         );
         cp.try_step(step, t_f, &self.w0, self.s.as_ref(), &mut self.p)?;
-        self.apply(rhs);
+        self.add_loads(rhs, -1.0);
         Ok(())
     }
 
-    /// The contact loads on the structure, −Nᵀ P, added into `f`.
-    pub(super) fn apply(&self, f: &mut [f64]) {
+    /// s · Nᵀ P added into `f` (s = −1: the contact loads on the structure, −Nᵀ P).
+    pub(super) fn add_loads(&self, f: &mut [f64], s: f64) {
         for (site, pj) in self.sites.iter().zip(self.p.iter()) {
             for (e, w) in site.entries() {
-                f[e] -= w * pj;
+                f[e] += s * w * pj;
             }
         }
     }

@@ -20,6 +20,8 @@ pub(super) struct StepData<'a> {
     pub(super) t: f64,
     pub(super) last: (&'a [f64], &'a [f64], &'a [f64]),
     pub(super) loads: (&'a [f64], &'a [f64]),
+    /// The predictor ũ_f at the balance point (u_f = ũ_f + (1 − αf)βΔt² a_{n+1}).
+    pub(super) u_tilde: &'a [f64],
     pub(super) h_lin: &'a SpMat,
 }
 
@@ -39,8 +41,7 @@ pub(super) struct Newton {
     vf: Vec<f64>,
     r: Vec<f64>,
     tmp: Vec<f64>,
-    /// With moving contacts: the predictor ũ_f and the contacts on the tangent.
-    ut: Vec<f64>,
+    /// With moving contacts: the contacts on the tangent.
     contacts: Option<Contacts>,
 }
 
@@ -54,7 +55,6 @@ impl Newton {
             vf: vec![0.0; n],
             r: vec![0.0; n],
             tmp: vec![0.0; n],
-            ut: vec![0.0; if contacts.is_some() { n } else { 0 }],
             contacts,
         })
     }
@@ -99,17 +99,12 @@ impl Newton {
                 (Some((cp, _)), Some(own)) => {
                     // R + H a + Nᵀ P: the structure's rhs without the contact loads
                     axpy(&mut self.r, &self.h, a1, 1.0);
-                    for (e, pj) in own.sites.iter().zip(&own.p) {
-                        e.entries().for_each(|(q, w)| self.r[q] += w * pj);
-                    }
-                    for i in 0..n {
-                        self.ut[i] = p.predict_balance(dt, d.last_at(i)).0;
-                    }
+                    own.add_loads(&mut self.r, 1.0);
                     own.influence.clear();
                     own.step(
                         &mut **cp,
                         &mut self.fac,
-                        (&mut self.r, &self.ut),
+                        (&mut self.r, d.u_tilde),
                         ck,
                         (d.step, tf),
                     )
@@ -145,7 +140,7 @@ impl Newton {
             self.r[i] = (1.0 - af) * f_new[i] + af * f_old[i];
         }
         if let Some(own) = &self.contacts {
-            own.apply(&mut self.r);
+            own.add_loads(&mut self.r, -1.0);
         }
         let scale = norm(&self.r);
         axpy(&mut self.r, d.sys.m, &self.tmp, -1.0);

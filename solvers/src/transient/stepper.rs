@@ -227,6 +227,8 @@ impl<'s> Stepper<'s> {
             t: at.time,
             last: (&self.u, &self.v, &self.a),
             loads: (&self.f_new, &self.f_old),
+            // linear_part left ũ_f in tmp
+            u_tilde: &self.tmp,
             h_lin: &self.h,
         };
         let coupled = parts.coupling.as_deref_mut().map(|cp| (cp, &self.contact));
