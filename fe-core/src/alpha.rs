@@ -44,6 +44,7 @@ impl AlphaParams {
 
     /// The Newmark predictors at t_{n+1} (the state with a_{n+1} = 0):
     /// ũ = u + Δt v + (½ − β)Δt² a, ṽ = v + (1 − γ)Δt a, for one DOF's (u, v, a) at t_n.
+    #[inline]
     pub fn predict(&self, dt: f64, (u, v, a): (f64, f64, f64)) -> (f64, f64) {
         (
             u + dt * v + (0.5 - self.beta) * dt * dt * a,
@@ -54,6 +55,7 @@ impl AlphaParams {
     /// The predictors at the balance point t_{n+1−αf}:
     /// ũ_f = u + (1 − αf)[Δt v + (½ − β)Δt² a], ṽ_f = v + (1 − αf)(1 − γ)Δt a; the state
     /// there is ũ_f + (1 − αf)βΔt² a_{n+1}, ṽ_f + (1 − αf)γΔt a_{n+1}.
+    #[inline]
     pub fn predict_balance(&self, dt: f64, (u, v, a): (f64, f64, f64)) -> (f64, f64) {
         let af = self.alpha_f;
         (
@@ -64,6 +66,7 @@ impl AlphaParams {
 
     /// The Newmark increments of a step from (v_n, a_n) to a_{n+1}:
     /// Δu = Δt v_n + Δt²[(½ − β) a_n + β a_{n+1}], Δv = Δt[(1 − γ) a_n + γ a_{n+1}].
+    #[inline]
     pub fn increments(&self, dt: f64, (v, a, a1): (f64, f64, f64)) -> (f64, f64) {
         (
             dt * v + dt * dt * ((0.5 - self.beta) * a + self.beta * a1),

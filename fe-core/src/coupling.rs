@@ -24,6 +24,7 @@ pub struct Site {
 
 impl Site {
     /// The (equation, weight) pairs.
+    #[inline]
     pub fn entries(&self) -> impl Iterator<Item = (usize, f64)> + '_ {
         self.eqs[..self.len]
             .iter()
