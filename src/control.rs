@@ -88,7 +88,7 @@ impl LayerController {
             .iter()
             .position(|l| l.name == spec.layer)
             .expect("validated layer");
-        let settings = settings(spec, model.built.layers[&spec.layer], dt)?;
+        let settings = settings(spec, model.built.layers[&spec.layer])?;
         let elements = layer_elements(model, li);
         let modes = controlled_modes(model, spec, (k, m), &elements)?;
         let result = ControlResult {
@@ -164,12 +164,8 @@ impl LayerController {
 }
 
 /// The controller's settings from its deck spec, the layer's nominal (K, C) after the
-/// analysis' overrides and Δt (s); Err when the nominal layer lies outside the range.
-fn settings(
-    spec: &ControllerSpec,
-    (k_nom, c_nom): (f64, f64),
-    dt: f64,
-) -> Result<LayerSettings, String> {
+/// analysis' overrides; Err when the nominal layer lies outside the range.
+fn settings(spec: &ControllerSpec, (k_nom, c_nom): (f64, f64)) -> Result<LayerSettings, String> {
     let (k_lim, c_lim) = (
         (spec.k_min.unwrap_or(k_nom), spec.k_max.unwrap_or(k_nom)),
         (spec.c_min.unwrap_or(c_nom), spec.c_max.unwrap_or(c_nom)),
@@ -190,14 +186,9 @@ fn settings(
         k_lim,
         c_lim,
         i_max: spec.current_max.unwrap_or(1.0),
-        period: spec
-            .period
-            .map_or(1, |p| ((p / dt).round() as usize).max(1)),
-        delay: spec.delay.map_or(0, |p| (p / dt).round() as usize),
-        lag: spec
-            .response_time
-            .filter(|&tau| tau > 0.0)
-            .map_or(1.0, |tau| 1.0 - (-dt / tau).exp()),
+        period: spec.period,
+        delay: spec.delay,
+        response_time: spec.response_time,
     })
 }
 

@@ -486,8 +486,7 @@ fn moving_load_check(
         .map(|c| c.1)
         .collect();
     // the same forces as moving loads on the rail, without the trains
-    let fleet =
-        vehicle::Fleet::new(&crate::train::trains(d, &trains, speed)).map_err(|e| e.to_string())?;
+    let fleet = vehicle::Fleet::new(&d.parts.trains(&trains, speed)?).map_err(|e| e.to_string())?;
     let rail = d
         .track
         .as_ref()
@@ -581,7 +580,7 @@ fn train_speeds(d: &Deck, name: &str) -> Vec<f64> {
                 trains,
                 speed,
                 ..
-            } if n == name => Some(crate::train::trains(d, trains, *speed)),
+            } if n == name => d.parts.trains(trains, *speed).ok(),
             _ => None,
         })
         .flatten()
@@ -612,7 +611,7 @@ fn resonance(d: &Deck, r: &ResonanceSpec, analyses: &Map<String, Value>, md: &mu
         );
         return json!({"error": format!("no mode {} from \"{}\"", r.mode, r.modal)});
     };
-    const ORDERS: [usize; 4] = [1, 2, 3, 4];
+    const ORDERS: usize = 4;
     let _ = writeln!(
         md,
         "Mode {} of \"{}\": f = {f:.4} Hz (ω = {:.4} rad/s). Loads repeating every d excite it at the speeds v_i = f d / i (EN 1991-2 6.4.6.3.2):\n\n| d (m) | v₁ | v₂ | v₃ | v₄ |\n|---|---|---|---|---|",
@@ -622,7 +621,7 @@ fn resonance(d: &Deck, r: &ResonanceSpec, analyses: &Map<String, Value>, md: &mu
     );
     let mut table = Vec::new();
     for &sp in &r.spacings {
-        let v: Vec<f64> = ORDERS.iter().map(|&i| f * sp / i as f64).collect();
+        let v = solvers::en1991::resonance_speeds(f, sp, ORDERS);
         let cells: Vec<String> = v
             .iter()
             .map(|v| format!("{v:.1} m/s ({:.0} km/h)", v * 3.6))
@@ -641,7 +640,10 @@ fn resonance(d: &Deck, r: &ResonanceSpec, analyses: &Map<String, Value>, md: &mu
             let (sp, i, vi) = r
                 .spacings
                 .iter()
-                .flat_map(|&sp| ORDERS.iter().map(move |&i| (sp, i, f * sp / i as f64)))
+                .flat_map(|&sp| {
+                    let v = solvers::en1991::resonance_speeds(f, sp, ORDERS);
+                    v.into_iter().enumerate().map(move |(i, v)| (sp, i + 1, v))
+                })
                 .min_by(|a, b| (v / a.2 - 1.0).abs().total_cmp(&(v / b.2 - 1.0).abs()))
                 .expect("validated spacings");
             let at = (v / vi - 1.0).abs() <= r.band;

@@ -187,7 +187,8 @@ fn run_cases(
     let (f1, f3) = model_frequencies(d, a)?;
     let built = crate::deck::build(d, a.layers());
     let dofs = fe_core::DofMap::build(&built.model).map_err(|e| fail(e.to_string()))?;
-    let cutoff = acceleration_cutoff_hz.or(checks.map(|_| 30f64.max(1.5 * f1).max(f3)));
+    let cutoff =
+        acceleration_cutoff_hz.or(checks.map(|_| solvers::en1991::acceleration_cutoff_hz(f1, f3)));
     if let (Some(fc), Analysis::Transient { dt, .. }) = (cutoff, a) {
         // the filtered accelerations need the response sampled above 2 fc
         if fc * dt >= 0.5 {
@@ -262,7 +263,8 @@ fn envelope(
         unreachable!("validated: sweeps are transient")
     };
     let kmh = speeds(range);
-    let cutoff = acceleration_cutoff_hz.or(checks.map(|_| 30f64.max(1.5 * f1).max(f3)));
+    let cutoff =
+        acceleration_cutoff_hz.or(checks.map(|_| solvers::en1991::acceleration_cutoff_hz(f1, f3)));
     let built = crate::deck::build(d, a.layers());
     let failed = |kind: Failure, message: String| RunError {
         analysis: name.clone(),
@@ -332,15 +334,12 @@ fn envelope(
             entry["speed_at_az_filtered_max_kmh"] = json!(azf.1);
         }
         if let Some(track) = checks {
-            // EN 1990 A2.4.4.2.1: peak deck acceleration ≤ 3.5 (ballasted) or 5 m/s²;
-            // EN 1991-2 6.4.5.2: Φ₂ = 1.44/(√L_Φ − 0.2) + 0.82 ∈ [1, 1.67],
-            // Φ₃ = 2.16/(√L_Φ − 0.2) + 0.73 ∈ [1, 2]
+            // EN 1990 A2.4.4.2.1: the peak deck acceleration limit; EN 1991-2 6.4.5.2: Φ₂, Φ₃
             let l_phi = determinant_length.unwrap_or_else(|| {
                 let b = &built.beams[0].mesh;
                 b.x[b.x.len() - 1] - b.x[0]
             });
-            let phi2 = (1.44 / (l_phi.sqrt() - 0.2) + 0.82).clamp(1.0, 1.67);
-            let phi3 = (2.16 / (l_phi.sqrt() - 0.2) + 0.73).clamp(1.0, 2.0);
+            let (phi2, phi3) = (solvers::en1991::phi2(l_phi), solvers::en1991::phi3(l_phi));
             let limit = track.acceleration_limit();
             // no finite filtered peak: no verdict (never a pass on -inf)
             let verdict = azf.0.is_finite().then_some(azf.0 <= limit);
@@ -356,7 +355,7 @@ fn envelope(
         }
         pts.insert(p.clone(), entry);
     }
-    // resonance speeds v_i = n₀ D / i of a standard train's regular coach length D
+    // the resonance speeds (km/h) of a standard train's regular coach length
     let resonance: Vec<f64> = moving_train
         .as_deref()
         .or_else(|| {
@@ -367,9 +366,8 @@ fn envelope(
         })
         .and_then(crate::deck::hslm)
         .map_or(vec![], |t| {
-            (1..=4)
-                .map(|i| f1 * t.coach_length / i as f64 * 3.6)
-                .collect()
+            let v = solvers::en1991::resonance_speeds(f1, t.coach_length, 4);
+            v.into_iter().map(|v| v * 3.6).collect()
         });
     let entry = json!({
         "type": "speed_sweep",

@@ -2,10 +2,7 @@
 //! rail beams ([`FleetOnTrack`] over [`BeamRails`], a [`PointCoupling`]), and their
 //! output: the vehicle history CSV, the VTK frames and the peaks.
 
-use crate::deck::{
-    read_profile, vehicle_length, ContactOverride, Deck, IrregularitySpec, LawSpec, ModelView,
-    VehicleSpec,
-};
+use crate::deck::{read_profile, ContactOverride, Deck, IrregularitySpec, ModelView, WheelRail};
 use crate::stream::{CsvStream, StreamSpec};
 use elements::{BeamRails, LineShape};
 use faer::MatRef;
@@ -14,183 +11,7 @@ use fe_core::{StateReader, StateWriter};
 use solvers::coupled::{PointCoupling, Site};
 use std::fmt::Write as _;
 use vehicle::irregularity::{Component, FraClass, Profile, Sample, Spectrum};
-use vehicle::{
-    hertz_constant, Body, Contact, ContactLaw, CouplingStats, Fleet, FleetOnTrack, PlanarVehicle,
-    Simplification, SpatialContact, Suspension, Train,
-};
-
-/// The spatial car of a validated vehicle spec (a preset with a spatial model, or the
-/// deck's `spatial_body` and `spatial_spring`) for wheel contacts at ±`half_spacing` (m).
-fn spatial_car(v: &VehicleSpec, half_spacing: f64) -> vehicle::SpatialCar {
-    if let Some(p) = v.preset.as_deref().and_then(vehicle::presets::preset) {
-        let spatial = p
-            .spatial
-            .expect("validated: spatial cars are presets with a spatial model");
-        let mut car = spatial(half_spacing);
-        car.name = v.name.clone();
-        return car;
-    }
-    let index = |name: &str| {
-        v.spatial_body
-            .iter()
-            .position(|b| b.name == name)
-            .expect("validated spatial body")
-    };
-    let bodies = v
-        .spatial_body
-        .iter()
-        .map(|b| vehicle::SpatialBody {
-            name: b.name.clone(),
-            mass: b.mass,
-            inertia: b.inertia,
-            x: b.x,
-            z: b.z,
-            wheelset: b.wheelset,
-            ride: b.car_body.unwrap_or_else(|| b.name.ends_with("car_body")),
-        })
-        .collect();
-    let springs = v
-        .spatial_spring
-        .iter()
-        .map(|s| vehicle::Spring3d {
-            name: s.name.clone(),
-            upper: index(&s.upper),
-            lower: index(&s.lower),
-            at: s.at,
-            k: s.k,
-            c: s.c,
-        })
-        .collect();
-    let r = v
-        .wheel_radius
-        .expect("validated: a spatial car has a wheel radius");
-    vehicle::SpatialCar::new(
-        &v.name,
-        bodies,
-        springs,
-        half_spacing,
-        ContactLaw::Hertz {
-            g: hertz_constant(r),
-            wheels: 1.0,
-        },
-    )
-}
-
-/// The multibody model of a validated vehicle spec.
-pub fn planar_vehicle(v: &VehicleSpec) -> PlanarVehicle {
-    if let Some(p) = v.preset.as_deref().and_then(vehicle::presets::preset) {
-        return PlanarVehicle {
-            name: v.name.clone(),
-            ..(p.planar)()
-        };
-    }
-    let body = |name: &str| {
-        v.body
-            .iter()
-            .position(|b| b.name == name)
-            .expect("validated body")
-    };
-    PlanarVehicle {
-        name: v.name.clone(),
-        bodies: v
-            .body
-            .iter()
-            .map(|b| Body {
-                name: b.name.clone(),
-                mass: b.mass,
-                pitch_inertia: b.pitch_inertia,
-                x: b.x,
-                ride: b.is_car_body(),
-            })
-            .collect(),
-        suspensions: v
-            .suspension
-            .iter()
-            .map(|s| Suspension {
-                name: s.name.clone(),
-                upper: body(&s.upper),
-                lower: body(&s.lower),
-                x: s.x,
-                k: s.k,
-                c: s.c,
-            })
-            .collect(),
-        contacts: v
-            .contact
-            .iter()
-            .map(|c| Contact {
-                name: c.name.clone(),
-                body: body(&c.body),
-                x: c.x,
-                law: match c.law {
-                    LawSpec::Hertz => ContactLaw::Hertz {
-                        g: hertz_constant(c.radius.expect("validated radius")),
-                        wheels: c.wheels.unwrap_or(2.0),
-                    },
-                    LawSpec::Linear => ContactLaw::Linear {
-                        k: c.k.expect("validated k"),
-                        offset: 0.0,
-                    },
-                    LawSpec::Rigid => ContactLaw::Rigid,
-                },
-            })
-            .collect(),
-    }
-}
-
-/// The named trains of a validated deck, at speed `speed` when given; with spatial cars
-/// (`right_rail` or `spatial_vehicles`) their preset cars are spatial ones with contact
-/// points ±`half_spacing` (m) apart.
-pub fn trains(d: &Deck, names: &[String], speed: Option<f64>) -> Vec<Train> {
-    let spatial = d.track.as_ref().is_some_and(|t| t.spatial_cars());
-    let half_spacing = spatial.then(|| {
-        let (_, t, _) = crate::lateral::geometry(d).expect("validated wheel–rail geometry");
-        half_spacing(&t)
-    });
-    trains_on(d, names, speed, half_spacing)
-}
-
-/// Half the lateral spacing of the contact points of a centred wheelset (m).
-fn half_spacing(t: &vehicle::wheel_rail::ContactTable) -> f64 {
-    let c = t.at(0.0);
-    0.5 * (c.left.y - c.right.y)
-}
-
-fn trains_on(
-    d: &Deck,
-    names: &[String],
-    speed: Option<f64>,
-    half_spacing: Option<f64>,
-) -> Vec<Train> {
-    names
-        .iter()
-        .map(|n| {
-            let t = d
-                .train
-                .iter()
-                .find(|t| &t.name == n)
-                .expect("validated train");
-            let v = d
-                .vehicle
-                .iter()
-                .find(|v| v.name == t.vehicle)
-                .expect("validated vehicle");
-            Train {
-                name: t.name.clone(),
-                cars: vec![
-                    match half_spacing {
-                        Some(b) => spatial_car(v, b).into(),
-                        None => planar_vehicle(v).into(),
-                    };
-                    t.cars as usize
-                ],
-                car_spacing: t.car_spacing.or(vehicle_length(v)).unwrap_or(0.0),
-                speed: speed.unwrap_or(t.speed),
-                start: t.start,
-            }
-        })
-        .collect()
-}
+use vehicle::{CouplingStats, Fleet, FleetOnTrack, Simplification, SpatialContact};
 
 /// The track's irregularity profile covering [from, to] (m), or why not.
 pub fn profile(d: &Deck, from: f64, to: f64) -> Result<Option<Profile>, String> {
@@ -370,23 +191,23 @@ impl TrackCoupling {
                 [eqs(&b.vertical), eqs(&b.lateral)]
             })
             .collect();
-        let geometry = match track.spatial_cars() {
-            true => Some(crate::lateral::geometry(d)?),
-            false => None,
-        };
-        let spacing = geometry.as_ref().map(|(_, t, _)| half_spacing(t));
-        let mut fleet =
-            Fleet::new(&trains_on(d, names, speed, spacing)).map_err(|e| e.to_string())?;
+        let geometry = d.parts.wheel_rail.clone().filter(|_| track.spatial_cars());
+        let mut fleet = Fleet::new(&d.parts.trains(names, speed)?).map_err(|e| e.to_string())?;
         let nc = fleet.contacts();
         let xs0: Vec<f64> = (0..nc).map(|j| fleet.contact_x(j, 0.0)).collect();
         let xs1: Vec<f64> = (0..nc).map(|j| fleet.contact_x(j, duration)).collect();
         let from = xs0.iter().copied().fold(f64::INFINITY, f64::min);
         let to = xs1.iter().copied().fold(f64::NEG_INFINITY, f64::max);
         fleet.set_profile(profile(d, from, to)?);
-        if let Some((g, table, mu)) = geometry {
+        if let Some(WheelRail {
+            geometry,
+            table,
+            mu,
+        }) = geometry
+        {
             fleet.set_spatial_contact(SpatialContact {
                 table,
-                r0: g.wheel_radius,
+                r0: geometry.wheel_radius,
                 mu,
                 alignment: irregularity(
                     d,

@@ -145,7 +145,7 @@ pub fn print_train_size(label: &str, d: &vbi::deck::Deck, analysis: &str) {
     else {
         panic!("{label}: no transient analysis \"{analysis}\"")
     };
-    let fleet = vehicle::Fleet::new(&vbi::train::trains(d, trains, None)).unwrap();
+    let fleet = vehicle::Fleet::new(&d.parts.trains(trains, None).unwrap()).unwrap();
     eprintln!(
         "{label}: structure {} nodes, {} DOFs, {} non-zeros of K; vehicles {} DOFs, {} wheel contacts; {} steps",
         b.model.nodes.len(),

@@ -236,7 +236,7 @@ fn history_writer(
         .collect();
     let filter = o
         .cutoff_hz
-        .and_then(|fc| crate::transient::LowPass::new(fc, dt));
+        .and_then(|fc| solvers::filter::LowPass::new(fc, dt));
     crate::transient::HistoryWriter::create(path, probes, layer_probes, o.every, filter)
 }
 

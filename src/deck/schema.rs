@@ -65,6 +65,9 @@ pub struct Deck {
     /// The folder of the deck file (relative paths in the deck start here).
     #[serde(skip)]
     pub dir: std::path::PathBuf,
+    /// The deck's parts resolved into models once it is valid ([`super::parts`]).
+    #[serde(skip)]
+    pub parts: super::parts::Parts,
 }
 
 /// The structure's space.
@@ -1215,8 +1218,8 @@ impl TrackKind {
     /// The peak deck acceleration limit of EN 1990 A2.4.4.2.1 (m/s²).
     pub fn acceleration_limit(self) -> f64 {
         match self {
-            TrackKind::Ballasted => 3.5,
-            TrackKind::DirectFastened => 5.0,
+            TrackKind::Ballasted => solvers::en1991::BALLASTED_ACCELERATION_LIMIT,
+            TrackKind::DirectFastened => solvers::en1991::DIRECT_FASTENED_ACCELERATION_LIMIT,
         }
     }
 }

@@ -388,9 +388,7 @@ mod tests {
         // Klingel (1883): λ = 2π √(r₀ b / γ_e); a free wheelset at 5 m/s from y = 1 mm,
         // 60 m of run: within 3 % (issue 7); found 0.13 %
         let m = model(false);
-        let c0 = m.table.at(0.0);
-        let b = 0.5 * (c0.left.y - c0.right.y);
-        let lk = klingel_wavelength(m.r0, b, m.table.conicity());
+        let lk = klingel_wavelength(m.r0, m.table.half_spacing(), m.table.conicity());
         let (v, dt) = (5.0, 2e-5);
         let mut s = vec![0.001, 0.0, 0.0, 0.0];
         let mut y = Vec::new();

@@ -376,6 +376,13 @@ impl ContactTable {
         }
     }
 
+    /// Half the lateral spacing b (m) of the contact points of a centred wheelset:
+    /// b = (y_L − y_R)/2 at y = 0.
+    pub fn half_spacing(&self) -> f64 {
+        let c = self.at(0.0);
+        0.5 * (c.left.y - c.right.y)
+    }
+
     /// Equivalent conicity γ_e = d(r_L − r_R)/dy / 2 at the centre (the slope of the
     /// rolling-radius difference, central difference over one step).
     pub fn conicity(&self) -> f64 {

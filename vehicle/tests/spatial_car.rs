@@ -14,8 +14,8 @@ const DT: f64 = 2e-4;
 fn geometry() -> (vehicle::wheel_rail::ContactTable, f64, f64) {
     let g = TrackGeometry::seed();
     let t = g.table(0.012, 1e-4).unwrap();
-    let c0 = t.at(0.0);
-    (t, g.wheel_radius, 0.5 * (c0.left.y - c0.right.y))
+    let b = t.half_spacing();
+    (t, g.wheel_radius, b)
 }
 
 fn sine(amp: f64, wavelength: f64, to: f64) -> Profile {

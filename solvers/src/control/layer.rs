@@ -76,8 +76,7 @@ impl ControlledMode {
 
 /// The settings of a layer controller: its law, the layer's nominal K (N/m²) and C
 /// (N·s/m²), their limits over the current range, the largest current (A), the update
-/// period and the delay (steps), and the coil's response per step (1 − e^{−Δt/τ}; 1:
-/// none).
+/// period and the delay (s), and the coil's time constant τ (s).
 #[derive(Copy, Clone, Debug, PartialEq)]
 pub struct LayerSettings {
     /// The law.
@@ -90,12 +89,35 @@ pub struct LayerSettings {
     pub c_lim: (f64, f64),
     /// I_m (A).
     pub i_max: f64,
-    /// Steps between decisions (≥ 1).
-    pub period: usize,
-    /// Steps between a decision and its action.
-    pub delay: usize,
-    /// Fraction of the way to the command the coil current goes per step.
-    pub lag: f64,
+    /// Time between decisions (s); `None`: every step.
+    pub period: Option<f64>,
+    /// Time between a decision and its action (s); `None`: none.
+    pub delay: Option<f64>,
+    /// The coil's time constant τ (s); `None` or τ ≤ 0: the current follows at once.
+    pub response_time: Option<f64>,
+}
+
+/// The settings' times on the time grid of Δt: the update period and the delay in
+/// steps (rounded to the nearest), and the coil's response per step 1 − e^{−Δt/τ}
+/// (exact for a command held over the step; 1: none).
+#[derive(Copy, Clone, Debug)]
+struct Timing {
+    period: usize,
+    delay: usize,
+    lag: f64,
+}
+
+impl Timing {
+    fn new(s: &LayerSettings, dt: f64) -> Self {
+        Self {
+            period: s.period.map_or(1, |p| ((p / dt).round() as usize).max(1)),
+            delay: s.delay.map_or(0, |p| (p / dt).round() as usize),
+            lag: s
+                .response_time
+                .filter(|&tau| tau > 0.0)
+                .map_or(1.0, |tau| 1.0 - (-dt / tau).exp()),
+        }
+    }
 }
 
 impl LayerSettings {
@@ -148,6 +170,7 @@ pub struct InForce {
 pub struct LayerControl<Op: LayerOperator> {
     op: Op,
     s: LayerSettings,
+    timing: Timing,
     modes: Vec<ControlledMode>,
     i0: f64,
     queue: VecDeque<Command>,
@@ -180,6 +203,7 @@ impl<Op: LayerOperator> LayerControl<Op> {
         Self {
             op,
             s: settings,
+            timing: Timing::new(&settings, dt),
             i0,
             queue: VecDeque::new(),
             current: Command::Layer(i0),
@@ -223,7 +247,7 @@ impl<Op: LayerOperator> LayerControl<Op> {
         (up, vp): (&[f64], &[f64]),
         f: &mut [f64],
     ) -> Result<InForce, String> {
-        let update = (step - 1).is_multiple_of(self.s.period);
+        let update = (step - 1).is_multiple_of(self.timing.period);
         if update || read {
             for (c, m) in self.coords.iter_mut().zip(&self.modes) {
                 *c = (dot(&m.m_phi, u), dot(&m.m_phi, v));
@@ -232,7 +256,7 @@ impl<Op: LayerOperator> LayerControl<Op> {
         if update {
             let c = self.decide(u, v);
             self.queue.push_back(c);
-            if self.queue.len() > self.s.delay / self.s.period {
+            if self.queue.len() > self.timing.delay / self.timing.period {
                 self.current = self.queue.pop_front().unwrap_or(self.current);
             }
         }
@@ -248,7 +272,7 @@ impl<Op: LayerOperator> LayerControl<Op> {
             Command::Layer(target) => {
                 // first-order response of the coil current: exact for a command held
                 // over the step, I ← I + (I_cmd − I)(1 − e^{−Δt/τ})
-                self.coil += self.s.lag * (target - self.coil);
+                self.coil += self.timing.lag * (target - self.coil);
                 now.current = self.coil;
                 (now.k, now.c) = self.s.layer_at(self.coil);
                 self.change_layer((now.k - k, now.c - c), (up, vp), f);

@@ -4,8 +4,7 @@ use super::super::error::KeyPath;
 use super::super::schema::*;
 use super::Checker;
 
-/// Checks `[wheel_rail]`: positive sizes, profiles that exist and parse, and (on valid
-/// values only) the contact table the run builds.
+/// Checks `[wheel_rail]`: positive sizes, profiles that exist and parse.
 pub(super) fn wheel_rail(c: &mut Checker, d: &Deck) {
     let root = KeyPath::default();
     if let Some(w) = &d.wheel_rail {
@@ -34,7 +33,7 @@ pub(super) fn wheel_rail(c: &mut Checker, d: &Deck) {
                 );
             }
         }
-        // the defaults of crate::lateral::geometry when a key is left out
+        // the defaults of deck::parts::geometry when a key is left out
         let (r, s) = (w.table_range.unwrap_or(0.012), w.table_step.unwrap_or(1e-4));
         if s > 0.0 && r / s > 1e5 {
             c.fail(
@@ -60,19 +59,15 @@ pub(super) fn wheel_rail(c: &mut Checker, d: &Deck) {
                     ),
                 ),
                 ProfileSpec::Csv { .. } => {
-                    if let Err(e) = crate::lateral::profile(d, p) {
+                    if let Err(e) = crate::deck::parts::profile(d, p) {
                         c.fail(k.key(key).key("csv"), e);
                     }
                 }
                 _ => {}
             }
         }
-        // the contact table of these profiles, as the run builds it (on valid values only)
-        if c.issues.is_empty() {
-            if let Err(e) = crate::lateral::geometry(d) {
-                c.fail(k.clone(), e);
-            }
-        }
+        // the contact table of these profiles is built (and checked) when the valid deck
+        // is resolved (deck::parts)
     }
 }
 

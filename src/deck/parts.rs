@@ -1,0 +1,316 @@
+//! The deck resolved once, after validation, into the typed parts the analyses are set
+//! up from: the wheel–rail contact geometry (its contact table and friction) and every
+//! train as the vehicle crate's [`Train`] of multibody cars — planar cars, or spatial
+//! ones where the track carries spatial cars. The look-ups of names happen here, once;
+//! what cannot be resolved is an error of the deck.
+
+use super::error::KeyPath;
+use super::schema::*;
+use super::validate::vehicle_length;
+use vehicle::profile::TransverseProfile;
+use vehicle::wheel_rail::{ContactTable, TrackGeometry};
+use vehicle::{
+    hertz_constant, Body, Contact, ContactLaw, PlanarVehicle, SpatialBody, SpatialCar, Spring3d,
+    Suspension, Train,
+};
+
+/// The parts of a deck resolved into models.
+#[derive(Clone, Debug, Default)]
+pub struct Parts {
+    /// The wheel–rail geometry of spatial cars and wheelset analyses (the deck's
+    /// `[wheel_rail]`, or the seed's), when the deck has either.
+    pub wheel_rail: Option<WheelRail>,
+    /// The deck's trains in deck order, each at its own speed.
+    pub trains: Vec<Train>,
+}
+
+/// The wheel–rail contact of a deck: the track geometry (profiles, gauge, wheel radius),
+/// its contact table over the wheelset's lateral offset and the friction coefficient.
+#[derive(Clone, Debug)]
+pub struct WheelRail {
+    /// Profiles and track geometry.
+    pub geometry: TrackGeometry,
+    /// The contact table.
+    pub table: ContactTable,
+    /// Friction coefficient μ.
+    pub mu: f64,
+}
+
+impl Parts {
+    /// The trains named, at `speed` (m/s) when given, else each at its own.
+    pub fn trains(&self, names: &[String], speed: Option<f64>) -> Result<Vec<Train>, String> {
+        names
+            .iter()
+            .map(|n| {
+                let mut t = self
+                    .trains
+                    .iter()
+                    .find(|t| &t.name == n)
+                    .ok_or_else(|| format!("no train named \"{n}\""))?
+                    .clone();
+                t.speed = speed.unwrap_or(t.speed);
+                Ok(t)
+            })
+            .collect()
+    }
+}
+
+/// Resolves a validated deck's parts; Err: the key and what cannot be resolved (the
+/// contact table of the deck's profiles, which only building it checks).
+pub(super) fn resolve(d: &Deck) -> Result<Parts, (KeyPath, String)> {
+    let spatial = d.track.as_ref().is_some_and(|t| t.spatial_cars());
+    let wheelsets = d.analysis.iter().any(|a| {
+        matches!(
+            a,
+            Analysis::WheelsetOscillation { .. } | Analysis::Hunting { .. }
+        )
+    });
+    let wheel_rail = match d.wheel_rail.is_some() || spatial || wheelsets {
+        true => {
+            let (geometry, table, mu) =
+                geometry(d).map_err(|e| (KeyPath::default().key("wheel_rail"), e))?;
+            Some(WheelRail {
+                geometry,
+                table,
+                mu,
+            })
+        }
+        false => None,
+    };
+    let half_spacing = match (&wheel_rail, spatial) {
+        (Some(w), true) => Some(w.table.half_spacing()),
+        _ => None,
+    };
+    let trains = d
+        .train
+        .iter()
+        .enumerate()
+        .map(|(i, t)| {
+            train(d, t, half_spacing).map_err(|e| (KeyPath::default().key("train").index(i), e))
+        })
+        .collect::<Result<_, _>>()?;
+    Ok(Parts { wheel_rail, trains })
+}
+
+/// A train of the deck; with `half_spacing` (m) its cars are spatial ones with contact
+/// points ±`half_spacing` apart.
+fn train(d: &Deck, t: &TrainSpec, half_spacing: Option<f64>) -> Result<Train, String> {
+    let v = d
+        .vehicle
+        .iter()
+        .find(|v| v.name == t.vehicle)
+        .ok_or_else(|| format!("train \"{}\": no vehicle \"{}\"", t.name, t.vehicle))?;
+    let car = match half_spacing {
+        Some(b) => spatial_car(v, b)?.into(),
+        None => planar_vehicle(v)?.into(),
+    };
+    Ok(Train {
+        name: t.name.clone(),
+        cars: vec![car; t.cars as usize],
+        car_spacing: t.car_spacing.or(vehicle_length(v)).unwrap_or(0.0),
+        speed: t.speed,
+        start: t.start,
+    })
+}
+
+/// The index of the body `name` among `names`, or why not.
+fn body_index<'a>(
+    mut names: impl Iterator<Item = &'a str>,
+    name: &str,
+    v: &VehicleSpec,
+) -> Result<usize, String> {
+    names
+        .position(|b| b == name)
+        .ok_or_else(|| format!("vehicle \"{}\": no body \"{name}\"", v.name))
+}
+
+/// The spatial car of a vehicle spec (a preset with a spatial model, or the deck's
+/// `spatial_body` and `spatial_spring`) for wheel contacts at ±`half_spacing` (m).
+fn spatial_car(v: &VehicleSpec, half_spacing: f64) -> Result<SpatialCar, String> {
+    if let Some(p) = v.preset.as_deref().and_then(vehicle::presets::preset) {
+        let spatial = p.spatial.ok_or_else(|| {
+            format!(
+                "vehicle \"{}\": the preset has no spatial model for spatial cars",
+                v.name
+            )
+        })?;
+        let mut car = spatial(half_spacing);
+        car.name = v.name.clone();
+        return Ok(car);
+    }
+    let index = |name: &str| body_index(v.spatial_body.iter().map(|b| b.name.as_str()), name, v);
+    let bodies = v
+        .spatial_body
+        .iter()
+        .map(|b| SpatialBody {
+            name: b.name.clone(),
+            mass: b.mass,
+            inertia: b.inertia,
+            x: b.x,
+            z: b.z,
+            wheelset: b.wheelset,
+            ride: b.car_body.unwrap_or_else(|| b.name.ends_with("car_body")),
+        })
+        .collect();
+    let springs = v
+        .spatial_spring
+        .iter()
+        .map(|s| {
+            Ok(Spring3d {
+                name: s.name.clone(),
+                upper: index(&s.upper)?,
+                lower: index(&s.lower)?,
+                at: s.at,
+                k: s.k,
+                c: s.c,
+            })
+        })
+        .collect::<Result<_, String>>()?;
+    let r = v
+        .wheel_radius
+        .ok_or_else(|| format!("vehicle \"{}\": a spatial car needs wheel_radius", v.name))?;
+    Ok(SpatialCar::new(
+        &v.name,
+        bodies,
+        springs,
+        half_spacing,
+        ContactLaw::Hertz {
+            g: hertz_constant(r),
+            wheels: 1.0,
+        },
+    ))
+}
+
+/// The planar multibody model of a vehicle spec (a preset, or the deck's bodies,
+/// suspensions and contacts).
+pub fn planar_vehicle(v: &VehicleSpec) -> Result<PlanarVehicle, String> {
+    if let Some(p) = v.preset.as_deref().and_then(vehicle::presets::preset) {
+        return Ok(PlanarVehicle {
+            name: v.name.clone(),
+            ..(p.planar)()
+        });
+    }
+    let body = |name: &str| body_index(v.body.iter().map(|b| b.name.as_str()), name, v);
+    let missing = |key: &str, c: &ContactSpec| {
+        format!(
+            "vehicle \"{}\", contact \"{}\": the law needs `{key}`",
+            v.name, c.name
+        )
+    };
+    let bodies = v
+        .body
+        .iter()
+        .map(|b| Body {
+            name: b.name.clone(),
+            mass: b.mass,
+            pitch_inertia: b.pitch_inertia,
+            x: b.x,
+            ride: b.is_car_body(),
+        })
+        .collect();
+    let suspensions = v
+        .suspension
+        .iter()
+        .map(|s| {
+            Ok(Suspension {
+                name: s.name.clone(),
+                upper: body(&s.upper)?,
+                lower: body(&s.lower)?,
+                x: s.x,
+                k: s.k,
+                c: s.c,
+            })
+        })
+        .collect::<Result<_, String>>()?;
+    let contacts = v
+        .contact
+        .iter()
+        .map(|c| {
+            let law = match c.law {
+                LawSpec::Hertz => ContactLaw::Hertz {
+                    g: hertz_constant(c.radius.ok_or_else(|| missing("radius", c))?),
+                    wheels: c.wheels.unwrap_or(2.0),
+                },
+                LawSpec::Linear => ContactLaw::Linear {
+                    k: c.k.ok_or_else(|| missing("k", c))?,
+                    offset: 0.0,
+                },
+                LawSpec::Rigid => ContactLaw::Rigid,
+            };
+            Ok(Contact {
+                name: c.name.clone(),
+                body: body(&c.body)?,
+                x: c.x,
+                law,
+            })
+        })
+        .collect::<Result<_, String>>()?;
+    Ok(PlanarVehicle {
+        name: v.name.clone(),
+        bodies,
+        suspensions,
+        contacts,
+    })
+}
+
+/// A profile of the deck (built-in or measured).
+pub(crate) fn profile(d: &Deck, p: &ProfileSpec) -> Result<TransverseProfile, String> {
+    match p {
+        ProfileSpec::Named(n) if n == "lm" => Ok(TransverseProfile::lm_wheel()),
+        ProfileSpec::Named(n) if n == "seed_rail" => Ok(TransverseProfile::seed_rail()),
+        ProfileSpec::Named(n) => Err(format!(
+            "expected the profile \"lm\" or \"seed_rail\", or {{ csv = \"file\" }}, found \"{n}\""
+        )),
+        ProfileSpec::Csv { csv } => {
+            let path = d.dir.join(csv);
+            let text = crate::files::read_input(&path)
+                .map_err(|e| format!("cannot read {}: {e}", path.display()))?;
+            let mut pts = Vec::new();
+            for (i, line) in text.lines().enumerate().skip(1) {
+                if line.trim().is_empty() {
+                    continue;
+                }
+                let v: Vec<f64> = line
+                    .split(',')
+                    .map(|x| x.trim().parse::<f64>())
+                    .collect::<Result<_, _>>()
+                    .map_err(|e| {
+                        format!("{}:{}: expected \"s_m, z_m\": {e}", path.display(), i + 1)
+                    })?;
+                if v.len() != 2 || !v.iter().all(|x| x.is_finite()) {
+                    return Err(format!(
+                        "{}:{}: expected two finite numbers \"s_m, z_m\", found {} cells{}",
+                        path.display(),
+                        i + 1,
+                        v.len(),
+                        if v.len() == 2 { " not both finite" } else { "" }
+                    ));
+                }
+                pts.push((v[0], v[1]));
+            }
+            TransverseProfile::from_points(&pts).map_err(|e| format!("{}: {e}", path.display()))
+        }
+    }
+}
+
+/// The deck's wheel–rail geometry, its contact table and friction coefficient.
+pub(crate) fn geometry(d: &Deck) -> Result<(TrackGeometry, ContactTable, f64), String> {
+    let mut g = TrackGeometry::seed();
+    let (mut mu, mut range, mut step) = (vehicle::creep::FRICTION, 0.012, 1e-4);
+    if let Some(w) = &d.wheel_rail {
+        g.wheel = profile(d, &w.wheel)?;
+        g.rail = profile(d, &w.rail)?;
+        g.wheel_radius = w.wheel_radius.unwrap_or(g.wheel_radius);
+        g.nominal_s = w.nominal_s.unwrap_or(g.nominal_s);
+        g.back_to_back = w.back_to_back.unwrap_or(g.back_to_back);
+        g.gauge = w.gauge.unwrap_or(g.gauge);
+        g.inclination = w.rail_inclination.map_or(g.inclination, f64::atan);
+        mu = w.friction.unwrap_or(mu);
+        range = w.table_range.unwrap_or(range);
+        step = w.table_step.unwrap_or(step);
+    }
+    let table = g
+        .table(range, step)
+        .map_err(|e| format!("[wheel_rail]: {e}"))?;
+    Ok((g, table, mu))
+}
