@@ -4,7 +4,7 @@
 //! modal filter, the coil, the energy balance), which it runs in the time loop while it
 //! writes the control history and keeps the layer's values in force for every output.
 
-use crate::deck::{ControllerKind, ControllerSpec, ModelView, PointSpec};
+use crate::deck::{ControllerKind, ControllerSpec, ModelView};
 use crate::stream::{CsvStream, StreamSpec};
 use crate::transient::Probe;
 use elements::{LayerHandle, LayerOverlap};
@@ -68,26 +68,17 @@ pub struct LayerController {
 }
 
 impl LayerController {
-    /// The controller `name` of a validated deck for the model (K, M) of the analysis
+    /// The controller of deck index `id` for the model (K, M) of the analysis
     /// with time step `dt` (s), writing its history to `out`.
     pub fn new(
         model: ModelView,
-        name: &str,
+        id: usize,
         (k, m): (&SpMat, &SpMat),
         dt: f64,
         out: StreamSpec,
     ) -> Result<Self, String> {
-        let d = model.deck;
-        let spec: &ControllerSpec = d
-            .controller
-            .iter()
-            .find(|c| c.name == name)
-            .expect("validated controller");
-        let li = d
-            .layer
-            .iter()
-            .position(|l| l.name == spec.layer)
-            .expect("validated layer");
+        let spec: &ControllerSpec = &model.deck.controller[id];
+        let li = spec.layer_id;
         let settings = settings(spec, model.built.layers[&spec.layer])?;
         let elements = layer_elements(model, li);
         let modes = controlled_modes(model, spec, (k, m), &elements)?;
@@ -227,10 +218,7 @@ fn controlled_modes(
         built,
         dofs,
     } = model;
-    let wanted: Vec<usize> = match spec.kind {
-        ControllerKind::ActiveModalLqr => spec.modes.iter().map(|&m| m as usize).collect(),
-        _ => vec![spec.mode.expect("validated mode") as usize],
-    };
+    let wanted = &spec.controlled;
     let highest = wanted.iter().copied().max().unwrap_or(1);
     // a few of the lowest modes: Lanczos (with its Sturm check) is cheaper than the
     // dense solver's whole spectrum from a few hundred DOFs up
@@ -244,28 +232,13 @@ fn controlled_modes(
     let fe_modes = solvers::eigen::solve(k, m, solvers::eigen::ModeRequest::Lowest(highest), &opts)
         .map_err(|e| format!("the controller's modes: {e}"))?;
     let omega = fe_modes.omega();
-    let layer = d
-        .layer
-        .iter()
-        .find(|l| l.name == spec.layer)
-        .expect("validated layer");
+    let [upper, lower] = d.layer[spec.layer_id].beam_ids;
     let x_ref = spec.x_ref.unwrap_or_else(|| {
-        let b = built
-            .beams
-            .iter()
-            .find(|b| b.name == layer.upper)
-            .expect("validated beam");
-        0.5 * (b.mesh.x[0] + b.mesh.x[b.mesh.x.len() - 1])
+        let x = &built.beams[upper].mesh.x;
+        0.5 * (x[0] + x[x.len() - 1])
     });
-    let probe = |beam: &str| {
-        let at = PointSpec {
-            name: String::new(),
-            beam: beam.into(),
-            x: x_ref,
-        };
-        Probe::new(built, dofs, &at)
-    };
-    let (pu, pl) = (probe(&layer.upper), probe(&layer.lower));
+    let probe = |b: usize| Probe::at(built, dofs, "", (b, x_ref));
+    let (pu, pl) = (probe(upper), probe(lower));
     // on–off uses no gains; any positive weights will do
     let weights = (spec.alpha.unwrap_or(1.0), spec.beta.unwrap_or(1.0));
     wanted

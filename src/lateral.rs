@@ -118,13 +118,8 @@ pub fn run(d: &Deck, a: &Analysis, out: &Path) -> Result<(Value, String), RunErr
     );
     let (wheelset, bogie) = match a {
         Analysis::Hunting {
-            bogie: Some(name), ..
-        } => bogie_data(
-            d.bogie
-                .iter()
-                .find(|b| &b.name == name)
-                .expect("validated bogie"),
-        ),
+            bogie_id: Some(b), ..
+        } => bogie_data(&d.bogie[*b]),
         _ => lateral::crh5_bogie(),
     };
     let mut m = LateralModel {

@@ -456,13 +456,13 @@ fn moving_load_check(
         .find_map(|a| match a {
             Analysis::Transient {
                 name: n,
-                trains,
+                train_ids,
                 speed,
                 contact,
                 ..
             } if n == name => {
                 *contact = Some(ContactOverride::ConstantForce);
-                Some((trains.clone(), *speed))
+                Some((train_ids.clone(), *speed))
             }
             _ => None,
         })
@@ -486,20 +486,22 @@ fn moving_load_check(
         .map(|c| c.1)
         .collect();
     // the same forces as moving loads on the rail, without the trains
-    let fleet = vehicle::Fleet::new(&d.parts.trains(&trains, speed)?).map_err(|e| e.to_string())?;
-    let rail = d
+    let fleet = vehicle::Fleet::new(&d.parts.trains(&trains, speed)).map_err(|e| e.to_string())?;
+    let (rail, rail_id) = d
         .track
         .as_ref()
-        .map(|t| t.rail.clone())
+        .map(|t| (t.rail.clone(), t.rail_ids[0]))
         .ok_or("no [track]")?;
     let mut loaded = variant()?;
     for (j, p) in statics.iter().enumerate() {
         let x0 = fleet.contact_x(j, 0.0);
         loaded.load.push(Load::Moving {
             beam: rail.clone(),
+            beam_id: rail_id,
             fz: Some(-p),
             train: None,
             axles_csv: None,
+            measured: None,
             speed: fleet.contact_x(j, 1.0) - x0,
             x0: Some(x0),
             axles: vec![0.0],
@@ -509,11 +511,15 @@ fn moving_load_check(
     // (a controller of the analysis acts in both runs alike)
     for a in &mut loaded.analysis {
         if let Analysis::Transient {
-            name: n, trains, ..
+            name: n,
+            trains,
+            train_ids,
+            ..
         } = a
         {
             if n == name {
                 trains.clear();
+                train_ids.clear();
             }
         }
     }
@@ -577,10 +583,10 @@ fn train_speeds(d: &Deck, name: &str) -> Vec<f64> {
         .filter_map(|a| match a {
             Analysis::Transient {
                 name: n,
-                trains,
+                train_ids,
                 speed,
                 ..
-            } if n == name => d.parts.trains(trains, *speed).ok(),
+            } if n == name => Some(d.parts.trains(train_ids, *speed)),
             _ => None,
         })
         .flatten()
@@ -634,18 +640,24 @@ fn resonance(d: &Deck, r: &ResonanceSpec, analyses: &Map<String, Value>, md: &mu
         "\n| analysis | train speed | nearest resonance speed | d (m), i | v / v_i | resonance (within ±{:.0} %) |\n|---|---|---|---|---|---|",
         r.band * 100.0
     );
+    // every (spacing d, order i, resonance speed v_i)
+    let resonances: Vec<(f64, usize, f64)> = r
+        .spacings
+        .iter()
+        .flat_map(|&sp| {
+            let v = solvers::en1991::resonance_speeds(f, sp, ORDERS);
+            v.into_iter().enumerate().map(move |(i, v)| (sp, i + 1, v))
+        })
+        .collect();
     let mut placed = Vec::new();
     for name in &r.analyses {
         for v in train_speeds(d, name) {
-            let (sp, i, vi) = r
-                .spacings
+            let nearest = resonances
                 .iter()
-                .flat_map(|&sp| {
-                    let v = solvers::en1991::resonance_speeds(f, sp, ORDERS);
-                    v.into_iter().enumerate().map(move |(i, v)| (sp, i + 1, v))
-                })
-                .min_by(|a, b| (v / a.2 - 1.0).abs().total_cmp(&(v / b.2 - 1.0).abs()))
-                .expect("validated spacings");
+                .min_by(|a, b| (v / a.2 - 1.0).abs().total_cmp(&(v / b.2 - 1.0).abs()));
+            let Some(&(sp, i, vi)) = nearest else {
+                return json!({"error": "no spacings"});
+            };
             let at = (v / vi - 1.0).abs() <= r.band;
             let _ = writeln!(
                 md,

@@ -2,7 +2,9 @@
 //! rail beams ([`FleetOnTrack`] over [`BeamRails`], a [`PointCoupling`]), and their
 //! output: the vehicle history CSV, the VTK frames and the peaks.
 
-use crate::deck::{read_profile, ContactOverride, Deck, IrregularitySpec, ModelView, WheelRail};
+use crate::deck::{
+    read_profile, ContactOverride, Deck, IrregularitySpec, ModelView, TrackSpec, WheelRail,
+};
 use crate::stream::{CsvStream, StreamSpec};
 use elements::{BeamRails, LineShape};
 use faer::MatRef;
@@ -46,7 +48,8 @@ fn irregularity(
             seed,
         } => {
             let s = Spectrum {
-                class: FraClass::new(*class as u8).expect("validated class"),
+                class: FraClass::new(*class as u8)
+                    .ok_or_else(|| format!("no FRA track class {class}"))?,
                 component,
                 k: *k,
             };
@@ -107,8 +110,8 @@ struct LateralPeaks {
 /// with which contact simplification.
 #[derive(Copy, Clone)]
 pub struct TrainRun<'a> {
-    /// The `[[train]]` names.
-    pub names: &'a [String],
+    /// The `[[train]]`s, by deck index.
+    pub trains: &'a [usize],
     /// The analysis' speed (m/s) overriding the trains' own.
     pub speed: Option<f64>,
     /// The run's duration (s).
@@ -142,6 +145,107 @@ pub struct TrackCoupling {
     result: VehicleResult,
 }
 
+/// The rail beams of the deck's track as a [`BeamRails`]: the rail's stations and each
+/// rail's vertical and lateral bending planes on the model's equations.
+fn beam_rails(track: &TrackSpec, model: ModelView) -> BeamRails {
+    let ModelView { built, dofs, .. } = model;
+    let stations = built.beams[track.rail_ids[0]].mesh.x.clone();
+    let rails = track
+        .rail_ids
+        .iter()
+        .map(|&r| {
+            let b = &built.beams[r];
+            let eqs = |plane: &[([NodeDof; 4], LineShape)]| {
+                plane
+                    .iter()
+                    .map(|(d, shape)| (d.map(|d| dofs.eq(d)), *shape))
+                    .collect()
+            };
+            // the lateral planes exist in spatial decks only, where alone the lateral
+            // channels are coupled
+            [eqs(&b.vertical), eqs(&b.lateral)]
+        })
+        .collect();
+    BeamRails { stations, rails }
+}
+
+/// The fleet of the run's trains on the track: its irregularity over the wheels' path in
+/// the run, and for spatial cars the wheel–rail contact with the lateral irregularities.
+fn fleet(d: &Deck, track: &TrackSpec, run: &TrainRun) -> Result<Fleet, String> {
+    let mut fleet =
+        Fleet::new(&d.parts.trains(run.trains, run.speed)).map_err(|e| e.to_string())?;
+    let nc = fleet.contacts();
+    let from = (0..nc)
+        .map(|j| fleet.contact_x(j, 0.0))
+        .fold(f64::INFINITY, f64::min);
+    let to = (0..nc)
+        .map(|j| fleet.contact_x(j, run.duration))
+        .fold(f64::NEG_INFINITY, f64::max);
+    fleet.set_profile(profile(d, from, to)?);
+    let geometry = d.parts.wheel_rail.clone().filter(|_| track.spatial_cars());
+    if let Some(WheelRail {
+        geometry,
+        table,
+        mu,
+    }) = geometry
+    {
+        let lateral = |spec, component| irregularity(d, spec, component, from, to);
+        fleet.set_spatial_contact(SpatialContact {
+            table,
+            r0: geometry.wheel_radius,
+            mu,
+            alignment: lateral(track.alignment.as_ref(), Component::Alignment)?,
+            cross_level: lateral(track.cross_level.as_ref(), Component::CrossLevel)?,
+        });
+    }
+    Ok(fleet)
+}
+
+/// The header of the vehicle history: contact forces, bodies' uz and az, suspension
+/// forces; for spatial cars the lateral contact forces and the bodies' uy and ay.
+fn history_header(fleet: &Fleet) -> String {
+    let mut header = String::from("t_s");
+    for n in fleet.contact_names() {
+        header += &format!(",{n}_P_N");
+    }
+    for n in fleet.body_names() {
+        header += &format!(",{n}_uz_m,{n}_az_m_s2");
+    }
+    for n in fleet.suspension_names() {
+        header += &format!(",{n}_F_N");
+    }
+    if fleet.is_spatial() {
+        for n in fleet.contact_names() {
+            header += &format!(",{n}_Y_N");
+        }
+        for n in fleet.body_names() {
+            header += &format!(",{n}_uy_m,{n}_ay_m_s2");
+        }
+    }
+    header
+}
+
+/// The peaks of a run not yet started, the history in the file `csv`.
+fn empty_result(fleet: &Fleet, csv: String) -> VehicleResult {
+    VehicleResult {
+        csv,
+        contacts: fleet
+            .contact_names()
+            .map(|n| (n.to_string(), 0.0, f64::NEG_INFINITY, f64::INFINITY))
+            .collect(),
+        bodies: fleet.body_names().map(|n| (n.to_string(), 0.0)).collect(),
+        suspensions: fleet
+            .suspension_names()
+            .map(|n| (n.to_string(), 0.0))
+            .collect(),
+        stats: CouplingStats::default(),
+        dofs: fleet.dofs(),
+        sperling: Vec::new(),
+        lateral: Vec::new(),
+        bodies_lateral: Vec::new(),
+    }
+}
+
 impl TrackCoupling {
     /// The coupling of the analysis' trains with the deck's track; the vehicle history
     /// goes to `out`, the vehicles' VTK frames to `frames`.
@@ -151,137 +255,30 @@ impl TrackCoupling {
         out: StreamSpec,
         frames: Option<crate::vtk::VehicleFrames>,
     ) -> Result<Self, String> {
-        let ModelView {
-            deck: d,
-            built,
-            dofs,
-        } = model;
-        let TrainRun {
-            names,
-            speed,
-            duration,
-            mode,
-        } = *run;
-        let StreamSpec {
-            path: csv,
-            file,
-            every,
-        } = out;
-        let track = d.track.as_ref().expect("validated track");
-        let beam = |name: &String| {
-            built
-                .beams
-                .iter()
-                .find(|b| &b.name == name)
-                .expect("validated rail")
-        };
-        let stations = beam(&track.rail).mesh.x.clone();
-        let rails = std::iter::once(&track.rail)
-            .chain(track.right_rail.as_ref())
-            .map(|r| {
-                let b = beam(r);
-                let eqs = |plane: &[([NodeDof; 4], LineShape)]| {
-                    plane
-                        .iter()
-                        .map(|(d, shape)| (d.map(|d| dofs.eq(d)), *shape))
-                        .collect()
-                };
-                // the lateral planes exist in spatial decks only, where alone the lateral
-                // channels are coupled
-                [eqs(&b.vertical), eqs(&b.lateral)]
-            })
-            .collect();
-        let geometry = d.parts.wheel_rail.clone().filter(|_| track.spatial_cars());
-        let mut fleet = Fleet::new(&d.parts.trains(names, speed)?).map_err(|e| e.to_string())?;
-        let nc = fleet.contacts();
-        let xs0: Vec<f64> = (0..nc).map(|j| fleet.contact_x(j, 0.0)).collect();
-        let xs1: Vec<f64> = (0..nc).map(|j| fleet.contact_x(j, duration)).collect();
-        let from = xs0.iter().copied().fold(f64::INFINITY, f64::min);
-        let to = xs1.iter().copied().fold(f64::NEG_INFINITY, f64::max);
-        fleet.set_profile(profile(d, from, to)?);
-        if let Some(WheelRail {
-            geometry,
-            table,
-            mu,
-        }) = geometry
-        {
-            fleet.set_spatial_contact(SpatialContact {
-                table,
-                r0: geometry.wheel_radius,
-                mu,
-                alignment: irregularity(
-                    d,
-                    track.alignment.as_ref(),
-                    Component::Alignment,
-                    from,
-                    to,
-                )?,
-                cross_level: irregularity(
-                    d,
-                    track.cross_level.as_ref(),
-                    Component::CrossLevel,
-                    from,
-                    to,
-                )?,
-            });
-        }
-        let io = |e: std::io::Error| format!("cannot write {}: {e}", csv.display());
-        let mut header = String::from("t_s");
-        for n in fleet.contact_names() {
-            header += &format!(",{n}_P_N");
-        }
-        for n in fleet.body_names() {
-            header += &format!(",{n}_uz_m,{n}_az_m_s2");
-        }
-        for n in fleet.suspension_names() {
-            header += &format!(",{n}_F_N");
-        }
-        let spatial = fleet.is_spatial();
-        if spatial {
-            for n in fleet.contact_names() {
-                header += &format!(",{n}_Y_N");
-            }
-            for n in fleet.body_names() {
-                header += &format!(",{n}_uy_m,{n}_ay_m_s2");
-            }
-        }
-        let out = CsvStream::create(csv, &header).map_err(io)?;
-        let nb = fleet.body_names().count();
+        let track = model.deck.track.as_ref().ok_or("trains need a [track]")?;
+        let fleet = fleet(model.deck, track, run)?;
+        let csv = CsvStream::create(out.path, &history_header(&fleet))
+            .map_err(|e| format!("cannot write {}: {e}", out.path.display()))?;
+        let (nb, nc) = (fleet.body_names().count(), fleet.contacts());
         let ns = fleet.suspension_names().count();
-        let result = VehicleResult {
-            csv: file,
-            contacts: fleet
-                .contact_names()
-                .map(|n| (n.to_string(), 0.0, f64::NEG_INFINITY, f64::INFINITY))
-                .collect(),
-            bodies: fleet.body_names().map(|n| (n.to_string(), 0.0)).collect(),
-            suspensions: fleet
-                .suspension_names()
-                .map(|n| (n.to_string(), 0.0))
-                .collect(),
-            stats: CouplingStats::default(),
-            dofs: fleet.dofs(),
-            sperling: Vec::new(),
-            lateral: Vec::new(),
-            bodies_lateral: Vec::new(),
-        };
-        let lateral = spatial.then(|| LateralPeaks {
+        let result = empty_result(&fleet, out.file);
+        let lateral = fleet.is_spatial().then(|| LateralPeaks {
             peaks: vec![(0.0, 0.0); nc],
             y: vec![0.0; nb],
             ay: vec![0.0; nb],
             ay_max: vec![0.0; nb],
         });
-        let mode = mode.and_then(|m| match m {
+        let mode = run.mode.and_then(|m| match m {
             ContactOverride::AsDefined => None,
             ContactOverride::Rigid => Some(Simplification::Rigid),
             ContactOverride::Linearised => Some(Simplification::Linearised),
             ContactOverride::ConstantForce => Some(Simplification::ConstantForce),
         });
         Ok(Self {
-            on_track: FleetOnTrack::new(fleet, BeamRails { stations, rails }, mode),
+            on_track: FleetOnTrack::new(fleet, beam_rails(track, model), mode),
             lateral,
-            out,
-            every: every.max(1),
+            out: csv,
+            every: out.every.max(1),
             frames,
             bx: vec![0.0; nb],
             pitch: vec![0.0; nb],

@@ -72,28 +72,22 @@ impl DeckLoads {
             .iter()
             .filter_map(|l| match l {
                 Load::Moving {
-                    beam,
+                    beam_id: b,
                     fz,
                     train,
-                    axles_csv,
+                    measured,
                     speed: v,
                     x0,
                     axles,
                     omega,
+                    ..
                 } => {
-                    let b = built
-                        .beams
-                        .iter()
-                        .position(|b| &b.name == beam)
-                        .expect("validated beam");
+                    let b = *b;
                     let mesh = built.beams[b].mesh.clone();
                     let name = train.as_deref().map(|t| replacement.unwrap_or(t));
-                    let measured = axles_csv.as_ref().map(|f| {
-                        crate::deck::read_axles(&d.dir.join(f)).expect("validated axle file")
-                    });
                     let axles = match (name.and_then(crate::deck::hslm), measured) {
                         (Some(t), _) => t.axles().into_iter().map(|x| (-t.force, x)).collect(),
-                        (None, Some(m)) => m.into_iter().map(|(x, p)| (-p, x)).collect(),
+                        (None, Some(m)) => m.iter().map(|&(x, p)| (-p, x)).collect(),
                         (None, None) => axles.iter().map(|&x| (fz.unwrap_or(0.0), x)).collect(),
                     };
                     Some(Moving {
@@ -171,16 +165,16 @@ pub struct Probe {
 impl Probe {
     /// The probe of a deck point.
     pub fn new(built: &Built, dofs: &DofMap, p: &PointSpec) -> Self {
-        let b = built
-            .beams
-            .iter()
-            .position(|b| b.name == p.beam)
-            .expect("validated beam");
+        Self::at(built, dofs, &p.name, (p.beam_id, p.x))
+    }
+
+    /// The probe `name` on the beam of deck index `b` at x (m), a point of the beam.
+    pub fn at(built: &Built, dofs: &DofMap, name: &str, (b, x): (usize, f64)) -> Self {
         let mesh = &built.beams[b].mesh;
-        let (e, xi) = mesh.locate(p.x).expect("validated point position");
+        let (e, xi) = mesh.locate(x).expect("validated point position");
         let (eqs, shape) = element_eqs(built, dofs, b, e);
         Self {
-            name: p.name.clone(),
+            name: name.to_string(),
             eqs,
             n: shape.deflection(xi),
             moment: shape.moment(xi),
@@ -220,28 +214,14 @@ pub struct LayerProbe {
 impl LayerProbe {
     /// The probe of a deck layer point (layer k and c after the analysis' overrides).
     pub fn new(d: &Deck, built: &Built, dofs: &DofMap, p: &LayerPointSpec) -> Self {
-        let li = d
-            .layer
-            .iter()
-            .position(|l| l.name == p.layer)
-            .expect("validated layer");
-        let l = &d.layer[li];
-        let at = |beam: &str| {
-            Probe::new(
-                built,
-                dofs,
-                &PointSpec {
-                    name: p.name.clone(),
-                    beam: beam.to_string(),
-                    x: p.x,
-                },
-            )
-        };
+        let [upper, lower] = d.layer[p.layer_id]
+            .beam_ids
+            .map(|b| Probe::at(built, dofs, &p.name, (b, p.x)));
         Self {
             name: p.name.clone(),
-            upper: at(&l.upper),
-            lower: at(&l.lower),
-            values: built.layer_values[li].clone(),
+            upper,
+            lower,
+            values: built.layer_values[p.layer_id].clone(),
         }
     }
 

@@ -49,12 +49,9 @@ pub fn exact_model(d: &Deck, a: &Analysis) -> Result<DampedDoubleBeam, String> {
     let layer = &d.layer[0];
     let o = a.layers().get(&layer.name).cloned().unwrap_or_default();
     let (k, c) = (o.k.unwrap_or(layer.k), o.c.unwrap_or(layer.c));
-    let beam = |name: &str| -> Result<(Beam, f64, [f64; 2]), String> {
-        let b = d
-            .beam
-            .iter()
-            .find(|b| b.name == name)
-            .expect("validated layer reference");
+    let beam = |id: usize| -> Result<(Beam, f64, [f64; 2]), String> {
+        let b = &d.beam[id];
+        let name = &b.name;
         let l = match (&b.length, &b.spans) {
             (Some(l), None) => *l,
             (None, Some(s)) if s.len() == 1 => s[0],
@@ -64,11 +61,7 @@ pub fn exact_model(d: &Deck, a: &Analysis) -> Result<DampedDoubleBeam, String> {
                 ))
             }
         };
-        let s = d
-            .section
-            .iter()
-            .find(|s| s.name == b.section)
-            .expect("validated section");
+        let s = &d.section[b.section_id];
         let ei =
             s.ei.unwrap_or_else(|| s.e.unwrap_or(0.0) * s.i.unwrap_or(0.0));
         let m =
@@ -102,8 +95,8 @@ pub fn exact_model(d: &Deck, a: &Analysis) -> Result<DampedDoubleBeam, String> {
             [c0, c1],
         ))
     };
-    let (upper, l, cu) = beam(&layer.upper)?;
-    let (lower, _, cl) = beam(&layer.lower)?;
+    let (upper, l, cu) = beam(layer.beam_ids[0])?;
+    let (lower, _, cl) = beam(layer.beam_ids[1])?;
     let db = DampedDoubleBeam {
         elastic: DoubleBeam {
             length: l,

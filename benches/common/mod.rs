@@ -139,13 +139,13 @@ pub fn print_train_size(label: &str, d: &vbi::deck::Deck, analysis: &str) {
     let Some(vbi::deck::Analysis::Transient {
         dt,
         duration,
-        trains,
+        train_ids,
         ..
     }) = d.analysis.iter().find(|a| a.name() == analysis)
     else {
         panic!("{label}: no transient analysis \"{analysis}\"")
     };
-    let fleet = vehicle::Fleet::new(&d.parts.trains(trains, None).unwrap()).unwrap();
+    let fleet = vehicle::Fleet::new(&d.parts.trains(train_ids, None)).unwrap();
     eprintln!(
         "{label}: structure {} nodes, {} DOFs, {} non-zeros of K; vehicles {} DOFs, {} wheel contacts; {} steps",
         b.model.nodes.len(),

@@ -30,9 +30,9 @@ pub(super) fn run(run: &Run, warnings: &mut Vec<String>) -> Result<Outcome, RunE
         modal_damping,
         static_correction,
         layer_points,
-        trains,
+        train_ids,
         contact,
-        controller,
+        controller_id,
         moving_train,
         acceleration_cutoff_hz,
         spectra,
@@ -129,12 +129,12 @@ pub(super) fn run(run: &Run, warnings: &mut Vec<String>) -> Result<Outcome, RunE
             let parts = DirectParts {
                 model,
                 trains: crate::train::TrainRun {
-                    names: trains,
+                    trains: train_ids,
                     speed: *speed,
                     duration: *duration,
                     mode: *contact,
                 },
-                controller: controller.as_deref(),
+                controller: *controller_id,
                 frames,
                 checkpoint: &ckpt,
                 resume: resume.as_ref().map(|r| r.1.as_slice()),
@@ -243,8 +243,8 @@ fn history_writer(
 /// The vehicles' VTK frames of a series, at the rail beam's elevation.
 fn vehicle_frames(run: &Run, s: &crate::vtk::Series) -> Option<crate::vtk::VehicleFrames> {
     let t = run.d.track.as_ref()?;
-    let rail = run.built.beams.iter().find(|b| b.name == t.rail);
-    Some(crate::vtk::VehicleFrames::new(s, rail.map_or(0.0, |b| b.z)))
+    let rail = &run.built.beams[t.rail_ids[0]];
+    Some(crate::vtk::VehicleFrames::new(s, rail.z))
 }
 
 /// The VTK series of the analysis when the deck asks for VTK (every `vtk_every` steps,
@@ -321,7 +321,7 @@ fn modal_superposition(
 struct DirectParts<'a> {
     model: crate::deck::ModelView<'a>,
     trains: crate::train::TrainRun<'a>,
-    controller: Option<&'a str>,
+    controller: Option<usize>,
     frames: Option<crate::vtk::VehicleFrames>,
     checkpoint: &'a std::path::Path,
     resume: Option<&'a [u8]>,
@@ -353,7 +353,7 @@ fn direct_integration(
     parts: DirectParts,
 ) -> Result<DirectOutcome, RunError> {
     let (out, name, every) = (parts.out, &run.name, parts.every);
-    let mut tc = match parts.trains.names.is_empty() {
+    let mut tc = match parts.trains.trains.is_empty() {
         true => None,
         false => {
             let vfile = format!("{name}_vehicle.csv");

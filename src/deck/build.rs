@@ -170,14 +170,6 @@ pub fn build(d: &Deck, overrides: &BTreeMap<String, LayerOverride>) -> Built {
     }
 }
 
-/// The beam named `name` of a validated deck.
-fn beam_named<'b>(beams: &'b [BeamInfo], name: &str) -> &'b BeamInfo {
-    beams
-        .iter()
-        .find(|b| b.name == name)
-        .expect("validated beam reference")
-}
-
 /// The node of beam b nearest to x (m): a node, by validation.
 fn node_at(b: &BeamInfo, x: f64) -> NodeId {
     b.nodes[b.mesh.nearest_station(x).0]
@@ -205,11 +197,7 @@ fn mesh_beams(d: &Deck, model: &mut Model, layers: &BTreeMap<String, (f64, f64)>
         }
         for (level, &bi) in members.iter().enumerate() {
             let b = &d.beam[bi];
-            let sec = d
-                .section
-                .iter()
-                .find(|s| s.name == b.section)
-                .expect("validated section");
+            let sec = &d.section[b.section_id];
             let ei = sec
                 .ei
                 .unwrap_or_else(|| sec.e.unwrap_or(0.0) * sec.i.unwrap_or(0.0));
@@ -274,14 +262,13 @@ fn add_layers(
     beams: &[BeamInfo],
     layers: &BTreeMap<String, (f64, f64)>,
 ) -> (Vec<LayerCell>, Vec<LayerHandle>) {
-    let find = |name: &str| beam_named(beams, name);
     let mut layer_cells = Vec::new();
     let mut layer_values = Vec::new();
     for (li, l) in d.layer.iter().enumerate() {
         let (k, c) = layers[&l.name];
         let values = LayerHandle::new(k, c);
         layer_values.push(values.clone());
-        let (up, lo) = (find(&l.upper), find(&l.lower));
+        let [up, lo] = l.beam_ids.map(|i| &beams[i]);
         for e in 0..up.mesh.n_elements() {
             let len = up.mesh.x[e + 1] - up.mesh.x[e];
             let el = ElasticLayer::new(
@@ -331,23 +318,19 @@ fn add_layers(
 
 /// The discrete springs, to ground or between beams (with rigid offsets in space).
 fn add_springs(d: &Deck, model: &mut Model, beams: &[BeamInfo]) {
-    let find = |name: &str| beam_named(beams, name);
     for s in &d.spring {
         let dof = s.dof.dof();
-        let from = find(&s.beam);
+        let (from, to) = (&beams[s.beam_ids.0], s.beam_ids.1.map(|i| &beams[i]));
         for x in s.positions() {
             let a = NodeDof::new(node_at(from, x), dof);
-            let el = match &s.to {
-                Some(to) if d.space == Space::Spatial => {
-                    let other = find(to);
-                    SpringDamper::combination(
-                        offset_terms(a, node_at(other, x), from.y - other.y, from.z - other.z),
-                        s.k,
-                        s.c,
-                    )
-                }
-                Some(to) => {
-                    SpringDamper::between(a, NodeDof::new(node_at(find(to), x), dof), s.k, s.c)
+            let el = match to {
+                Some(other) if d.space == Space::Spatial => SpringDamper::combination(
+                    offset_terms(a, node_at(other, x), from.y - other.y, from.z - other.z),
+                    s.k,
+                    s.c,
+                ),
+                Some(other) => {
+                    SpringDamper::between(a, NodeDof::new(node_at(other, x), dof), s.k, s.c)
                 }
                 None => SpringDamper::to_ground(a, s.k, s.c),
             };
@@ -364,7 +347,7 @@ fn add_springs(d: &Deck, model: &mut Model, beams: &[BeamInfo]) {
 fn add_masses(d: &Deck, model: &mut Model, beams: &[BeamInfo]) {
     for m in &d.mass {
         model.add_element(Box::new(PointMass::new(
-            node_at(beam_named(beams, &m.beam), m.x),
+            node_at(&beams[m.beam_id], m.x),
             m.m,
             m.j,
         )));
@@ -436,12 +419,6 @@ fn support(
 /// Consistent nodal loads of a point or distributed deck load (asked of the loaded
 /// elements, [`LineShape`]) with its time function; `None` for moving loads.
 fn nodal_loads(l: &Load, beams: &[BeamInfo]) -> Option<(Vec<NodalLoad>, TimeFunction)> {
-    let beam_of = |name: &str| {
-        beams
-            .iter()
-            .find(|b| b.name == name)
-            .expect("validated beam reference")
-    };
     let mut out = Vec::new();
     let mut push = |d: [NodeDof; 4], f: [f64; 4]| {
         out.extend(
@@ -452,26 +429,28 @@ fn nodal_loads(l: &Load, beams: &[BeamInfo]) -> Option<(Vec<NodalLoad>, TimeFunc
     };
     let time = match l {
         Load::Point {
-            beam,
+            beam_id,
             x,
             fz,
             my,
             time,
+            ..
         } => {
-            let b = beam_of(beam);
+            let b = &beams[*beam_id];
             let (e, xi) = b.mesh.locate(*x).expect("validated load position");
             let (dofs, shape) = &b.vertical[e];
             push(*dofs, shape.point_load(xi, *fz, *my));
             time
         }
         Load::Distributed {
-            beam,
+            beam_id,
             q,
             from,
             to,
             time,
+            ..
         } => {
-            let b = beam_of(beam);
+            let b = &beams[*beam_id];
             let m = &b.mesh;
             let (a, z) = (from.unwrap_or(m.x[0]), to.unwrap_or(m.x[m.x.len() - 1]));
             for e in 0..m.n_elements() {

@@ -11,7 +11,7 @@ pub use build::{build, BeamInfo, Built, LayerCell, ModelView};
 pub use error::{compact_numbers, DeckError, Issue, KeyPath, Locator, Seg};
 pub use parts::{planar_vehicle, Parts, WheelRail};
 pub use schema::*;
-pub(crate) use validate::{read_axles, read_profile};
+pub(crate) use validate::read_profile;
 
 use std::path::Path;
 
@@ -66,7 +66,7 @@ pub fn parse(text: &str, file: &str) -> Result<Deck, DeckError> {
         .unwrap_or_default();
     let issues = validate::validate(&deck, &loc);
     if issues.is_empty() {
-        deck.parts = parts::resolve(&deck).map_err(|(key, e)| DeckError {
+        deck.parts = parts::resolve(&mut deck).map_err(|(key, e)| DeckError {
             file: file.to_string(),
             issues: vec![loc.issue(key, e, None)],
         })?;

@@ -6,7 +6,8 @@
 
 use super::error::KeyPath;
 use super::schema::*;
-use super::validate::vehicle_length;
+use super::validate::{read_axles, vehicle_length};
+use std::collections::HashMap;
 use vehicle::profile::TransverseProfile;
 use vehicle::wheel_rail::{ContactTable, TrackGeometry};
 use vehicle::{
@@ -37,27 +38,162 @@ pub struct WheelRail {
 }
 
 impl Parts {
-    /// The trains named, at `speed` (m/s) when given, else each at its own.
-    pub fn trains(&self, names: &[String], speed: Option<f64>) -> Result<Vec<Train>, String> {
-        names
-            .iter()
-            .map(|n| {
-                let mut t = self
-                    .trains
-                    .iter()
-                    .find(|t| &t.name == n)
-                    .ok_or_else(|| format!("no train named \"{n}\""))?
-                    .clone();
-                t.speed = speed.unwrap_or(t.speed);
-                Ok(t)
+    /// The trains of deck indices `ids`, at `speed` (m/s) when given, else each at its
+    /// own.
+    pub fn trains(&self, ids: &[usize], speed: Option<f64>) -> Vec<Train> {
+        ids.iter()
+            .map(|&i| Train {
+                speed: speed.unwrap_or(self.trains[i].speed),
+                ..self.trains[i].clone()
             })
             .collect()
     }
 }
 
-/// Resolves a validated deck's parts; Err: the key and what cannot be resolved (the
-/// contact table of the deck's profiles, which only building it checks).
-pub(super) fn resolve(d: &Deck) -> Result<Parts, (KeyPath, String)> {
+/// A reference that cannot be resolved: its key and why.
+type Unresolved = (KeyPath, String);
+
+/// The index of each name of a deck list.
+fn indices<'a>(names: impl Iterator<Item = &'a str>) -> HashMap<String, usize> {
+    names.enumerate().map(|(i, n)| (n.to_string(), i)).collect()
+}
+
+/// The index of `name` in `table` (a deck list of `what`), or the key and why not.
+fn id(
+    table: &HashMap<String, usize>,
+    name: &str,
+    what: &str,
+    key: KeyPath,
+) -> Result<usize, Unresolved> {
+    table.get(name).copied().ok_or_else(|| {
+        (
+            key,
+            format!("expected the name of a {what}, found \"{name}\""),
+        )
+    })
+}
+
+/// Every reference of a validated deck by name resolved into the index it names: the
+/// `*_id` fields of beams, layers, springs, masses, loads, output points, the track and
+/// the controllers, and the controllers' modes.
+fn resolve_ids(d: &mut Deck) -> Result<(), Unresolved> {
+    let root = KeyPath::default();
+    let beams = indices(d.beam.iter().map(|b| b.name.as_str()));
+    let sections = indices(d.section.iter().map(|s| s.name.as_str()));
+    let layers = indices(d.layer.iter().map(|l| l.name.as_str()));
+    let beam = |name: &str, key: KeyPath| id(&beams, name, "beam", key);
+    for (i, b) in d.beam.iter_mut().enumerate() {
+        let k = root.key("beam").index(i).key("section");
+        b.section_id = id(&sections, &b.section, "section", k)?;
+    }
+    for (i, l) in d.layer.iter_mut().enumerate() {
+        let k = root.key("layer").index(i);
+        l.beam_ids = [
+            beam(&l.upper, k.key("upper"))?,
+            beam(&l.lower, k.key("lower"))?,
+        ];
+    }
+    for (i, s) in d.spring.iter_mut().enumerate() {
+        let k = root.key("spring").index(i);
+        let to = s.to.as_deref().map(|t| beam(t, k.key("to"))).transpose()?;
+        s.beam_ids = (beam(&s.beam, k.key("beam"))?, to);
+    }
+    for (i, m) in d.mass.iter_mut().enumerate() {
+        m.beam_id = beam(&m.beam, root.key("mass").index(i).key("beam"))?;
+    }
+    for (i, l) in d.load.iter_mut().enumerate() {
+        let k = root.key("load").index(i);
+        if let Load::Moving {
+            axles_csv: Some(f),
+            measured,
+            ..
+        } = l
+        {
+            *measured = Some(read_axles(&d.dir.join(&*f)).map_err(|e| (k.key("axles_csv"), e))?);
+        }
+        let (Load::Point {
+            beam: b, beam_id, ..
+        }
+        | Load::Distributed {
+            beam: b, beam_id, ..
+        }
+        | Load::Moving {
+            beam: b, beam_id, ..
+        }) = l;
+        *beam_id = beam(b, k.key("beam"))?;
+    }
+    let bogies = indices(d.bogie.iter().map(|b| b.name.as_str()));
+    let train_names = indices(d.train.iter().map(|t| t.name.as_str()));
+    let controllers = indices(d.controller.iter().map(|c| c.name.as_str()));
+    for (i, a) in d.analysis.iter_mut().enumerate() {
+        let k = root.key("analysis").index(i);
+        let (points, layer_points) = match a {
+            Analysis::Hunting {
+                bogie: Some(b),
+                bogie_id,
+                ..
+            } => {
+                *bogie_id = Some(id(&bogies, b, "bogie", k.key("bogie"))?);
+                continue;
+            }
+            Analysis::Transient {
+                points,
+                layer_points,
+                trains,
+                train_ids,
+                controller,
+                controller_id,
+                ..
+            } => {
+                *train_ids = trains
+                    .iter()
+                    .enumerate()
+                    .map(|(j, t)| id(&train_names, t, "train", k.key("trains").index(j)))
+                    .collect::<Result<_, _>>()?;
+                *controller_id = controller
+                    .as_deref()
+                    .map(|c| id(&controllers, c, "controller", k.key("controller")))
+                    .transpose()?;
+                (points, Some(layer_points))
+            }
+            Analysis::FrequencyResponse { points, .. } => (points, None),
+            _ => continue,
+        };
+        for (j, p) in points.iter_mut().enumerate() {
+            p.beam_id = beam(&p.beam, k.key("points").index(j).key("beam"))?;
+        }
+        for (j, p) in layer_points.into_iter().flatten().enumerate() {
+            let kp = k.key("layer_points").index(j).key("layer");
+            p.layer_id = id(&layers, &p.layer, "layer", kp)?;
+        }
+    }
+    if let Some(t) = d.track.as_mut() {
+        let k = root.key("track");
+        let right = t
+            .right_rail
+            .as_deref()
+            .map(|r| beam(r, k.key("right_rail")));
+        t.rail_ids = std::iter::once(beam(&t.rail, k.key("rail")))
+            .chain(right)
+            .collect::<Result<_, _>>()?;
+    }
+    for (i, c) in d.controller.iter_mut().enumerate() {
+        let k = root.key("controller").index(i);
+        c.layer_id = id(&layers, &c.layer, "layer", k.key("layer"))?;
+        c.controlled = match (c.kind, c.mode) {
+            (ControllerKind::ActiveModalLqr, _) => c.modes.iter().map(|&m| m as usize).collect(),
+            (_, Some(m)) => vec![m as usize],
+            (_, None) => return Err((k.key("mode"), "expected the controlled mode".into())),
+        };
+    }
+    Ok(())
+}
+
+/// Resolves a validated deck: its references by name into indices, and its parts; Err:
+/// the key and what cannot be resolved (the contact table of the deck's profiles, which
+/// only building it checks).
+pub(super) fn resolve(d: &mut Deck) -> Result<Parts, Unresolved> {
+    resolve_ids(d)?;
     let spatial = d.track.as_ref().is_some_and(|t| t.spatial_cars());
     let wheelsets = d.analysis.iter().any(|a| {
         matches!(

@@ -172,6 +172,9 @@ pub struct Beam {
     pub name: String,
     /// Section name.
     pub section: String,
+    /// The section's index in the deck, resolved when the deck is valid (deck::parts).
+    #[serde(skip)]
+    pub section_id: usize,
     /// Length of a single-span beam (m); use `spans` for several spans.
     pub length: Option<f64>,
     /// Span lengths (m), for a continuous beam over intermediate supports.
@@ -304,6 +307,9 @@ pub struct Layer {
     pub upper: String,
     /// Lower beam name.
     pub lower: String,
+    /// The upper and lower beams' indices in the deck, resolved when the deck is valid (deck::parts).
+    #[serde(skip)]
+    pub beam_ids: [usize; 2],
     /// Stiffness per unit length (N/m²).
     pub k: f64,
     /// Viscous damping per unit length (N·s/m²), default 0.
@@ -364,6 +370,9 @@ impl DofSpec {
 pub struct Spring {
     /// Beam name.
     pub beam: String,
+    /// The beam's index in the deck and that of `to`, resolved when the deck is valid (deck::parts).
+    #[serde(skip)]
+    pub beam_ids: (usize, Option<usize>),
     /// Position along x (m): must be a node of the beam.
     pub x: f64,
     /// Other beam (node at the same x); omitted = ground.
@@ -414,6 +423,9 @@ impl Spring {
 pub struct Mass {
     /// Beam name.
     pub beam: String,
+    /// The beam's index in the deck, resolved when the deck is valid (deck::parts).
+    #[serde(skip)]
+    pub beam_id: usize,
     /// Position (m): must be a node of the beam.
     pub x: f64,
     /// Mass (kg).
@@ -431,6 +443,9 @@ pub enum Load {
     Point {
         /// Beam name.
         beam: String,
+        /// The beam's index in the deck, resolved when the deck is valid (deck::parts).
+        #[serde(skip)]
+        beam_id: usize,
         /// Position (m), anywhere on the beam.
         x: f64,
         /// Vertical force (N), positive up.
@@ -447,6 +462,9 @@ pub enum Load {
     Distributed {
         /// Beam name.
         beam: String,
+        /// The beam's index in the deck, resolved when the deck is valid (deck::parts).
+        #[serde(skip)]
+        beam_id: usize,
         /// Intensity (N/m), positive up.
         q: f64,
         /// Start (m), default the beam start.
@@ -462,6 +480,9 @@ pub enum Load {
     Moving {
         /// Beam name.
         beam: String,
+        /// The beam's index in the deck, resolved when the deck is valid (deck::parts).
+        #[serde(skip)]
+        beam_id: usize,
         /// Force of each axle (N), positive up (a train's weight is negative); or `train`.
         fz: Option<f64>,
         /// A standard train instead of `fz` and `axles`: "hslm_a1" … "hslm_a10" (EN
@@ -471,6 +492,10 @@ pub enum Load {
         /// header line and rows "x_m, load_N": each axle's distance behind the first and
         /// its load (N, downward positive).
         axles_csv: Option<String>,
+        /// The rows (x_m, load_N) of `axles_csv`, read when the deck is valid
+        /// (deck::parts).
+        #[serde(skip)]
+        measured: Option<Vec<(f64, f64)>>,
         /// Speed v (m/s), > 0; a transient analysis may override it.
         speed: f64,
         /// Position of the first axle at t = 0 (m), default the beam start.
@@ -618,6 +643,9 @@ pub struct LayerPointSpec {
     pub name: String,
     /// Layer name.
     pub layer: String,
+    /// The layer's index in the deck, resolved when the deck is valid (deck::parts).
+    #[serde(skip)]
+    pub layer_id: usize,
     /// Position (m) along the layer.
     pub x: f64,
 }
@@ -630,6 +658,9 @@ pub struct PointSpec {
     pub name: String,
     /// Beam name.
     pub beam: String,
+    /// The beam's index in the deck, resolved when the deck is valid (deck::parts).
+    #[serde(skip)]
+    pub beam_id: usize,
     /// Position (m), anywhere on the beam (Hermite interpolation between nodes).
     pub x: f64,
 }
@@ -737,10 +768,17 @@ pub enum Analysis {
         /// their contacts.
         #[serde(default)]
         trains: Vec<String>,
+        /// The trains' indices in the deck, resolved when the deck is valid (deck::parts).
+        #[serde(skip)]
+        train_ids: Vec<usize>,
         /// Contact law of every train contact in this analysis, default as defined.
         contact: Option<ContactOverride>,
         /// A `[[controller]]` (by name) acting in this analysis.
         controller: Option<String>,
+        /// The controller's index in the deck, resolved when the deck is valid
+        /// (deck::parts).
+        #[serde(skip)]
+        controller_id: Option<usize>,
         /// A speed sweep [from, to, step] (km/h): the analysis runs once per speed (in
         /// parallel), each run lasting the moving loads' crossing time plus `duration`.
         speeds_kmh: Option<[f64; 3]>,
@@ -817,6 +855,9 @@ pub enum Analysis {
         dt: f64,
         /// The `[[bogie]]` to run, by name; default the CRH5 bogie of seed Table 6-4.
         bogie: Option<String>,
+        /// The bogie's index in the deck, resolved when the deck is valid (deck::parts).
+        #[serde(skip)]
+        bogie_id: Option<usize>,
         /// (no layer overrides: no structure)
         #[serde(skip)]
         layers: BTreeMap<String, LayerOverride>,
@@ -1048,6 +1089,9 @@ pub struct TrainSpec {
 pub struct TrackSpec {
     /// The rail beam.
     pub rail: String,
+    /// The rail beams' indices in the deck (`rail`, then `right_rail`), resolved when the deck is valid (deck::parts).
+    #[serde(skip)]
+    pub rail_ids: Vec<usize>,
     /// Rigid track before the rail beam's start (m), default 0.
     #[serde(default)]
     pub rigid_before: f64,
@@ -1171,6 +1215,13 @@ pub struct ControllerSpec {
     pub kind: ControllerKind,
     /// The controlled layer (the actuator acts along it, or its K and C change).
     pub layer: String,
+    /// The layer's index in the deck, resolved when the deck is valid (deck::parts).
+    #[serde(skip)]
+    pub layer_id: usize,
+    /// The controlled modes (1-based): `modes` of the active law, `mode` of the others,
+    /// resolved when the deck is valid (deck::parts).
+    #[serde(skip)]
+    pub controlled: Vec<usize>,
     /// Controlled modes, 1-based (active).
     #[serde(default)]
     pub modes: Vec<i64>,

@@ -18,6 +18,7 @@ pub(super) fn check(c: &mut Checker, d: &Deck, beams: &Beams) {
                 fz,
                 my,
                 time,
+                ..
             } => {
                 c.time_function(k.key("time"), time);
                 c.finite(k.key("fz"), *fz, "N");
@@ -41,6 +42,7 @@ pub(super) fn check(c: &mut Checker, d: &Deck, beams: &Beams) {
                 from,
                 to,
                 time,
+                ..
             } => {
                 c.time_function(k.key("time"), time);
                 c.finite(k.key("q"), *q, "N/m");
@@ -66,6 +68,7 @@ pub(super) fn check(c: &mut Checker, d: &Deck, beams: &Beams) {
             x0,
             axles,
             omega,
+            ..
         } = l
         {
             let k = root.key("load").index(i);
