@@ -8,10 +8,10 @@ use crate::deck::{ControllerKind, ControllerSpec, ModelView};
 use crate::stream::{CsvStream, StreamSpec};
 use crate::transient::Probe;
 use elements::{LayerHandle, LayerOverlap};
-use fe_core::{Dof, NodeDof, SpMat};
+use fe_core::{Assembler, Coeffs, Dof, NodeDof, SpMat};
 use fe_core::{StateReader, StateWriter};
 use solvers::control::{ControlledMode, InForce, Law, LayerControl, LayerOperator, LayerSettings};
-use solvers::transient::Controller;
+use solvers::transient::{Controller, MatrixChange};
 use std::fmt::Write as _;
 
 /// A layer element: equations of its 8 DOFs and the element's overlap blocks.
@@ -68,13 +68,14 @@ pub struct LayerController {
 }
 
 impl LayerController {
-    /// The controller of deck index `id` for the model (K, M) of the analysis
-    /// with time step `dt` (s), writing its history to `out`.
+    /// The controller of deck index `id` (its layer changed through the matrices of
+    /// `matrix` when given, else as a load) for the model (K, M) of the analysis,
+    /// writing its history to `out`; the time loop gives it Δt (`Controller::prepare`).
     pub fn new(
         model: ModelView,
         id: usize,
         (k, m): (&SpMat, &SpMat),
-        dt: f64,
+        matrix: Option<&Assembler>,
         out: StreamSpec,
     ) -> Result<Self, String> {
         let spec: &ControllerSpec = &model.deck.controller[id];
@@ -105,8 +106,13 @@ impl LayerController {
             energy: (0.0, 0.0),
         };
         let modes = modes.into_iter().map(|(.., mode)| mode).collect();
+        let nominal = settings.nominal;
+        let mut control = LayerControl::new((elements, settings), modes, (k, m));
+        if let Some(asm) = matrix {
+            control = control.with_matrix(unit_matrix(model, asm, li, nominal)?);
+        }
         let mut mk = Self {
-            control: LayerControl::new((elements, settings), modes, (k, m), dt),
+            control,
             in_force: model.built.layer_values[li].clone(),
             out: CsvStream::empty(out.path)
                 .map_err(|e| format!("cannot write {}: {e}", out.path.display()))?,
@@ -181,6 +187,25 @@ fn settings(spec: &ControllerSpec, (k_nom, c_nom): (f64, f64)) -> Result<LayerSe
         delay: spec.delay,
         response_time: spec.response_time,
     })
+}
+
+/// L's values on the pattern of `asm`, for a layer changed through the matrices: the
+/// layer's assembled stiffness over its nominal k (its damping over c where k = 0).
+fn unit_matrix(
+    model: ModelView,
+    asm: &Assembler,
+    li: usize,
+    (k_nom, c_nom): (f64, f64),
+) -> Result<Vec<f64>, String> {
+    let (coeffs, scale) = match (k_nom > 0.0, c_nom > 0.0) {
+        (true, _) => (Coeffs::STIFFNESS, k_nom),
+        (false, true) => (Coeffs::DAMPING, c_nom),
+        _ => return Err("the layer has k = c = 0: no matrix to change".into()),
+    };
+    let cells = model.built.layer_cells.iter().filter(|c| c.layer == li);
+    let mut l = asm.new_matrix();
+    asm.assemble_elements_into(&model.built.model, cells.map(|c| c.element), coeffs, &mut l);
+    Ok(l.val().iter().map(|v| v / scale).collect())
 }
 
 /// The elements of layer `li`: the equations of their 8 DOFs and their overlap blocks.
@@ -261,6 +286,15 @@ fn controlled_modes(
 impl Controller for LayerController {
     fn needs_predictors(&self) -> bool {
         self.control.needs_predictors()
+    }
+
+    fn matrix_change(&self) -> Option<MatrixChange<'_>> {
+        self.control.matrix_change()
+    }
+
+    fn prepare(&mut self, dt: f64) -> Result<(), String> {
+        self.control.prepare(dt);
+        Ok(())
     }
 
     fn control(

@@ -124,6 +124,26 @@ fn bad_controllers_give_clear_errors() {
             "expected the name of a [[controller]], found \"smart\"",
         ),
         (
+            "matrix_change_of_no_layer",
+            base.replacen(
+                "controller = \"active\"",
+                "controller = \"active\"\nlayer_change = \"matrix\"",
+                1,
+            ),
+            "analysis[1].layer_change",
+            "the active controller changes no layer",
+        ),
+        (
+            "matrix_change_without_controller",
+            base.replacen(
+                "name = \"uncontrolled\"",
+                "name = \"uncontrolled\"\nlayer_change = \"matrix\"",
+                1,
+            ),
+            "analysis[0].layer_change",
+            "applies to an analysis with a `controller`",
+        ),
+        (
             "current_mismatch",
             base.replacen("c_min = 70 ", "c_min = 80 ", 1),
             "controller[1]",
@@ -227,4 +247,76 @@ fn a_switching_layer_that_pumps_energy_in_is_stopped_with_its_energy_balance() {
         assert!(w.is_finite() && e > 0.0, "{a}: {c}");
         println!("{a}: control work {w:.4e} J, largest energy {e:.4e} J");
     }
+}
+
+#[test]
+fn a_layer_changed_through_the_matrices_approaches_the_load_splitting_as_dt_shrinks() {
+    // issue 19, point 1: the semi-active analysis of ch5_case1 run both ways, the change
+    // as the load −L(ΔK ũ + ΔC ṽ) at the predictors (layer_change = "load") and through
+    // K + ΔK L, C + ΔC L with the effective matrix re-valued ("matrix"), over 2 s at
+    // Δt = 5e-4 s, Δt/2 and Δt/4. Both integrate the same time-varying system
+    // consistently, so their midspan displacements approach each other as Δt shrinks:
+    // required below 1 % of the largest value at Δt and at least 1.5 times smaller per
+    // halving (measured 3.2e-3, 4.9e-4, 2.3e-4). In "matrix"
+    // mode the layer point reports k(t)Δw + c(t)Δẇ of the values in force (1e-9).
+    let text = example("ch5_case1.toml");
+    let model = model_part(&text);
+    let semi = text
+        .split("[[analysis]]")
+        .skip(1)
+        .find(|a| a.contains("name = \"semi_active\""))
+        .unwrap()
+        .split("[output]")
+        .next()
+        .unwrap()
+        .replace("duration = 4.0", "duration = 2.0")
+        .replace(
+            "points = [",
+            "layer_points = [{ name = \"q_mid\", layer = \"layer\", x = 5.0 }]\npoints = [",
+        );
+    let mut deck = model.clone();
+    for (tag, dt, every) in [("1", "5e-4", 4), ("2", "2.5e-4", 8), ("4", "1.25e-4", 16)] {
+        for mode in ["load", "matrix"] {
+            let a = semi
+                .replace("dt = 5e-4", &format!("dt = {dt}"))
+                .replace("output_every = 4", &format!("output_every = {every}"))
+                .replacen(
+                    "name = \"semi_active\"",
+                    &format!("name = \"{mode}_{tag}\"\nlayer_change = \"{mode}\""),
+                    1,
+                );
+            deck += &format!("[[analysis]]{a}");
+        }
+    }
+    let (_, out) = run("layer_change_matrix", &deck);
+    let mut misfits = Vec::new();
+    for tag in ["1", "2", "4"] {
+        let file = |mode: &str| history(&out.join(format!("{mode}_{tag}_history.csv")));
+        let (a, b) = (file("load"), file("matrix"));
+        // the displacements' largest difference over their largest value
+        let misfit = ["mid_upper_uz_m", "mid_lower_uz_m"]
+            .iter()
+            .map(|col| {
+                let peak = a[*col].iter().fold(0.0f64, |m, v| m.max(v.abs()));
+                let d = a[*col]
+                    .iter()
+                    .zip(&b[*col])
+                    .fold(0.0f64, |m, (p, q)| m.max((p - q).abs()));
+                d / peak
+            })
+            .fold(0.0f64, f64::max);
+        misfits.push(misfit);
+        let (worst, checked, [k, ..]) = layer_force_misfit(&out, &format!("matrix_{tag}"), "q_mid");
+        assert!(
+            worst <= 1e-9 && checked > 100,
+            "{tag}: {worst:e} over {checked} rows"
+        );
+        let changes = k.windows(2).filter(|w| w[0] != w[1]).count();
+        assert!(changes > 10, "{tag}: the layer changes ({changes} times)");
+    }
+    assert!(misfits[0] < 1e-2, "{misfits:?}");
+    assert!(
+        misfits[0] > 1.5 * misfits[1] && misfits[1] > 1.5 * misfits[2],
+        "{misfits:?}"
+    );
 }

@@ -341,32 +341,8 @@ fn a_controlled_layer_reports_the_force_of_the_values_in_force() {
     );
     let deck = format!("{model}[[analysis]]{on_off}\n[output]\nvtk = true\nvtk_every = 400\n");
     let (_, out) = run("controlled_layer_force", &deck);
-    let h = history(&out.join("on_off_history.csv"));
-    let ctl = history(&out.join("on_off_control.csv"));
-    let col = |m: &std::collections::HashMap<String, Vec<f64>>, k: &str| m[k].clone();
-    let (t, q) = (col(&h, "t_s"), col(&h, "q_mid_q_N_m"));
-    let (wu, wl) = (col(&h, "mid_upper_uz_m"), col(&h, "mid_lower_uz_m"));
-    let (vu, vl) = (col(&h, "mid_upper_vz_m_s"), col(&h, "mid_lower_vz_m_s"));
-    let (tc, k, c) = (
-        col(&ctl, "t_s"),
-        col(&ctl, "layer_k_N_m2"),
-        col(&ctl, "layer_c_N_s_m2"),
-    );
-    let scale = q.iter().fold(0.0f64, |a, b| a.max(b.abs()));
-    let mut checked = 0;
-    for (j, tj) in tc.iter().enumerate() {
-        let i = t
-            .iter()
-            .position(|x| x == tj)
-            .expect("a history row at each control row");
-        let expect = k[j] * (wu[i] - wl[i]) + c[j] * (vu[i] - vl[i]);
-        assert!(
-            (q[i] - expect).abs() <= 1e-9 * scale,
-            "t = {tj}: q {} vs {expect}",
-            q[i]
-        );
-        checked += 1;
-    }
+    let (worst, checked, [k, c, tc]) = layer_force_misfit(&out, "on_off", "q_mid");
+    assert!(worst <= 1e-9, "q against k(t)Δw + c(t)Δẇ: {worst:e}");
     assert!(checked > 1000, "{checked}");
     let (kmin, kmax) = k
         .iter()
@@ -375,6 +351,9 @@ fn a_controlled_layer_reports_the_force_of_the_values_in_force() {
         kmin == 7e4 && kmax == 1.4e5,
         "the layer switches: {kmin} {kmax}"
     );
+    let scale = history(&out.join("on_off_history.csv"))["q_mid_q_N_m"]
+        .iter()
+        .fold(0.0f64, |a, b| a.max(b.abs()));
     // one VTK frame: the one at t = 2 s (step 4000)
     let entry = pvd_entries(&out.join("on_off.pvd"))
         .into_iter()

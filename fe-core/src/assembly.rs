@@ -240,11 +240,25 @@ impl Assembler {
 
     /// Assembles H = m·M + c·C + k·K into `out`, which must come from [`Self::new_matrix`].
     pub fn assemble_into(&self, model: &Model, coeffs: Coeffs, out: &mut SpMat) {
+        self.assemble_elements_into(model, 0..model.elements.len(), coeffs, out);
+    }
+
+    /// Assembles H = m·M + c·C + k·K of the model's elements `elements` (indices) only
+    /// into `out` (from [`Self::new_matrix`]): their part of the matrices, on the whole
+    /// pattern.
+    pub fn assemble_elements_into(
+        &self,
+        model: &Model,
+        elements: impl Iterator<Item = usize>,
+        coeffs: Coeffs,
+        out: &mut SpMat,
+    ) {
         let vals = out.val_mut();
         vals.fill(0.0);
         let mut local = [0.0f64; MAX_LOCAL_DOFS * MAX_LOCAL_DOFS];
         let mut scratch = [0.0f64; MAX_LOCAL_DOFS * MAX_LOCAL_DOFS];
-        for (ie, e) in model.elements.iter().enumerate() {
+        for ie in elements {
+            let e = &model.elements[ie];
             let n = e.dofs().len();
             assert!(
                 n <= MAX_LOCAL_DOFS,

@@ -5,7 +5,7 @@ use super::{
     contact_warning, mass_and_damping, sampling_warnings, transient_failure, Failure, Outcome, Run,
     RunError, TransientResult,
 };
-use crate::deck::{Analysis, IntegratorSpec};
+use crate::deck::{Analysis, IntegratorSpec, LayerChange};
 use crate::stream::StreamSpec;
 use fe_core::Coeffs;
 use solvers::eigen::{self, EigenOptions};
@@ -33,6 +33,7 @@ pub(super) fn run(run: &Run, warnings: &mut Vec<String>) -> Result<Outcome, RunE
         train_ids,
         contact,
         controller_id,
+        layer_change,
         moving_train,
         acceleration_cutoff_hz,
         spectra,
@@ -135,6 +136,7 @@ pub(super) fn run(run: &Run, warnings: &mut Vec<String>) -> Result<Outcome, RunE
                     mode: *contact,
                 },
                 controller: *controller_id,
+                layer_change: *layer_change,
                 frames,
                 checkpoint: &ckpt,
                 resume: resume.as_ref().map(|r| r.1.as_slice()),
@@ -322,6 +324,7 @@ struct DirectParts<'a> {
     model: crate::deck::ModelView<'a>,
     trains: crate::train::TrainRun<'a>,
     controller: Option<usize>,
+    layer_change: LayerChange,
     frames: Option<crate::vtk::VehicleFrames>,
     checkpoint: &'a std::path::Path,
     resume: Option<&'a [u8]>,
@@ -378,7 +381,7 @@ fn direct_integration(
                 parts.model,
                 c,
                 (sys.k, sys.m),
-                grid.dt,
+                (parts.layer_change == LayerChange::Matrix).then_some(&run.asm),
                 StreamSpec {
                     path: &out.join(&cfile),
                     file: cfile.clone(),

@@ -779,6 +779,12 @@ pub enum Analysis {
         /// (deck::parts).
         #[serde(skip)]
         controller_id: Option<usize>,
+        /// How the controller's change of its layer enters each step: "load" (default:
+        /// the load −L(ΔK ũ + ΔC ṽ) at the Newmark predictors, the matrices keeping the
+        /// nominal layer) or "matrix" (K + ΔK L and C + ΔC L: the effective matrix
+        /// re-valued on its fixed pattern and refactored whenever the layer changes).
+        #[serde(default)]
+        layer_change: LayerChange,
         /// A speed sweep [from, to, step] (km/h): the analysis runs once per speed (in
         /// parallel), each run lasting the moving loads' crossing time plus `duration`.
         speeds_kmh: Option<[f64; 3]>,
@@ -1253,6 +1259,17 @@ pub struct ControllerSpec {
     /// Position (m) along the layer where the actuator force per length is reported,
     /// default the layer's middle.
     pub x_ref: Option<f64>,
+}
+
+/// How a controller's layer change enters the time step.
+#[derive(Copy, Clone, Debug, Default, Deserialize, PartialEq, Eq)]
+#[serde(rename_all = "snake_case")]
+pub enum LayerChange {
+    /// As a load at the predictors (predictor splitting).
+    #[default]
+    Load,
+    /// Through the structure's matrices, the effective matrix re-valued.
+    Matrix,
 }
 
 /// Track on the deck, for the EN 1990 A2 acceleration limit.

@@ -221,3 +221,37 @@ pub fn run(test: &str, text: &str) -> (serde_json::Value, std::path::PathBuf) {
     assert_eq!(code, 0, "{err}");
     (summary.expect("summary.json"), out_dir(test))
 }
+
+/// A controlled layer's output checked against its control history: at every control
+/// row, the layer point `point`'s q against k(t)(w₁ − w₂) + c(t)(ẇ₁ − ẇ₂) from the
+/// control history and the history points `mid_upper`, `mid_lower` of the analysis
+/// `analysis` in `out`. Returns the largest misfit over the largest |q|, the rows
+/// checked, the control history's k and c, and its times.
+pub fn layer_force_misfit(
+    out: &std::path::Path,
+    analysis: &str,
+    point: &str,
+) -> (f64, usize, [Vec<f64>; 3]) {
+    let h = history(&out.join(format!("{analysis}_history.csv")));
+    let ctl = history(&out.join(format!("{analysis}_control.csv")));
+    let col = |m: &std::collections::HashMap<String, Vec<f64>>, k: &str| m[k].clone();
+    let (t, q) = (col(&h, "t_s"), col(&h, &format!("{point}_q_N_m")));
+    let (wu, wl) = (col(&h, "mid_upper_uz_m"), col(&h, "mid_lower_uz_m"));
+    let (vu, vl) = (col(&h, "mid_upper_vz_m_s"), col(&h, "mid_lower_vz_m_s"));
+    let (tc, k, c) = (
+        col(&ctl, "t_s"),
+        col(&ctl, "layer_k_N_m2"),
+        col(&ctl, "layer_c_N_s_m2"),
+    );
+    let scale = q.iter().fold(0.0f64, |a, b| a.max(b.abs()));
+    let mut worst = 0.0f64;
+    for (j, tj) in tc.iter().enumerate() {
+        let i = t
+            .iter()
+            .position(|x| x == tj)
+            .expect("a history row at each control row");
+        let expect = k[j] * (wu[i] - wl[i]) + c[j] * (vu[i] - vl[i]);
+        worst = worst.max((q[i] - expect).abs() / scale);
+    }
+    (worst, tc.len(), [k, c, tc])
+}

@@ -94,7 +94,6 @@ pub struct WheelsetForces {
 /// track), yaw ψ (rad), their rates ẏ (m/s), ψ̇ (rad/s), speed v (m/s), carrying the
 /// vertical wheel loads `load` (N, left and right) on the contact table: Kalker's linear
 /// creep forces saturated by Shen–Hedrick–Elkins with friction μ (module docs).
-#[allow(clippy::too_many_arguments)]
 pub fn wheelset_forces(
     table: &ContactTable,
     r0: f64,

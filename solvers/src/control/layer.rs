@@ -170,7 +170,8 @@ pub struct InForce {
 pub struct LayerControl<Op: LayerOperator> {
     op: Op,
     s: LayerSettings,
-    timing: Timing,
+    /// The settings' times on the run's time grid, set by [`LayerControl::prepare`].
+    timing: Option<Timing>,
     modes: Vec<ControlledMode>,
     i0: f64,
     queue: VecDeque<Command>,
@@ -184,6 +185,9 @@ pub struct LayerControl<Op: LayerOperator> {
     energy: EnergyBalance,
     /// (T_n, Ṫ_n) of the controlled modes at the last sensor reading.
     coords: Vec<(f64, f64)>,
+    /// Through the matrices ([`LayerControl::with_matrix`]): L's values on K's pattern
+    /// and the change (ΔK, ΔC) in force.
+    matrix: Option<(Vec<f64>, (f64, f64))>,
 }
 
 fn dot(a: &[f64], b: &[f64]) -> f64 {
@@ -192,28 +196,55 @@ fn dot(a: &[f64], b: &[f64]) -> f64 {
 
 impl<Op: LayerOperator> LayerControl<Op> {
     /// The controller of the layer `op` with `settings` and its modes, on the structure
-    /// (K, M) stepped with Δt = `dt` (s).
+    /// (K, M); [`LayerControl::prepare`] fixes the time step before the first.
     pub fn new(
         (op, settings): (Op, LayerSettings),
         modes: Vec<ControlledMode>,
         (k, m): (&SpMat, &SpMat),
-        dt: f64,
     ) -> Self {
         let (n, i0) = (k.nrows(), settings.default_current());
         Self {
             op,
             s: settings,
-            timing: Timing::new(&settings, dt),
+            timing: None,
             i0,
             queue: VecDeque::new(),
             current: Command::Layer(i0),
             coil: i0,
             work: vec![0.0; n],
             layer_force: vec![0.0; n],
-            energy: EnergyBalance::new(k, m, dt, ENERGY_EVERY),
+            energy: EnergyBalance::new(k, m, ENERGY_EVERY),
             coords: vec![(0.0, 0.0); modes.len()],
             modes,
+            matrix: None,
         }
+    }
+
+    /// Fixes the time step Δt (s) of the run: the update period, the delay and the coil's
+    /// response per step, and the energy balance's step.
+    pub fn prepare(&mut self, dt: f64) {
+        self.timing = Some(Timing::new(&self.s, dt));
+        self.energy.set_dt(dt);
+    }
+
+    /// The same controller changing the layer through the structure's matrices
+    /// (K + ΔK L, C + ΔC L, [`crate::transient::MatrixChange`]) instead of the load
+    /// −L(ΔK ũ + ΔC ṽ) at the predictors: `unit` is L's values on K's pattern.
+    pub fn with_matrix(mut self, unit: Vec<f64>) -> Self {
+        self.matrix = Some((unit, (0.0, 0.0)));
+        self
+    }
+
+    /// The layer change in force through the matrices (after [`LayerControl::step`]);
+    /// `None` when the change acts as a load.
+    pub fn matrix_change(&self) -> Option<crate::transient::MatrixChange<'_>> {
+        self.matrix
+            .as_ref()
+            .map(|(unit, (dk, dc))| crate::transient::MatrixChange {
+                dk: *dk,
+                dc: *dc,
+                unit,
+            })
     }
 
     /// The default current I₀ (A).
@@ -231,9 +262,9 @@ impl<Op: LayerOperator> LayerControl<Op> {
         (self.energy.work, self.energy.energy_max)
     }
 
-    /// Whether the law reads the Newmark predictors.
+    /// Whether the law reads the Newmark predictors (a layer change as a load does).
     pub fn needs_predictors(&self) -> bool {
-        self.s.law != Law::ActiveModalLqr
+        self.s.law != Law::ActiveModalLqr && self.matrix.is_none()
     }
 
     /// Step `step`: the sensors read (on a decision step, or when `read`), the decision
@@ -247,7 +278,10 @@ impl<Op: LayerOperator> LayerControl<Op> {
         (up, vp): (&[f64], &[f64]),
         f: &mut [f64],
     ) -> Result<InForce, String> {
-        let update = (step - 1).is_multiple_of(self.timing.period);
+        let timing = self
+            .timing
+            .ok_or("the controller was not prepared for a time step")?;
+        let update = (step - 1).is_multiple_of(timing.period);
         if update || read {
             for (c, m) in self.coords.iter_mut().zip(&self.modes) {
                 *c = (dot(&m.m_phi, u), dot(&m.m_phi, v));
@@ -256,7 +290,7 @@ impl<Op: LayerOperator> LayerControl<Op> {
         if update {
             let c = self.decide(u, v);
             self.queue.push_back(c);
-            if self.queue.len() > self.timing.delay / self.timing.period {
+            if self.queue.len() > timing.delay / timing.period {
                 self.current = self.queue.pop_front().unwrap_or(self.current);
             }
         }
@@ -272,10 +306,18 @@ impl<Op: LayerOperator> LayerControl<Op> {
             Command::Layer(target) => {
                 // first-order response of the coil current: exact for a command held
                 // over the step, I ← I + (I_cmd − I)(1 − e^{−Δt/τ})
-                self.coil += self.timing.lag * (target - self.coil);
+                self.coil += timing.lag * (target - self.coil);
                 now.current = self.coil;
                 (now.k, now.c) = self.s.layer_at(self.coil);
-                self.change_layer((now.k - k, now.c - c), (up, vp), f);
+                let change = (now.k - k, now.c - c);
+                match self.matrix.as_mut() {
+                    Some((_, in_force)) => *in_force = change,
+                    None => self.change_layer(change, (up, vp), f),
+                }
+                if self.matrix.is_some() {
+                    // the power of the change's forces at the last state
+                    self.change_power(change, (u, v));
+                }
             }
         }
         self.energy.check(step, u, v)?;
@@ -314,6 +356,20 @@ impl<Op: LayerOperator> LayerControl<Op> {
             .zip(&self.layer_force)
             .for_each(|(fi, l)| *fi += l);
         self.energy.add_power(dot(&self.layer_force, vp));
+    }
+
+    /// The power −(ΔK L u + ΔC L v)·v of a change acting through the matrices, added to
+    /// the energy balance.
+    fn change_power(&mut self, (dk, dc): (f64, f64), (u, v): (&[f64], &[f64])) {
+        if dk == 0.0 && dc == 0.0 {
+            return;
+        }
+        for (w, (a, b)) in self.work.iter_mut().zip(u.iter().zip(v)) {
+            *w = dk * a + dc * b;
+        }
+        self.layer_force.fill(0.0);
+        self.op.apply(&self.work, &mut self.layer_force, -1.0);
+        self.energy.add_power(dot(&self.layer_force, v));
     }
 
     /// The decision from the sensors (state u, v).

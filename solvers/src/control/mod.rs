@@ -47,14 +47,14 @@ pub struct EnergyBalance {
 }
 
 impl EnergyBalance {
-    /// The balance of the structure (K, M) stepped by `dt` (s), evaluated every `every`
-    /// steps.
-    pub fn new(k: &SpMat, m: &SpMat, dt: f64, every: usize) -> Self {
+    /// The balance of the structure (K, M), evaluated every `every` steps; its step
+    /// Δt is set by [`EnergyBalance::set_dt`] before the first.
+    pub fn new(k: &SpMat, m: &SpMat, every: usize) -> Self {
         let n = k.nrows();
         Self {
             k: k.clone(),
             m: m.clone(),
-            dt,
+            dt: 0.0,
             every: every.max(1),
             work: 0.0,
             energy_max: 0.0,
@@ -62,6 +62,11 @@ impl EnergyBalance {
             ku: vec![0.0; n],
             mv: vec![0.0; n],
         }
+    }
+
+    /// The time step Δt (s) the structure is stepped by.
+    pub fn set_dt(&mut self, dt: f64) {
+        self.dt = dt;
     }
 
     /// Adds the control power p = f_c·ṽ (W) over one step.

@@ -653,7 +653,6 @@ fn mgs(
 /// W = W' R, W ← W', MW ← MW'. Cholesky QR twice, column by column where W is
 /// ill-conditioned (see [`mgs`]); `None` when no fresh direction is found. `tmp`: n × b
 /// work space.
-#[allow(clippy::too_many_arguments)]
 fn orthonormalize(
     op: &mut Operator<'_>,
     basis: &Basis,

@@ -183,6 +183,22 @@ pub fn integrate(
 /// A controller in the time loop: at each step it reads the state and adds its forces
 /// to the load vector (an actuator, or the change of a controllable element's force
 /// from its nominal value).
+/// A controller's change of the structure's matrices in force over a step:
+/// K(t) = K + Δk L and C(t) = C + Δc L, with L the unit matrix of the changed elements (a
+/// layer's matrix for k = c = 1) as values on K's pattern. The stepper re-values its
+/// effective matrix H on the fixed pattern and refactors it (the symbolic analysis
+/// kept) whenever (Δk, Δc) changes: the alternative to adding the change as the load
+/// −L(Δk ũ + Δc ṽ) at the predictors.
+#[derive(Copy, Clone, Debug)]
+pub struct MatrixChange<'a> {
+    /// Δk (the unit of L's stiffness factor, N/m² for a layer).
+    pub dk: f64,
+    /// Δc (N·s/m² for a layer).
+    pub dc: f64,
+    /// L's values on K's pattern.
+    pub unit: &'a [f64],
+}
+
 /// Why a controller stops a run.
 #[derive(Clone, Debug, PartialEq)]
 pub enum ControlFailure {
@@ -216,6 +232,18 @@ pub trait Controller {
     /// Whether `control` reads the predictors (else they are not computed).
     fn needs_predictors(&self) -> bool {
         true
+    }
+
+    /// Fixes the time step Δt (s) of the run before its first step (the loop's own).
+    fn prepare(&mut self, dt: f64) -> Result<(), String> {
+        let _ = dt;
+        Ok(())
+    }
+
+    /// A controller that changes element values through the matrices instead of loads:
+    /// the change in force at this step (read after [`Controller::control`]).
+    fn matrix_change(&self) -> Option<MatrixChange<'_>> {
+        None
     }
 
     /// Appends the controller's state to a checkpoint; by default it cannot be.

@@ -20,6 +20,9 @@ impl Stepper<'_> {
         (resume, stats): (Option<&[u8]>, Option<&mut NewtonStats>),
     ) -> Result<usize, TransientError> {
         let (mut energy, mut newton) = ([0.0; 2], [0.0; 4]);
+        if let Some(ctl) = parts.controller.as_deref_mut() {
+            ctl.prepare(self.dt).map_err(SolveError::BadRequest)?;
+        }
         let first = match resume {
             Some(record) => self.resume_from(record, (&mut energy, &mut newton), parts)? + 1,
             None => {

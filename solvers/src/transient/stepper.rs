@@ -5,7 +5,8 @@
 use super::contacts::Contacts;
 use super::newton::{Newton, NewtonFailure, StepData};
 use super::{
-    axpy, ControlFailure, LoadHistory, NewtonStats, Nonlinear, StepObserver, System, TransientError,
+    axpy, ControlFailure, LoadHistory, MatrixChange, NewtonStats, Nonlinear, StepObserver, System,
+    TransientError,
 };
 use crate::coupled::PointCoupling;
 use crate::energy::EnergyBound;
@@ -54,6 +55,51 @@ impl At {
     }
 }
 
+/// K(t) = K + Δk L and C(t) = C + Δc L for a controller's matrix change (allocated at
+/// its first change), the change in force, L's values, and the change's forces
+/// −(Δk L u + Δc L v) at the start and the end of the step (their work over the step
+/// feeds the energy bound).
+struct Revalued {
+    k: SpMat,
+    c: SpMat,
+    change: (f64, f64),
+    unit: Vec<f64>,
+    q_start: Vec<f64>,
+    q_end: Vec<f64>,
+}
+
+/// The system with the matrices in force: K(t), C(t) after a controller's matrix
+/// change, else the assembled ones.
+fn current<'a>(sys: System<'a>, revalued: &'a Option<Revalued>) -> System<'a> {
+    match revalued {
+        Some(r) => System {
+            k: &r.k,
+            c: &r.c,
+            ..sys
+        },
+        None => sys,
+    }
+}
+
+/// q = −(Δk L u + Δc L v) with L's values `unit` on the pattern of `pat`.
+fn change_force(
+    pat: &SpMat,
+    unit: &[f64],
+    (dk, dc): (f64, f64),
+    (u, v): (&[f64], &[f64]),
+    q: &mut [f64],
+) {
+    q.fill(0.0);
+    let pat = pat.symbolic();
+    let (cp, ri) = (pat.col_ptr(), pat.row_idx());
+    for j in 0..pat.ncols() {
+        let x = dk * u[j] + dc * v[j];
+        for p in cp[j]..cp[j + 1] {
+            q[ri[p]] -= unit[p] * x;
+        }
+    }
+}
+
 /// The structure's state (u, v, a, the last loads f_old) and every buffer of the loop.
 pub(super) struct Stepper<'s> {
     pub(super) sys: System<'s>,
@@ -76,6 +122,7 @@ pub(super) struct Stepper<'s> {
     pub(super) newton: Option<(Nonlinear<'s>, Newton)>,
     pub(super) bound: Option<EnergyBound<'s>>,
     contact: Contacts,
+    revalued: Option<Revalued>,
 }
 
 impl<'s> Stepper<'s> {
@@ -123,6 +170,7 @@ impl<'s> Stepper<'s> {
             newton,
             bound: None,
             contact: Contacts::new(n, nc, coupled),
+            revalued: None,
         })
     }
 
@@ -146,8 +194,51 @@ impl<'s> Stepper<'s> {
         self.update(at, parts, last)
     }
 
+    /// A controller's matrix change `ch` put in force: K(t), C(t) and H re-valued on the
+    /// fixed pattern and H refactored (the symbolic analysis kept; the contacts'
+    /// influence columns dropped) when (Δk, Δc) changed; the change's forces at the
+    /// start of the step.
+    fn revalue(&mut self, at: At, ch: MatrixChange) -> Result<(), TransientError> {
+        if !self.fused || ch.unit.len() != self.sys.k.val().len() {
+            return Err(
+                at.diverged("a matrix change needs M, C, K and the change on one pattern".into())
+            );
+        }
+        let n = self.u.len();
+        let sys = self.sys;
+        let rv = self.revalued.get_or_insert_with(|| Revalued {
+            k: sys.k.clone(),
+            c: sys.c.clone(),
+            change: (0.0, 0.0),
+            unit: ch.unit.to_vec(),
+            q_start: vec![0.0; n],
+            q_end: vec![0.0; n],
+        });
+        if (ch.dk, ch.dc) != rv.change {
+            let nominal = sys.k.val().iter().zip(sys.c.val());
+            let now = rv.k.val_mut().iter_mut().zip(rv.c.val_mut().iter_mut());
+            for (((k, c), (k0, c0)), l) in now.zip(nominal).zip(ch.unit) {
+                (*k, *c) = (k0 + ch.dk * l, c0 + ch.dc * l);
+            }
+            rv.change = (ch.dk, ch.dc);
+            effective_values(&mut self.h, (sys.m, &rv.c, &rv.k), self.p, self.dt);
+            self.fac.factor(self.h.as_ref()).map_err(|e| {
+                at.diverged(format!("the effective matrix re-valued for the controller's change cannot be factored: {e}"))
+            })?;
+            self.contact.influence.clear();
+        }
+        change_force(
+            sys.k,
+            &rv.unit,
+            rv.change,
+            (&self.u, &self.v),
+            &mut rv.q_start,
+        );
+        Ok(())
+    }
+
     /// f_{n+1} from the loads and the controller (its predictors computed when it reads
-    /// them).
+    /// them); a controller's matrix change put in force.
     fn loads_and_control(
         &mut self,
         at: At,
@@ -172,7 +263,11 @@ impl<'s> Stepper<'s> {
             .map_err(|e| match e {
                 ControlFailure::Output(message) => at.output(message),
                 ControlFailure::Diverged(message) => at.diverged(message),
-            })
+            })?;
+        match ctl.matrix_change() {
+            Some(ch) => self.revalue(at, ch),
+            None => Ok(()),
+        }
     }
 
     /// a_{n+1} of the linear part into `rhs`: the balance
@@ -188,7 +283,8 @@ impl<'s> Stepper<'s> {
             (&mut self.tmp, &mut self.vt),
         );
         let (a, vt, tmp) = (&self.a, &self.vt, &self.tmp);
-        subtract_mck(&mut self.rhs, self.sys, self.fused, (p.alpha_m, a), vt, tmp);
+        let sys = current(self.sys, &self.revalued);
+        subtract_mck(&mut self.rhs, sys, self.fused, (p.alpha_m, a), vt, tmp);
         if let Some(cp) = parts.coupling.as_deref_mut() {
             // tmp = ũ_f: u_f = ũ_f + (1 − αf)βΔt² a_{n+1}
             let t_f = at.time - af * dt;
@@ -219,7 +315,7 @@ impl<'s> Stepper<'s> {
             return Ok(());
         };
         let data = StepData {
-            sys: self.sys,
+            sys: current(self.sys, &self.revalued),
             nl: *nl,
             p: self.p,
             dt: self.dt,
@@ -269,8 +365,23 @@ impl<'s> Stepper<'s> {
         if let Some(cp) = parts.coupling.as_deref_mut() {
             cp.commit(at.step).map_err(|m| at.coupling(m))?;
         }
+        let changed = self.revalued.as_mut().map_or(0.0, |r| {
+            change_force(
+                self.sys.k,
+                &r.unit,
+                r.change,
+                (&self.u, &self.v),
+                &mut r.q_end,
+            );
+            let q = r.q_start.iter().zip(&r.q_end);
+            self.tmp
+                .iter()
+                .zip(q)
+                .map(|(du, (a, b))| du * 0.5 * (a + b))
+                .sum()
+        });
         if let Some(b) = self.bound.as_mut() {
-            b.add_work(work - self.contact.work(&self.tmp));
+            b.add_work(work + changed - self.contact.work(&self.tmp));
             b.check(at.step, (&self.u, &self.v), last)
                 .map_err(|m| at.diverged(m))?;
         }
@@ -360,20 +471,31 @@ fn subtract_mck(
 /// The effective matrix H = (1 − αm) M + (1 − αf) γΔt C + (1 − αf) βΔt² K on the shared
 /// pattern, with its stiffness coefficient (1 − αf) βΔt².
 fn effective_matrix(sys: System, p: AlphaParams, dt: f64) -> (SpMat, f64) {
+    let mut h = sys.k.clone();
+    let ck = effective_values(&mut h, (sys.m, sys.c, sys.k), p, dt);
+    (h, ck)
+}
+
+/// H's values from M, C, K (on H's pattern); returns the stiffness coefficient.
+fn effective_values(
+    h: &mut SpMat,
+    (m, c, k): (&SpMat, &SpMat, &SpMat),
+    p: AlphaParams,
+    dt: f64,
+) -> f64 {
     let (cm, cc, ck) = (
         1.0 - p.alpha_m,
         (1.0 - p.alpha_f) * p.gamma * dt,
         (1.0 - p.alpha_f) * p.beta * dt * dt,
     );
-    let mut h = sys.k.clone();
     for (((hv, kv), mv), cv) in h
         .val_mut()
         .iter_mut()
-        .zip(sys.k.val())
-        .zip(sys.m.val())
-        .zip(sys.c.val())
+        .zip(k.val())
+        .zip(m.val())
+        .zip(c.val())
     {
         *hv = cm * mv + cc * cv + ck * kv;
     }
-    (h, ck)
+    ck
 }

@@ -392,3 +392,90 @@ fn newton_failure_names_step_time_and_residual() {
         other => panic!("{other:?}"),
     }
 }
+
+/// A controller that changes K and C through the matrices from the first step on:
+/// K + 0.3 L, C + 0.2 L with L = the bar's K.
+struct Stiffen {
+    unit: Vec<f64>,
+}
+impl Controller for Stiffen {
+    fn control(
+        &mut self,
+        _: usize,
+        _: f64,
+        _: (&[f64], &[f64]),
+        _: (&[f64], &[f64]),
+        _: &mut [f64],
+    ) -> Result<(), ControlFailure> {
+        Ok(())
+    }
+
+    fn needs_predictors(&self) -> bool {
+        false
+    }
+
+    fn matrix_change(&self) -> Option<MatrixChange<'_>> {
+        Some(MatrixChange {
+            dk: 0.3,
+            dc: 0.2,
+            unit: &self.unit,
+        })
+    }
+}
+
+#[test]
+fn a_matrix_change_from_the_first_step_is_the_run_on_the_changed_matrices() {
+    // from rest under a load that starts at zero (so a₀ = 0 either way), K + 0.3 K and
+    // 0.2 K put in force by re-valuing H at step 1 must give the run assembled with
+    // 1.3 K and C = 0.2 K from the start; the matrices differ only by rounding
+    // (k + 0.3 k against 1.3 k), so 1e-12 relative to the largest displacement
+    let (k, m, _) = bar(20);
+    let zero = k.clone() * faer::Scale(0.0);
+    let (k1, c1) = (k.clone() * faer::Scale(1.3), k.clone() * faer::Scale(0.2));
+    let grid = TimeGrid {
+        dt: 1e-3,
+        steps: 2000,
+    };
+    let p = AlphaParams::newmark(0.25, 0.5);
+    let n = 20;
+    let (u0, v0) = (vec![0.0; n], vec![0.0; n]);
+    let mut changed = States(Vec::new());
+    let mut ctl = Stiffen {
+        unit: k.val().to_vec(),
+    };
+    let hooks = Hooks {
+        controller: Some(&mut ctl),
+        ..Default::default()
+    };
+    let sys = |k, c| System {
+        k,
+        m: &m,
+        c,
+        nonlinear: None,
+    };
+    integrate_coupled(
+        sys(&k, &zero),
+        p,
+        grid,
+        (&u0, &v0),
+        &mut Shake,
+        &mut changed,
+        hooks,
+    )
+    .unwrap();
+    let mut reference = States(Vec::new());
+    integrate(sys(&k1, &c1), p, grid, &u0, &v0, &mut Shake, &mut reference).unwrap();
+    let largest = reference
+        .0
+        .iter()
+        .flat_map(|s| s[..n].iter())
+        .fold(0.0f64, |a, x| a.max(x.abs()));
+    assert!(largest > 0.0);
+    let worst = changed
+        .0
+        .iter()
+        .zip(&reference.0)
+        .flat_map(|(a, b)| a[..n].iter().zip(&b[..n]).map(|(x, y)| (x - y).abs()))
+        .fold(0.0f64, f64::max);
+    assert!(worst < 1e-12 * largest, "{worst:e} against {largest:e}");
+}

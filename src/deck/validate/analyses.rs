@@ -57,6 +57,7 @@ fn transient(c: &mut Checker, d: &Deck, beams: &Beams, k: &KeyPath, a: &Analysis
         integrator,
         daf,
         controller,
+        layer_change,
         speeds_kmh,
         moving_train,
         acceleration_cutoff_hz,
@@ -90,7 +91,7 @@ fn transient(c: &mut Checker, d: &Deck, beams: &Beams, k: &KeyPath, a: &Analysis
         if let Some(l) = determinant_length {
             c.positive(k.key("determinant_length"), *l, "m");
         }
-        c.controller_run(d, k.clone(), controller, *integrator);
+        c.controller_run(d, k.clone(), (controller, *layer_change), *integrator);
         if let Some([from, to, step]) = speeds_kmh {
             let n = (to - from) / step;
             if !(from.is_finite() && *from > 0.0 && to >= from && *step > 0.0 && n <= 10_000.0) {
@@ -136,16 +137,14 @@ fn transient(c: &mut Checker, d: &Deck, beams: &Beams, k: &KeyPath, a: &Analysis
         ..
     } = a
     {
-        c.train_run(
-            d,
-            k.clone(),
+        let run = super::vehicles::TrainRunSpec {
             trains,
-            *speed,
-            *duration,
-            *integrator,
-            *contact,
-            &beams.meshes,
-        );
+            speed: *speed,
+            duration: *duration,
+            integrator: *integrator,
+            contact: *contact,
+        };
+        c.train_run(d, k.clone(), &run, &beams.meshes);
     }
     if let Analysis::Transient { output_every, .. } = a {
         if *output_every < 1 {

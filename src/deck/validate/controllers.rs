@@ -132,20 +132,35 @@ pub(super) fn check(c: &mut Checker, d: &Deck) {
 }
 
 impl Checker<'_> {
-    /// An analysis naming a controller.
+    /// An analysis naming a controller, with the way its layer change enters a step.
     pub(super) fn controller_run(
         &mut self,
         d: &Deck,
         k: KeyPath,
-        name: &Option<String>,
+        (name, change): (&Option<String>, LayerChange),
         integrator: IntegratorSpec,
     ) {
-        let Some(name) = name else { return };
-        if !d.controller.iter().any(|c| &c.name == name) {
-            self.fail(
+        let Some(name) = name else {
+            if change == LayerChange::Matrix {
+                self.fail(
+                    k.key("layer_change"),
+                    "`layer_change` applies to an analysis with a `controller`".into(),
+                );
+            }
+            return;
+        };
+        match d.controller.iter().find(|c| &c.name == name) {
+            None => self.fail(
                 k.key("controller"),
                 format!("expected the name of a [[controller]], found \"{name}\""),
-            );
+            ),
+            Some(c) if change == LayerChange::Matrix && c.kind == ControllerKind::ActiveModalLqr => {
+                self.fail(
+                    k.key("layer_change"),
+                    "the active controller changes no layer: `layer_change = \"matrix\"` needs a semi_active or on_off controller".into(),
+                )
+            }
+            Some(_) => {}
         }
         if integrator == IntegratorSpec::Modal {
             self.fail(

@@ -108,6 +108,17 @@ fn extent(t: &TrainSpec, v: &VehicleSpec, spacing: f64, speed: f64, time: f64) -
     (head - (front - rear) - (t.cars - 1) as f64 * spacing, head)
 }
 
+/// What a transient analysis says of its trains: their names, the speed that overrides
+/// theirs (m/s), the run's duration (s), the integrator and the contact simplification.
+#[derive(Copy, Clone)]
+pub(super) struct TrainRunSpec<'a> {
+    pub(super) trains: &'a [String],
+    pub(super) speed: Option<f64>,
+    pub(super) duration: f64,
+    pub(super) integrator: IntegratorSpec,
+    pub(super) contact: Option<ContactOverride>,
+}
+
 impl Checker<'_> {
     fn vehicle(&mut self, k: KeyPath, v: &VehicleSpec) {
         if let Some(l) = v.length {
@@ -409,18 +420,20 @@ impl Checker<'_> {
 
     /// A transient analysis that runs trains: names, track, wheels within the track over
     /// the run, trains apart.
-    #[allow(clippy::too_many_arguments)]
     pub(super) fn train_run(
         &mut self,
         d: &Deck,
         k: KeyPath,
-        trains: &[String],
-        speed: Option<f64>,
-        duration: f64,
-        integrator: IntegratorSpec,
-        contact: Option<ContactOverride>,
+        run: &TrainRunSpec,
         meshes: &BTreeMap<&str, LineMesh>,
     ) {
+        let TrainRunSpec {
+            trains,
+            speed,
+            duration,
+            integrator,
+            contact,
+        } = *run;
         if trains.is_empty() {
             return;
         }
