@@ -257,23 +257,11 @@ fn a_layer_changed_through_the_matrices_approaches_the_load_splitting_as_dt_shri
     // Δt = 5e-4 s, Δt/2 and Δt/4. Both integrate the same time-varying system
     // consistently, so their midspan displacements approach each other as Δt shrinks:
     // required below 1 % of the largest value at Δt and at least 1.5 times smaller per
-    // halving (measured 3.2e-3, 4.9e-4, 2.3e-4). In "matrix"
-    // mode the layer point reports k(t)Δw + c(t)Δẇ of the values in force (1e-9).
+    // halving (measured 3.2e-3, 4.9e-4, 2.3e-4). In "matrix" mode the layer point
+    // reports k(t)Δw + c(t)Δẇ of the values in force (1e-9).
     let text = example("ch5_case1.toml");
     let model = model_part(&text);
-    let semi = text
-        .split("[[analysis]]")
-        .skip(1)
-        .find(|a| a.contains("name = \"semi_active\""))
-        .unwrap()
-        .split("[output]")
-        .next()
-        .unwrap()
-        .replace("duration = 4.0", "duration = 2.0")
-        .replace(
-            "points = [",
-            "layer_points = [{ name = \"q_mid\", layer = \"layer\", x = 5.0 }]\npoints = [",
-        );
+    let semi = with_layer_point(&text, "semi_active").replace("duration = 4.0", "duration = 2.0");
     let mut deck = model.clone();
     for (tag, dt, every) in [("1", "5e-4", 4), ("2", "2.5e-4", 8), ("4", "1.25e-4", 16)] {
         for mode in ["load", "matrix"] {

@@ -330,15 +330,7 @@ fn a_controlled_layer_reports_the_force_of_the_values_in_force() {
     // that step's k, c and q = k Δw + c Δẇ of its two points.
     let text = example("ch5_case1.toml");
     let model = model_part(&text);
-    let on_off = text
-        .split("[[analysis]]")
-        .skip(1)
-        .find(|a| a.contains("name = \"on_off\""))
-        .unwrap();
-    let on_off = on_off.split("[output]").next().unwrap().replace(
-        "points = [",
-        "layer_points = [{ name = \"q_mid\", layer = \"layer\", x = 5.0 }]\npoints = [",
-    );
+    let on_off = with_layer_point(&text, "on_off");
     let deck = format!("{model}[[analysis]]{on_off}\n[output]\nvtk = true\nvtk_every = 400\n");
     let (_, out) = run("controlled_layer_force", &deck);
     let (worst, checked, [k, c, tc]) = layer_force_misfit(&out, "on_off", "q_mid");

@@ -255,3 +255,20 @@ pub fn layer_force_misfit(
     }
     (worst, tc.len(), [k, c, tc])
 }
+
+/// The body of the `[[analysis]]` named `name` of a deck text (what follows its
+/// `[[analysis]]` line, `[output]` cut off) with the layer point `q_mid` on the layer
+/// `layer` at x = 5 m added.
+pub fn with_layer_point(text: &str, name: &str) -> String {
+    text.split("[[analysis]]")
+        .skip(1)
+        .find(|a| a.contains(&format!("name = \"{name}\"")))
+        .unwrap()
+        .split("[output]")
+        .next()
+        .unwrap()
+        .replace(
+            "points = [",
+            "layer_points = [{ name = \"q_mid\", layer = \"layer\", x = 5.0 }]\npoints = [",
+        )
+}

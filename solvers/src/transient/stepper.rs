@@ -198,6 +198,7 @@ impl<'s> Stepper<'s> {
     /// fixed pattern and H refactored (the symbolic analysis kept; the contacts'
     /// influence columns dropped) when (Δk, Δc) changed; the change's forces at the
     /// start of the step.
+    #[inline(never)]
     fn revalue(&mut self, at: At, ch: MatrixChange) -> Result<(), TransientError> {
         if !self.fused || ch.unit.len() != self.sys.k.val().len() {
             return Err(
@@ -251,8 +252,10 @@ impl<'s> Stepper<'s> {
             return Ok(());
         };
         if ctl.needs_predictors() {
-            for i in 0..self.u.len() {
-                (self.u_pred[i], self.v_pred[i]) = p.predict(dt, (self.u[i], self.v[i], self.a[i]));
+            let state = self.u.iter().zip(&self.v).zip(&self.a);
+            let pred = self.u_pred.iter_mut().zip(self.v_pred.iter_mut());
+            for ((up, vp), ((u, v), a)) in pred.zip(state) {
+                (*up, *vp) = p.predict(dt, (*u, *v, *a));
             }
         }
         let (last, pred) = (
