@@ -56,20 +56,22 @@ impl Bending {
         let p = self.shape(l).phi;
         let f = self.ei / ((1.0 + p) * l * l * l);
         let (d, o) = ((4.0 + p) * l * l, (2.0 - p) * l * l);
-        [
-            [12.0, 6.0 * l, -12.0, 6.0 * l],
-            [6.0 * l, d, -6.0 * l, o],
-            [-12.0, -6.0 * l, 12.0, -6.0 * l],
-            [6.0 * l, o, -6.0 * l, d],
-        ]
-        .map(|r| r.map(|v| f * v))
+        scaled(
+            f,
+            [
+                [12.0, 6.0 * l, -12.0, 6.0 * l],
+                [6.0 * l, d, -6.0 * l, o],
+                [-12.0, -6.0 * l, 12.0, -6.0 * l],
+                [6.0 * l, o, -6.0 * l, d],
+            ],
+        )
     }
 
     /// The element mass of this plane for mass per length `m` (kg/m) (module docs).
     pub fn mass(&self, m: f64, l: f64, kind: MassKind) -> [[f64; 4]; 4] {
         let Some(shear) = self.shear else {
             return match kind {
-                MassKind::Consistent => hermite::overlap(l).map(|r| r.map(|v| m * v)),
+                MassKind::Consistent => scaled(m, hermite::overlap(l)),
                 MassKind::Lumped => diagonal([
                     m * l / 2.0,
                     m * l * l * l / 78.0,
@@ -101,6 +103,18 @@ impl Bending {
             }
         }
     }
+}
+
+/// f·a entry by entry (a plain loop: the nested array maps were not inlined in the
+/// assembly's hot path).
+#[inline]
+fn scaled(f: f64, mut a: [[f64; 4]; 4]) -> [[f64; 4]; 4] {
+    for row in &mut a {
+        for v in row {
+            *v *= f;
+        }
+    }
+    a
 }
 
 /// The 4×4 diagonal matrix of `d`.

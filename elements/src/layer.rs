@@ -124,6 +124,7 @@ impl LayerOverlap {
     /// The layer's nodal forces per unit k for the nodal values x = [x₁ (4), x₂ (4)] of
     /// the upper and lower beam: f₁ = S₁₁x₁ − S₁₂x₂, f₂ = S₂₂x₂ − S₁₂ᵀx₁, times `s`.
     /// With shared blocks it is S(x₁ − x₂), evaluated as such.
+    #[inline]
     pub fn apply(&self, x: &[f64; 8], s: f64) -> [f64; 8] {
         let mut f = [0.0; 8];
         let dot = |m: &[[f64; 4]; 4], i: usize, v: &[f64]| -> f64 {
@@ -219,6 +220,7 @@ impl ElasticLayer {
 
     fn write(&self, coef: f64, mut out: MatMut<'_, f64>) {
         let l = self.length;
+        let rocking;
         let (s, h) = match self.action {
             LayerAction::Rocking => {
                 let r = [
@@ -227,12 +229,22 @@ impl ElasticLayer {
                     [0.0; 4],
                     [0.0; 4],
                 ];
-                (LayerOverlap::shared(r), 2)
+                rocking = LayerOverlap::shared(r);
+                (&rocking, 2)
             }
-            _ => (self.overlap, 4),
+            _ => (&self.overlap, 4),
         };
         for i in 0..h {
             for j in 0..h {
+                if s.shared {
+                    // one block S: [[S, −S], [−Sᵀ, S]]
+                    let v = coef * s.upper[i][j];
+                    out[(i, j)] = v;
+                    out[(i + h, j + h)] = v;
+                    out[(i, j + h)] = -v;
+                    out[(i + h, j)] = -(coef * s.upper[j][i]);
+                    continue;
+                }
                 out[(i, j)] = coef * s.upper[i][j];
                 out[(i + h, j + h)] = coef * s.lower[i][j];
                 out[(i, j + h)] = -(coef * s.cross[i][j]);

@@ -41,6 +41,21 @@ impl Coeffs {
     };
 }
 
+/// Stack buffers of one element's local matrices during an assembly.
+struct ElementWork {
+    local: [f64; MAX_LOCAL_DOFS * MAX_LOCAL_DOFS],
+    scratch: [f64; MAX_LOCAL_DOFS * MAX_LOCAL_DOFS],
+}
+
+impl ElementWork {
+    fn new() -> Self {
+        Self {
+            local: [0.0; MAX_LOCAL_DOFS * MAX_LOCAL_DOFS],
+            scratch: [0.0; MAX_LOCAL_DOFS * MAX_LOCAL_DOFS],
+        }
+    }
+}
+
 /// Writes one of an element's local matrices (K, M or C).
 type LocalMatrix = fn(&dyn crate::Element, MatMut<'_, f64>);
 
@@ -240,7 +255,12 @@ impl Assembler {
 
     /// Assembles H = m·M + c·C + k·K into `out`, which must come from [`Self::new_matrix`].
     pub fn assemble_into(&self, model: &Model, coeffs: Coeffs, out: &mut SpMat) {
-        self.assemble_elements_into(model, 0..model.elements.len(), coeffs, out);
+        let vals = out.val_mut();
+        vals.fill(0.0);
+        let mut work = ElementWork::new();
+        for (ie, e) in model.elements.iter().enumerate() {
+            self.add_element(ie, e.as_ref(), coeffs, vals, &mut work);
+        }
     }
 
     /// Assembles H = m·M + c·C + k·K of the model's elements `elements` (indices) only
@@ -255,38 +275,49 @@ impl Assembler {
     ) {
         let vals = out.val_mut();
         vals.fill(0.0);
-        let mut local = [0.0f64; MAX_LOCAL_DOFS * MAX_LOCAL_DOFS];
-        let mut scratch = [0.0f64; MAX_LOCAL_DOFS * MAX_LOCAL_DOFS];
+        let mut work = ElementWork::new();
         for ie in elements {
-            let e = &model.elements[ie];
-            let n = e.dofs().len();
-            assert!(
-                n <= MAX_LOCAL_DOFS,
-                "element with more than {MAX_LOCAL_DOFS} DOFs"
-            );
-            let local = &mut local[..n * n];
-            local.fill(0.0);
-            let parts: [(f64, LocalMatrix); 3] = [
-                (coeffs.k, |e, m| e.stiffness(m)),
-                (coeffs.m, |e, m| e.mass(m)),
-                (coeffs.c, |e, m| e.damping(m)),
-            ];
-            for (f, write) in parts {
-                if f == 0.0 {
-                    continue;
-                }
-                let s = &mut scratch[..n * n];
-                s.fill(0.0);
-                write(e.as_ref(), MatMut::from_column_major_slice_mut(s, n, n));
-                for (l, v) in local.iter_mut().zip(s.iter()) {
-                    *l += f * v;
-                }
+            self.add_element(ie, model.elements[ie].as_ref(), coeffs, vals, &mut work);
+        }
+    }
+
+    /// Scatter-adds element `ie`'s m·M + c·C + k·K into the values `vals`.
+    #[inline]
+    fn add_element(
+        &self,
+        ie: usize,
+        e: &dyn crate::Element,
+        coeffs: Coeffs,
+        vals: &mut [f64],
+        work: &mut ElementWork,
+    ) {
+        let n = e.dofs().len();
+        assert!(
+            n <= MAX_LOCAL_DOFS,
+            "element with more than {MAX_LOCAL_DOFS} DOFs"
+        );
+        let local = &mut work.local[..n * n];
+        local.fill(0.0);
+        let parts: [(f64, LocalMatrix); 3] = [
+            (coeffs.k, |e, m| e.stiffness(m)),
+            (coeffs.m, |e, m| e.mass(m)),
+            (coeffs.c, |e, m| e.damping(m)),
+        ];
+        for (f, write) in parts {
+            if f == 0.0 {
+                continue;
             }
-            let slots = &self.slots[self.offsets[ie]..self.offsets[ie + 1]];
-            for (&s, &v) in slots.iter().zip(local.iter()) {
-                if s != usize::MAX {
-                    vals[s] += v;
-                }
+            let s = &mut work.scratch[..n * n];
+            s.fill(0.0);
+            write(e, MatMut::from_column_major_slice_mut(s, n, n));
+            for (l, v) in local.iter_mut().zip(s.iter()) {
+                *l += f * v;
+            }
+        }
+        let slots = &self.slots[self.offsets[ie]..self.offsets[ie + 1]];
+        for (&s, &v) in slots.iter().zip(local.iter()) {
+            if s != usize::MAX {
+                vals[s] += v;
             }
         }
     }

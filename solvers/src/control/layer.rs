@@ -190,6 +190,7 @@ pub struct LayerControl<Op: LayerOperator> {
     matrix: Option<(Vec<f64>, (f64, f64))>,
 }
 
+#[inline]
 fn dot(a: &[f64], b: &[f64]) -> f64 {
     a.iter().zip(b).map(|(x, y)| x * y).sum()
 }
