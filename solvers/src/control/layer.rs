@@ -312,12 +312,12 @@ impl<Op: LayerOperator> LayerControl<Op> {
                 (now.k, now.c) = self.s.layer_at(self.coil);
                 let change = (now.k - k, now.c - c);
                 match self.matrix.as_mut() {
-                    Some((_, in_force)) => *in_force = change,
-                    None => self.change_layer(change, (up, vp), f),
-                }
-                if self.matrix.is_some() {
-                    // the power of the change's forces at the last state
-                    self.change_power(change, (u, v));
+                    Some((_, in_force)) => {
+                        *in_force = change;
+                        // through the matrices: only the power, at the last state
+                        self.change_force(change, (u, v), None);
+                    }
+                    None => self.change_force(change, (up, vp), Some(f)),
                 }
             }
         }
@@ -343,34 +343,29 @@ impl<Op: LayerOperator> LayerControl<Op> {
         q
     }
 
-    /// The layer change (ΔK, ΔC) as the load −L(ΔK ũ + ΔC ṽ) into `f`.
-    fn change_layer(&mut self, (dk, dc): (f64, f64), (up, vp): (&[f64], &[f64]), f: &mut [f64]) {
+    /// The forces −L(ΔK x + ΔC ẋ) of the layer change (ΔK, ΔC) at the state (x, ẋ),
+    /// added into `f` when the change acts as a load (at the predictors), and their
+    /// power at ẋ added to the energy balance.
+    fn change_force(
+        &mut self,
+        (dk, dc): (f64, f64),
+        (x, xdot): (&[f64], &[f64]),
+        f: Option<&mut [f64]>,
+    ) {
         if dk == 0.0 && dc == 0.0 {
             return;
         }
-        for (w, (a, b)) in self.work.iter_mut().zip(up.iter().zip(vp)) {
+        for (w, (a, b)) in self.work.iter_mut().zip(x.iter().zip(xdot)) {
             *w = dk * a + dc * b;
         }
         self.layer_force.fill(0.0);
         self.op.apply(&self.work, &mut self.layer_force, -1.0);
-        f.iter_mut()
-            .zip(&self.layer_force)
-            .for_each(|(fi, l)| *fi += l);
-        self.energy.add_power(dot(&self.layer_force, vp));
-    }
-
-    /// The power −(ΔK L u + ΔC L v)·v of a change acting through the matrices, added to
-    /// the energy balance.
-    fn change_power(&mut self, (dk, dc): (f64, f64), (u, v): (&[f64], &[f64])) {
-        if dk == 0.0 && dc == 0.0 {
-            return;
+        if let Some(f) = f {
+            f.iter_mut()
+                .zip(&self.layer_force)
+                .for_each(|(fi, l)| *fi += l);
         }
-        for (w, (a, b)) in self.work.iter_mut().zip(u.iter().zip(v)) {
-            *w = dk * a + dc * b;
-        }
-        self.layer_force.fill(0.0);
-        self.op.apply(&self.work, &mut self.layer_force, -1.0);
-        self.energy.add_power(dot(&self.layer_force, v));
+        self.energy.add_power(dot(&self.layer_force, xdot));
     }
 
     /// The decision from the sensors (state u, v).
