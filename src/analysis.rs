@@ -8,8 +8,11 @@ use solvers::SolveError;
 
 mod frequency;
 mod modal;
+mod record;
 mod statics;
 mod transient;
+
+pub use record::{PointRecord, Record};
 
 /// Size of an assembled model.
 #[derive(Copy, Clone, Debug, PartialEq, Eq)]
@@ -378,6 +381,105 @@ impl Run<'_> {
     }
 }
 
+/// Where the analyses of one `vbi run` write and how they run.
+#[derive(Copy, Clone)]
+pub struct Context<'a> {
+    /// The validated deck.
+    pub deck: &'a Deck,
+    /// The output folder.
+    pub out: &'a std::path::Path,
+    /// Checkpoints and restarts.
+    pub opts: &'a RunOptions,
+    /// The shard (i of n) of the speed sweeps this run takes, if any.
+    pub shard: Option<(usize, usize)>,
+}
+
+/// What a finished analysis leaves for the run: its summary.json entry, the table
+/// printed for it, its warnings and the typed record the study reads.
+#[derive(Debug)]
+pub struct Finished {
+    /// The summary.json entry.
+    pub entry: serde_json::Value,
+    /// The text printed for it.
+    pub table: String,
+    /// Warnings for the user.
+    pub warnings: Vec<String>,
+    /// The results the study reads.
+    pub record: Record,
+}
+
+/// One type of analysis: what `vbi run` does with an analysis of the deck. The
+/// structure's analyses (modal, static, frequency response, transient) share one
+/// implementation over [`run_one_with`]; speed sweeps and wheelset analyses have
+/// their own.
+pub trait AnalysisType: Sync {
+    /// Runs `a`, writing its files into `ctx.out`.
+    fn run(&self, ctx: &Context, a: &Analysis) -> Result<Finished, RunError>;
+
+    /// Whether a shard of a sharded run takes its share of it (speed sweeps); the
+    /// other analyses run in the first shard only.
+    fn sharded(&self) -> bool {
+        false
+    }
+}
+
+/// The type of analysis `a`.
+pub fn type_of(a: &Analysis) -> &'static dyn AnalysisType {
+    match a {
+        Analysis::Transient {
+            speeds_kmh: Some(_),
+            ..
+        } => &crate::sweep::SpeedSweep,
+        Analysis::WheelsetOscillation { .. } | Analysis::Hunting { .. } => {
+            &crate::lateral::WheelsetAnalysis
+        }
+        _ => &Structural,
+    }
+}
+
+/// The analyses of the assembled structure.
+struct Structural;
+
+impl AnalysisType for Structural {
+    fn run(&self, ctx: &Context, a: &Analysis) -> Result<Finished, RunError> {
+        let r = run_one_with(ctx.deck, a, Some(ctx.out), ctx.opts)?;
+        let entry = crate::output::write_analysis(ctx.out, &r).map_err(|e| RunError {
+            analysis: r.name.clone(),
+            kind: Failure::Output,
+            message: format!("cannot write its results in {}: {e}", ctx.out.display()),
+        })?;
+        Ok(Finished {
+            entry,
+            table: crate::output::table(&r),
+            record: Record::from(&r),
+            warnings: r.warnings,
+        })
+    }
+}
+
+/// A structural analysis' solver: the outcome on the built model, with its warnings.
+type Solver = fn(&Run, &mut Vec<String>) -> Result<Outcome, RunError>;
+
+/// The solver of a structural analysis.
+fn solver(a: &Analysis) -> Result<Solver, String> {
+    Ok(match a {
+        Analysis::WheelsetOscillation { .. } | Analysis::Hunting { .. } => {
+            return Err(
+                "wheelset analyses have no structure: `vbi run` runs them (vbi::lateral)".into(),
+            )
+        }
+        Analysis::Modal {
+            modes: Some(_),
+            damped: true,
+            ..
+        } => modal::damped,
+        Analysis::Modal { .. } => modal::undamped,
+        Analysis::Transient { .. } => transient::run,
+        Analysis::FrequencyResponse { .. } => frequency::run,
+        Analysis::Static { .. } => statics::run,
+    })
+}
+
 /// [`run_one`] with checkpoints and restarts.
 pub fn run_one_with(
     d: &Deck,
@@ -390,6 +492,7 @@ pub fn run_one_with(
         kind: Failure::Model,
         message,
     };
+    let solve = solver(a).map_err(fail)?;
     let built = deck::build(d, a.layers());
     let fe = |e: FeError| fail(e.to_string());
     let dofs = DofMap::build(&built.model).map_err(fe)?;
@@ -413,20 +516,7 @@ pub fn run_one_with(
         opts,
     };
     let mut warnings = Vec::new();
-    let outcome = match a {
-        Analysis::WheelsetOscillation { .. } | Analysis::Hunting { .. } => Err(fail(
-            "wheelset analyses have no structure: `vbi run` runs them (vbi::lateral)".into(),
-        )),
-        Analysis::Modal {
-            modes: Some(_),
-            damped: true,
-            ..
-        } => modal::damped(&run, &mut warnings),
-        Analysis::Modal { .. } => modal::undamped(&run, &mut warnings),
-        Analysis::Transient { .. } => transient::run(&run, &mut warnings),
-        Analysis::FrequencyResponse { .. } => frequency::run(&run, &mut warnings),
-        Analysis::Static { .. } => statics::run(&run, &mut warnings),
-    }?;
+    let outcome = solve(&run, &mut warnings)?;
     Ok(AnalysisResult {
         name: run.name,
         built: run.built,

@@ -2,7 +2,7 @@
 //! oscillation of a free wheelset, and the hunting stability of the CRH5 bogie over a
 //! speed sweep (vehicle::lateral). Each writes CSVs and a summary entry.
 
-use crate::analysis::{Failure, RunError};
+use crate::analysis::{AnalysisType, Context, Failure, Finished, Record, RunError};
 use crate::deck::{Analysis, BogieSpec, Deck, SuspensionStageSpec, WheelRail};
 use serde_json::{json, Value};
 use std::fmt::Write as _;
@@ -83,8 +83,23 @@ impl Wheelsets<'_> {
     }
 }
 
+/// The wheelset analyses: Klingel's oscillation and the hunting sweep of a bogie.
+pub struct WheelsetAnalysis;
+
+impl AnalysisType for WheelsetAnalysis {
+    fn run(&self, ctx: &Context, a: &Analysis) -> Result<Finished, RunError> {
+        let (entry, table) = run(ctx.deck, a, ctx.out)?;
+        Ok(Finished {
+            entry,
+            table,
+            warnings: vec![],
+            record: Record::default(),
+        })
+    }
+}
+
 /// Runs a wheelset analysis; (summary entry, stdout table).
-pub fn run(d: &Deck, a: &Analysis, out: &Path) -> Result<(Value, String), RunError> {
+fn run(d: &Deck, a: &Analysis, out: &Path) -> Result<(Value, String), RunError> {
     let name = a.name().to_string();
     let WheelRail {
         geometry,

@@ -390,11 +390,9 @@ fn run(
     let Analysed {
         analyses,
         ran,
+        records,
         mut code,
-    } = match run_analyses(&d, place, &opts) {
-        Ok(a) => a,
-        Err(code) => return code,
-    };
+    } = run_analyses(&d, place, &opts);
     let mut summary = serde_json::json!({
         "vbi_version": env!("CARGO_PKG_VERSION"),
         "deck": deck_path.display().to_string(),
@@ -404,12 +402,7 @@ fn run(
         "units": "SI (N, m, kg, s); omega in rad/s, freq in Hz",
         "analyses": analyses,
     });
-    let study_text = run_study(
-        &d,
-        place,
-        (&deck_text, &analyses),
-        (&mut summary, &mut code),
-    );
+    let study_text = run_study(&d, place, (&deck_text, &records), (&mut summary, &mut code));
     if let Err(code) = write_summary(out, &summary) {
         return code;
     }
@@ -428,119 +421,73 @@ struct Place<'a> {
     shard: Option<(usize, usize)>,
 }
 
-/// What the analyses of a run left: the summary entries, what ran (for the report) and
-/// the exit status.
+/// What the analyses of a run left: the summary entries, what ran (for the report), the
+/// records the study reads and the exit status.
 struct Analysed {
     analyses: serde_json::Map<String, serde_json::Value>,
     ran: Vec<vbi::report::Ran>,
+    records: vbi::study::Records,
     code: ExitCode,
 }
 
-/// Runs every analysis of the deck (speed sweeps and wheelset analyses by their own
-/// runners, the others by `run_one_with`), printing their tables and writing their
-/// results; a failed analysis is reported and recorded, Ctrl-C stops the loop. Err:
-/// the results could not be written.
-fn run_analyses(
-    d: &deck::Deck,
-    place: Place,
-    opts: &analysis::RunOptions,
-) -> Result<Analysed, ExitCode> {
-    let Place {
-        deck_path,
-        out,
-        shard,
-    } = place;
-    let mut analyses = serde_json::Map::new();
-    let mut code = ExitCode::SUCCESS;
-    let mut ran = Vec::new();
-    // a failed analysis: reported, recorded in the summary, its status kept; true when
-    // the run must stop (Ctrl-C)
-    let failed = |analyses: &mut serde_json::Map<String, serde_json::Value>,
-                  code: &mut ExitCode,
-                  mut e: analysis::RunError| {
-        e.message = deck::compact_numbers(&e.message);
-        eprintln!("error: {}: {e}", deck_path.display());
-        analyses.insert(e.analysis.clone(), serde_json::json!({"error": e.message}));
-        *code = ExitCode::from(exit_status(e.kind));
-        e.kind == analysis::Failure::Interrupted
+/// Runs every analysis of the deck by its type, printing its table and warnings and
+/// recording its entry; a failed analysis is reported and recorded, Ctrl-C stops the
+/// loop.
+fn run_analyses(d: &deck::Deck, place: Place, opts: &analysis::RunOptions) -> Analysed {
+    let ctx = analysis::Context {
+        deck: d,
+        out: place.out,
+        opts,
+        shard: place.shard,
+    };
+    let mut done = Analysed {
+        analyses: serde_json::Map::new(),
+        ran: Vec::new(),
+        records: Default::default(),
+        code: ExitCode::SUCCESS,
     };
     for a in &d.analysis {
-        let clock = std::time::Instant::now();
-        let special = match a {
-            deck::Analysis::Transient {
-                speeds_kmh: Some(range),
-                ..
-            } => Some(vbi::sweep::run(d, a, *range, out, shard)),
-            // a shard other than the first runs its share of the sweeps only
-            _ if shard.is_some_and(|(i, _)| i != 1) => continue,
-            deck::Analysis::WheelsetOscillation { .. } | deck::Analysis::Hunting { .. } => {
-                Some(vbi::lateral::run(d, a, out))
-            }
-            _ => None,
-        };
-        if let Some(result) = special {
-            match result {
-                Ok((entry, table)) => {
-                    let _ = std::io::stdout().write_all(table.as_bytes());
-                    analyses.insert(a.name().to_string(), entry);
-                    ran.push(vbi::report::Ran {
-                        name: a.name().to_string(),
-                        wall_s: clock.elapsed().as_secs_f64(),
-                        table,
-                    });
-                }
-                Err(e) => {
-                    if failed(&mut analyses, &mut code, e) {
-                        break;
-                    }
-                }
-            }
+        let kind = analysis::type_of(a);
+        // a shard other than the first runs its share of the sweeps only
+        if place.shard.is_some_and(|(i, _)| i != 1) && !kind.sharded() {
             continue;
         }
-        let result = analysis::run_one_with(d, a, Some(out), opts);
-        let mut table = String::new();
-        if let Ok(r) = &result {
-            table = output::table(r);
-        }
-        ran.push(vbi::report::Ran {
-            name: a.name().to_string(),
-            wall_s: clock.elapsed().as_secs_f64(),
-            table: table.clone(),
-        });
-        match result {
-            Ok(r) => {
+        let clock = std::time::Instant::now();
+        let name = a.name().to_string();
+        match kind.run(&ctx, a) {
+            Ok(f) => {
                 // a closed stdout (vbi run ... | head) must not abort the run
-                let _ = std::io::stdout().write_all(table.as_bytes());
-                for w in &r.warnings {
+                let _ = std::io::stdout().write_all(f.table.as_bytes());
+                for w in &f.warnings {
                     let w = deck::compact_numbers(w);
-                    eprintln!("warning: analysis \"{}\": {w}", r.name);
+                    eprintln!("warning: analysis \"{name}\": {w}");
                 }
-                match output::write_analysis(out, &r) {
-                    Ok(v) => {
-                        analyses.insert(r.name.clone(), v);
-                    }
-                    Err(e) => {
-                        eprintln!(
-                            "error: cannot write the results of \"{}\" in {}: {e}",
-                            r.name,
-                            out.display()
-                        );
-                        return Err(ExitCode::from(EXIT_IO));
-                    }
-                }
+                done.analyses.insert(name.clone(), f.entry);
+                done.records.insert(name.clone(), f.record);
+                done.ran.push(vbi::report::Ran {
+                    name,
+                    wall_s: clock.elapsed().as_secs_f64(),
+                    table: f.table,
+                });
             }
-            Err(e) => {
-                if failed(&mut analyses, &mut code, e) {
+            Err(mut e) => {
+                e.message = deck::compact_numbers(&e.message);
+                eprintln!("error: {}: {e}", place.deck_path.display());
+                done.analyses
+                    .insert(e.analysis.clone(), serde_json::json!({"error": e.message}));
+                done.code = ExitCode::from(exit_status(e.kind));
+                done.ran.push(vbi::report::Ran {
+                    name,
+                    wall_s: clock.elapsed().as_secs_f64(),
+                    table: String::new(),
+                });
+                if e.kind == analysis::Failure::Interrupted {
                     break;
                 }
             }
         }
     }
-    Ok(Analysed {
-        analyses,
-        ran,
-        code,
-    })
+    done
 }
 
 /// The deck's study (not in a shard, nor after Ctrl-C) into the summary; returns its
@@ -548,7 +495,7 @@ fn run_analyses(
 fn run_study(
     d: &deck::Deck,
     place: Place,
-    (deck_text, analyses): (&str, &serde_json::Map<String, serde_json::Value>),
+    (deck_text, records): (&str, &vbi::study::Records),
     (summary, code): (&mut serde_json::Value, &mut ExitCode),
 ) -> String {
     let Place {
@@ -563,7 +510,14 @@ fn run_study(
         .filter(|_| !vbi::interrupt::requested() && shard.is_none())
     {
         let clock = std::time::Instant::now();
-        match vbi::study::run(d, spec, deck_path, deck_text, analyses, out) {
+        let input = vbi::study::StudyInput {
+            deck: d,
+            deck_path,
+            deck_text,
+            records,
+            out,
+        };
+        match vbi::study::run(spec, &input) {
             Ok(s) => {
                 summary["study"] = s.summary;
                 study_text = s.markdown;
@@ -745,7 +699,7 @@ fn merge(deck_path: &std::path::Path, out: &std::path::Path, shards: &[PathBuf])
                 let parts: Vec<&serde_json::Value> =
                     summaries.iter().map(|s| &s["analyses"][name]).collect();
                 match vbi::sweep::merge(&d, a, *range, out, &parts) {
-                    Ok((e, _)) => e,
+                    Ok(f) => f.entry,
                     Err(e) => {
                         eprintln!("error: {}: {e}", deck_path.display());
                         return ExitCode::from(EXIT_DECK);

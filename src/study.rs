@@ -2,11 +2,11 @@
 //! responses, mesh and time-step convergence, and the moving-load consistency check of a
 //! train analysis; as summary.json's "study" entry and a report section.
 
-use crate::analysis::{run_one, Outcome};
+use crate::analysis::TransientResult;
+use crate::analysis::{run_one, Outcome, PointRecord, Record};
 use crate::deck::{
     self, Analysis, Change, ContactOverride, Deck, Load, Quantity, ResonanceSpec, StudySpec,
 };
-use crate::transient::Peaks;
 use serde_json::{json, Map, Value};
 use std::fmt::Write;
 use std::path::Path;
@@ -25,6 +25,15 @@ fn keys(q: Quantity) -> (&'static str, &'static str, &'static str) {
         Quantity::Uz => ("uz (m)", "uz_abs_max_m", "uz_rms_m"),
         Quantity::Vz => ("vz (m/s)", "vz_abs_max_m_s", "vz_rms_m_s"),
         Quantity::Az => ("az (m/s²)", "az_abs_max_m_s2", "az_rms_m_s2"),
+    }
+}
+
+/// The quantity's short name ("uz").
+fn short(q: Quantity) -> &'static str {
+    match q {
+        Quantity::Uz => "uz",
+        Quantity::Vz => "vz",
+        Quantity::Az => "az",
     }
 }
 
@@ -50,32 +59,62 @@ fn reduction(base: f64, case: f64) -> f64 {
     1.0 - case / base
 }
 
-/// A point entry of an analysis' summary, if the analysis ran.
-fn point<'a>(analyses: &'a Map<String, Value>, a: &str, p: &str) -> Option<&'a Value> {
-    analyses.get(a)?.get("points")?.get(p)
+/// The typed records of a run's finished analyses, by name (a failed analysis has none).
+pub type Records = std::collections::BTreeMap<String, Record>;
+
+/// A study being written: the analyses' records it reads, its report text and the
+/// one-line findings (every expectation, check and resonance placement) in order.
+struct Sheet<'a> {
+    records: &'a Records,
+    md: String,
+    findings: Vec<String>,
 }
 
-/// Runs the deck's study over the summary entries of its analyses; reruns land in
-/// `out/study/`.
-pub fn run(
-    d: &Deck,
-    spec: &StudySpec,
-    deck_path: &Path,
-    deck_text: &str,
-    analyses: &Map<String, Value>,
-    out: &Path,
-) -> Result<Study, String> {
-    let mut md = String::from("## Study\n\n");
+impl<'a> Sheet<'a> {
+    /// The record of point `p` of analysis `a`, if the analysis ran and reports it.
+    fn point(&self, a: &str, p: &str) -> Option<&'a PointRecord> {
+        self.records.get(a)?.point(p)
+    }
+}
+
+/// What a study needs besides its spec: the deck (and its text and path, re-parsed for
+/// the reruns), the records of the analyses and the output folder (reruns land in
+/// `out/study/`).
+pub struct StudyInput<'a> {
+    /// The deck.
+    pub deck: &'a Deck,
+    /// Its path (for messages of the re-parse).
+    pub deck_path: &'a Path,
+    /// Its text.
+    pub deck_text: &'a str,
+    /// The finished analyses.
+    pub records: &'a Records,
+    /// The output folder.
+    pub out: &'a Path,
+}
+
+/// Runs the deck's study over the records of its analyses.
+pub fn run(spec: &StudySpec, input: &StudyInput) -> Result<Study, String> {
+    let StudyInput {
+        deck: d,
+        deck_path,
+        deck_text,
+        records,
+        out,
+    } = *input;
+    let mut sheet = Sheet {
+        records,
+        md: String::new(),
+        findings: Vec::new(),
+    };
     let mut summary = Map::new();
-    let mut comparisons = Vec::new();
-    for c in &spec.compare {
-        comparisons.push(compare(analyses, c, &mut md));
-    }
+    let comparisons: Vec<Value> = spec
+        .compare
+        .iter()
+        .map(|c| compare(&mut sheet, c))
+        .collect();
     summary.insert("comparisons".into(), Value::Array(comparisons));
-    let mut trends = Vec::new();
-    for t in &spec.trend {
-        trends.push(trend(analyses, t, &mut md));
-    }
+    let trends: Vec<Value> = spec.trend.iter().map(|t| trend(&mut sheet, t)).collect();
     summary.insert("trends".into(), Value::Array(trends));
     let variant = || {
         let mut v =
@@ -84,179 +123,115 @@ pub fn run(
         Ok::<Deck, String>(v)
     };
     if let Some(cv) = &spec.convergence {
-        let mut entries = Vec::new();
-        let _ = writeln!(
-            md,
-            "### Mesh and time-step convergence\n\nEach analysis rerun with Δt halved and every beam's elements doubled; relative change of the peak |uz| and |az| (limit {:.1} %).\n\n| analysis | point | quantity | base | refined | change | within the limit |\n|---|---|---|---|---|---|---|",
-            cv.limit * 100.0
-        );
-        let mut notes = String::from("\n");
-        for name in &cv.analyses {
-            let mut v = variant()?;
-            for b in &mut v.beam {
-                b.elements *= 2;
-            }
-            let refined = refine(&mut v, name)?;
-            let r = rerun(&v, name, &out.join("study").join(format!("{name}_refined")))?;
-            let mut points = Map::new();
-            let mut holds = true;
-            for p in &cv.points {
-                let peaks = r.0.iter().find(|k| &k.name == p).ok_or("point missing")?;
-                let mut e = Map::new();
-                for (q, refined_value) in [
-                    (Quantity::Uz, peaks.uz_abs_max()),
-                    (Quantity::Az, peaks.az_abs_max),
-                ] {
-                    let (label, key, _) = keys(q);
-                    let Some(base) = point(analyses, name, p).and_then(|x| x[key].as_f64()) else {
-                        continue;
-                    };
-                    let change = (refined_value - base).abs() / base.abs();
-                    holds &= change < cv.limit;
-                    let _ = writeln!(
-                        md,
-                        "| {name} | {p} | {label} | {base:.6e} | {refined_value:.6e} | {:.3} % | {} |",
-                        change * 100.0,
-                        if change < cv.limit { "yes" } else { "no" }
-                    );
-                    e.insert(
-                        key.into(),
-                        json!({"base": base, "refined": refined_value, "change": change}),
-                    );
-                }
-                points.insert(p.clone(), Value::Object(e));
-            }
-            let base_dofs = analyses[name]["model"]["dofs"].clone();
-            entries.push(json!({
-                "analysis": name,
-                "base": {"dt_s": refined.0, "dofs": base_dofs},
-                "refined": {"dt_s": refined.1, "dofs": r.1},
-                "points": points,
-                "limit": cv.limit,
-                "holds": holds,
-            }));
-            let _ = writeln!(
-                notes,
-                "\"{name}\": Δt {:e} → {:e} s, {} → {} DOFs; {}.\n",
-                refined.0,
-                refined.1,
-                base_dofs,
-                r.1,
-                if holds {
-                    "converged within the limit"
-                } else {
-                    "NOT converged within the limit"
-                }
-            );
-        }
-        md.push_str(&notes);
+        let entries = convergence(&mut sheet, cv, &variant, out)?;
         summary.insert("convergence".into(), Value::Array(entries));
     }
     if let Some(r) = &spec.resonance {
-        summary.insert("resonance".into(), resonance(d, r, analyses, &mut md));
+        summary.insert("resonance".into(), resonance(&mut sheet, d, r));
     }
     if let Some(m) = &spec.moving_load_check {
-        summary.insert(
-            "moving_load_check".into(),
-            moving_load_check(d, m, analyses, out, variant, &mut md)?,
-        );
+        let check = moving_load_check(&mut sheet, (d, m), out, variant)?;
+        summary.insert("moving_load_check".into(), check);
     }
-    let summary = Value::Object(summary);
-    let list = findings(&summary);
     let mut head = String::from("## Study\n\n### Findings\n\n");
-    for f in &list {
+    for f in &sheet.findings {
         let _ = writeln!(head, "- {f}");
     }
     head.push('\n');
     if let Some(n) = &spec.notes {
         let _ = writeln!(head, "{}\n", n.trim());
     }
-    let mut summary = summary;
-    summary["findings"] = json!(list);
+    summary.insert("findings".into(), json!(sheet.findings));
     Ok(Study {
-        summary,
-        markdown: head + md.trim_start_matches("## Study\n\n"),
+        summary: Value::Object(summary),
+        markdown: head + &sheet.md,
     })
 }
 
-/// One line per expectation, check and resonance placement of a study's summary entry.
-fn findings(s: &Value) -> Vec<String> {
-    let mut out = Vec::new();
-    let list = |k: &str| s[k].as_array().cloned().unwrap_or_default();
-    let holds = |v: &Value| yes(v["holds"].as_bool().unwrap_or(false));
-    for c in list("comparisons")
-        .iter()
-        .filter(|c| c.get("expect").is_some())
-    {
-        let ex = c["exceptions"].as_array().cloned().unwrap_or_default();
-        out.push(format!(
-            "\"{}\" {} against \"{}\" everywhere{}: {}{}.",
-            c["case"].as_str().unwrap_or(""),
-            c["expect"].as_str().unwrap_or(""),
-            c["baseline"].as_str().unwrap_or(""),
-            c["source"]
-                .as_str()
-                .map_or(String::new(), |s| format!(" ({s})")),
-            holds(c),
-            if ex.is_empty() {
-                String::new()
-            } else {
-                let ex: Vec<&str> = ex.iter().filter_map(Value::as_str).collect();
-                format!(" (exceptions: {})", ex.join(", "))
-            }
-        ));
-    }
-    for t in list("trends") {
-        for x in t["expectations"].as_array().cloned().unwrap_or_default() {
-            // "uz_abs_max_m" → "uz"
-            let q = x["quantity"].as_str().unwrap_or("").split('_').next();
-            out.push(format!(
-                "{} increasing: peak |{}| at {} {}: {}.",
-                t["parameter"].as_str().unwrap_or(""),
-                q.unwrap_or(""),
-                x["point"].as_str().unwrap_or(""),
-                x["expect"].as_str().unwrap_or(""),
-                holds(&x)
-            ));
+/// The mesh and time-step convergence: each analysis rerun with Δt halved and every
+/// beam's elements doubled, the relative change of its points' peak |uz| and |az|.
+fn convergence(
+    sheet: &mut Sheet,
+    cv: &deck::ConvergenceSpec,
+    variant: &impl Fn() -> Result<Deck, String>,
+    out: &Path,
+) -> Result<Vec<Value>, String> {
+    let mut entries = Vec::new();
+    let _ = writeln!(
+        sheet.md,
+        "### Mesh and time-step convergence\n\nEach analysis rerun with Δt halved and every beam's elements doubled; relative change of the peak |uz| and |az| (limit {:.1} %).\n\n| analysis | point | quantity | base | refined | change | within the limit |\n|---|---|---|---|---|---|---|",
+        cv.limit * 100.0
+    );
+    let mut notes = String::from("\n");
+    for name in &cv.analyses {
+        let mut v = variant()?;
+        for b in &mut v.beam {
+            b.elements *= 2;
         }
-    }
-    for c in list("convergence") {
-        out.push(format!(
-            "Halving Δt and the element size changes the peaks of \"{}\" by less than {:.1} %: {}.",
-            c["analysis"].as_str().unwrap_or(""),
-            c["limit"].as_f64().unwrap_or(0.0) * 100.0,
-            holds(&c)
-        ));
-    }
-    for a in s["resonance"]["analyses"]
-        .as_array()
-        .cloned()
-        .unwrap_or_default()
-    {
-        out.push(format!(
-            "\"{}\" at {} m/s is {} resonance of mode {} (v / v_i = {:.3} for d = {} m, i = {}).",
-            a["analysis"].as_str().unwrap_or(""),
-            a["speed_m_s"],
-            if a["resonance"].as_bool().unwrap_or(false) {
-                "at"
+        let refined = refine(&mut v, name)?;
+        let r = rerun(&v, name, &out.join("study").join(format!("{name}_refined")))?;
+        let mut points = Map::new();
+        let mut holds = true;
+        for p in &cv.points {
+            let peaks =
+                r.0.peaks
+                    .iter()
+                    .find(|k| &k.name == p)
+                    .ok_or("point missing")?;
+            let mut e = Map::new();
+            for (q, refined_value) in [
+                (Quantity::Uz, peaks.uz_abs_max()),
+                (Quantity::Az, peaks.az_abs_max),
+            ] {
+                let (label, key, _) = keys(q);
+                let Some(base) = sheet.point(name, p).and_then(|x| x.peak(q)) else {
+                    continue;
+                };
+                let change = (refined_value - base).abs() / base.abs();
+                holds &= change < cv.limit;
+                let _ = writeln!(
+                    sheet.md,
+                    "| {name} | {p} | {label} | {base:.6e} | {refined_value:.6e} | {:.3} % | {} |",
+                    change * 100.0,
+                    if change < cv.limit { "yes" } else { "no" }
+                );
+                e.insert(
+                    key.into(),
+                    json!({"base": base, "refined": refined_value, "change": change}),
+                );
+            }
+            points.insert(p.clone(), Value::Object(e));
+        }
+        let base_dofs = sheet.records.get(name).and_then(|r| r.dofs);
+        entries.push(json!({
+            "analysis": name,
+            "base": {"dt_s": refined.0, "dofs": base_dofs},
+            "refined": {"dt_s": refined.1, "dofs": r.1},
+            "points": points,
+            "limit": cv.limit,
+            "holds": holds,
+        }));
+        let _ = writeln!(
+            notes,
+            "\"{name}\": Δt {:e} → {:e} s, {} → {} DOFs; {}.\n",
+            refined.0,
+            refined.1,
+            base_dofs.map_or("–".into(), |n| n.to_string()),
+            r.1,
+            if holds {
+                "converged within the limit"
             } else {
-                "not at"
-            },
-            s["resonance"]["mode"],
-            a["ratio"].as_f64().unwrap_or(f64::NAN),
-            a["spacing_m"],
-            a["order"]
+                "NOT converged within the limit"
+            }
+        );
+        sheet.findings.push(format!(
+            "Halving Δt and the element size changes the peaks of \"{name}\" by less than {:.1} %: {}.",
+            cv.limit * 100.0,
+            yes(holds)
         ));
     }
-    if let Some(m) = s.get("moving_load_check") {
-        out.push(format!(
-            "The coupled model with constant wheel forces reproduces the moving-load solution of \"{}\" within {:.1} %: {}.",
-            m["analysis"].as_str().unwrap_or(""),
-            m["limit"].as_f64().unwrap_or(0.0) * 100.0,
-            holds(m)
-        ));
-    }
-    out
+    sheet.md.push_str(&notes);
+    Ok(entries)
 }
 
 /// Halves the analysis' Δt (doubling `output_every`); returns (old Δt, new Δt) in s.
@@ -281,7 +256,7 @@ fn refine(v: &mut Deck, name: &str) -> Result<(f64, f64), String> {
 }
 
 /// Runs analysis `name` of deck `v` with its outputs in `dir`: its peaks and DOFs.
-fn rerun(v: &Deck, name: &str, dir: &Path) -> Result<(Vec<Peaks>, usize), String> {
+fn rerun(v: &Deck, name: &str, dir: &Path) -> Result<(Box<TransientResult>, usize), String> {
     crate::files::create_dir(dir, true)
         .map_err(|e| format!("cannot create {}: {e}", dir.display()))?;
     let a = v
@@ -292,43 +267,40 @@ fn rerun(v: &Deck, name: &str, dir: &Path) -> Result<(Vec<Peaks>, usize), String
     let r = run_one(v, a, Some(dir)).map_err(|e| e.to_string())?;
     let dofs = r.size.dofs;
     match r.outcome {
-        Outcome::Transient(t) => Ok((t.peaks, dofs)),
+        Outcome::Transient(t) => Ok((t, dofs)),
         _ => Err(format!("analysis \"{name}\" is not transient")),
     }
 }
 
-fn compare(analyses: &Map<String, Value>, c: &deck::CompareSpec, md: &mut String) -> Value {
+/// A case's peaks and RMS against its baseline's at every point of the baseline.
+fn compare(sheet: &mut Sheet, c: &deck::CompareSpec) -> Value {
     let _ = writeln!(
-        md,
+        sheet.md,
         "### \"{}\" against \"{}\"\n\nReduction = 1 − case / baseline (positive: the case responds less).\n\n| point | quantity | baseline peak | case peak | peak reduction | baseline RMS | case RMS | RMS reduction |\n|---|---|---|---|---|---|---|---|",
         c.case, c.baseline
     );
     let mut points = Map::new();
     let mut against = Vec::new();
-    let names: Vec<String> = analyses
+    let names: Vec<String> = sheet
+        .records
         .get(&c.baseline)
-        .and_then(|a| a["points"].as_object())
-        .map(|o| o.keys().cloned().collect())
+        .map(|r| r.points.iter().map(|p| p.name.clone()).collect())
         .unwrap_or_default();
     for p in &names {
-        let (Some(b), Some(e)) = (point(analyses, &c.baseline, p), point(analyses, &c.case, p))
-        else {
+        let (Some(b), Some(e)) = (sheet.point(&c.baseline, p), sheet.point(&c.case, p)) else {
             continue;
         };
         let mut entry = Map::new();
         for q in QUANTITIES {
             let (label, peak, rms) = keys(q);
-            let (Some(bp), Some(ep), Some(br), Some(er)) = (
-                b[peak].as_f64(),
-                e[peak].as_f64(),
-                b[rms].as_f64(),
-                e[rms].as_f64(),
-            ) else {
+            let (Some(bp), Some(ep), Some(br), Some(er)) =
+                (b.peak(q), e.peak(q), b.rms(q), e.rms(q))
+            else {
                 continue;
             };
             let (rp, rr) = (reduction(bp, ep), reduction(br, er));
             let _ = writeln!(
-                md,
+                sheet.md,
                 "| {p} | {label} | {bp:.4e} | {ep:.4e} | {:.1} % | {br:.4e} | {er:.4e} | {:.1} % |",
                 rp * 100.0,
                 rr * 100.0
@@ -358,22 +330,39 @@ fn compare(analyses: &Map<String, Value>, c: &deck::CompareSpec, md: &mut String
     let mut v = json!({"baseline": c.baseline, "case": c.case, "points": points});
     if let Some(x) = c.expect {
         let holds = against.is_empty() && !points.is_empty();
+        let source = c
+            .source
+            .as_ref()
+            .map_or(String::new(), |s| format!(" ({s})"));
+        let exceptions = |sep: &str| {
+            if against.is_empty() {
+                String::new()
+            } else {
+                format!("{sep}exceptions: {}", against.join(", "))
+            }
+        };
         let _ = writeln!(
-            md,
-            "\nExpected{}: every peak and RMS of \"{}\" {} against \"{}\" — {}{}.\n",
-            c.source
-                .as_ref()
-                .map_or(String::new(), |s| format!(" ({s})")),
+            sheet.md,
+            "\nExpected{source}: every peak and RMS of \"{}\" {} against \"{}\" — {}{}.\n",
             c.case,
             word(x),
             c.baseline,
             yes(holds),
-            if against.is_empty() {
-                String::new()
-            } else {
-                format!("; exceptions: {}", against.join(", "))
-            }
+            exceptions("; ")
         );
+        let listed = exceptions(" (");
+        sheet.findings.push(format!(
+            "\"{}\" {} against \"{}\" everywhere{source}: {}{}.",
+            c.case,
+            word(x),
+            c.baseline,
+            yes(holds),
+            if listed.is_empty() {
+                listed
+            } else {
+                listed + ")"
+            }
+        ));
         v["expect"] = json!(word(x));
         v["holds"] = json!(holds);
         v["exceptions"] = json!(against);
@@ -381,14 +370,16 @@ fn compare(analyses: &Map<String, Value>, c: &deck::CompareSpec, md: &mut String
             v["source"] = json!(s);
         }
     } else {
-        md.push('\n');
+        sheet.md.push('\n');
     }
     v
 }
 
-fn trend(analyses: &Map<String, Value>, t: &deck::TrendSpec, md: &mut String) -> Value {
+/// The peaks of points along analyses of an increasing parameter against their expected
+/// changes.
+fn trend(sheet: &mut Sheet, t: &deck::TrendSpec) -> Value {
     let _ = writeln!(
-        md,
+        sheet.md,
         "### Trend: {} increasing over {}\n\n| point | peak of | {} | expected | finding |\n|---|---|{}---|---|",
         t.parameter,
         t.analyses.join(", "),
@@ -401,7 +392,7 @@ fn trend(analyses: &Map<String, Value>, t: &deck::TrendSpec, md: &mut String) ->
         let values: Vec<Option<f64>> = t
             .analyses
             .iter()
-            .map(|a| point(analyses, a, &x.point).and_then(|p| p[key].as_f64()))
+            .map(|a| sheet.point(a, &x.point).and_then(|p| p.peak(x.quantity)))
             .collect();
         let holds = values.iter().all(Option::is_some)
             && values.windows(2).all(|w| match (w[0], w[1], x.change) {
@@ -414,13 +405,21 @@ fn trend(analyses: &Map<String, Value>, t: &deck::TrendSpec, md: &mut String) ->
             .map(|v| v.map_or("failed".into(), |v| format!("{v:.4e}")))
             .collect();
         let _ = writeln!(
-            md,
+            sheet.md,
             "| {} | {label} | {} | {} | {} |",
             x.point,
             cells.join(" | "),
             word(x.change),
             yes(holds)
         );
+        sheet.findings.push(format!(
+            "{} increasing: peak |{}| at {} {}: {}.",
+            t.parameter,
+            short(x.quantity),
+            x.point,
+            word(x.change),
+            yes(holds)
+        ));
         list.push(json!({
             "point": x.point,
             "quantity": key,
@@ -430,21 +429,65 @@ fn trend(analyses: &Map<String, Value>, t: &deck::TrendSpec, md: &mut String) ->
         }));
     }
     if let Some(s) = &t.source {
-        let _ = writeln!(md, "\nExpectations from {s}.");
+        let _ = writeln!(sheet.md, "\nExpectations from {s}.");
     }
-    md.push('\n');
+    sheet.md.push('\n');
     json!({"parameter": t.parameter, "analyses": t.analyses, "expectations": list, "source": t.source})
+}
+
+/// Deck `v` with the trains of analysis `name` replaced by `moving` loads on the rail:
+/// each contact j of the fleet a constant force `statics[j]` (N, downwards) at the
+/// contact's place and speed, from rest. A controller of the analysis acts alike.
+fn moving_loads(
+    d: &Deck,
+    mut v: Deck,
+    name: &str,
+    (fleet, statics): (&vehicle::Fleet, &[f64]),
+) -> Result<Deck, String> {
+    let (rail, rail_id) = d
+        .track
+        .as_ref()
+        .map(|t| (t.rail.clone(), t.rail_ids[0]))
+        .ok_or("no [track]")?;
+    for (j, p) in statics.iter().enumerate() {
+        let x0 = fleet.contact_x(j, 0.0);
+        v.load.push(Load::Moving {
+            beam: rail.clone(),
+            beam_id: rail_id,
+            fz: Some(-p),
+            train: None,
+            axles_csv: None,
+            measured: None,
+            speed: fleet.contact_x(j, 1.0) - x0,
+            x0: Some(x0),
+            axles: vec![0.0],
+            omega: None,
+        });
+    }
+    for a in &mut v.analysis {
+        if let Analysis::Transient {
+            name: n,
+            trains,
+            train_ids,
+            ..
+        } = a
+        {
+            if n == name {
+                trains.clear();
+                train_ids.clear();
+            }
+        }
+    }
+    Ok(v)
 }
 
 /// The check of [`deck::MovingLoadCheckSpec`], and the interaction effect of the real
 /// vehicles against those moving loads (for the record, not a check).
 fn moving_load_check(
-    d: &Deck,
-    m: &deck::MovingLoadCheckSpec,
-    analyses: &Map<String, Value>,
+    sheet: &mut Sheet,
+    (d, m): (&Deck, &deck::MovingLoadCheckSpec),
     out: &Path,
     variant: impl Fn() -> Result<Deck, String>,
-    md: &mut String,
 ) -> Result<Value, String> {
     let name = &m.analysis;
     let dir = out.join("study");
@@ -467,16 +510,7 @@ fn moving_load_check(
             _ => None,
         })
         .ok_or_else(|| format!("no transient analysis \"{name}\""))?;
-    crate::files::create_dir(&dir.join("constant_force"), true).map_err(|e| e.to_string())?;
-    let a = held
-        .analysis
-        .iter()
-        .find(|a| a.name() == name)
-        .expect("found");
-    let r = run_one(&held, a, Some(&dir.join("constant_force"))).map_err(|e| e.to_string())?;
-    let Outcome::Transient(coupled) = r.outcome else {
-        return Err(format!("analysis \"{name}\" is not transient"));
-    };
+    let (coupled, _) = rerun(&held, name, &dir.join("constant_force"))?;
     let statics: Vec<f64> = coupled
         .vehicle
         .as_ref()
@@ -485,47 +519,12 @@ fn moving_load_check(
         .iter()
         .map(|c| c.1)
         .collect();
-    // the same forces as moving loads on the rail, without the trains
     let fleet = vehicle::Fleet::new(&d.parts.trains(&trains, speed)).map_err(|e| e.to_string())?;
-    let (rail, rail_id) = d
-        .track
-        .as_ref()
-        .map(|t| (t.rail.clone(), t.rail_ids[0]))
-        .ok_or("no [track]")?;
-    let mut loaded = variant()?;
-    for (j, p) in statics.iter().enumerate() {
-        let x0 = fleet.contact_x(j, 0.0);
-        loaded.load.push(Load::Moving {
-            beam: rail.clone(),
-            beam_id: rail_id,
-            fz: Some(-p),
-            train: None,
-            axles_csv: None,
-            measured: None,
-            speed: fleet.contact_x(j, 1.0) - x0,
-            x0: Some(x0),
-            axles: vec![0.0],
-            omega: None,
-        });
-    }
-    // (a controller of the analysis acts in both runs alike)
-    for a in &mut loaded.analysis {
-        if let Analysis::Transient {
-            name: n,
-            trains,
-            train_ids,
-            ..
-        } = a
-        {
-            if n == name {
-                trains.clear();
-                train_ids.clear();
-            }
-        }
-    }
+    let loaded = moving_loads(d, variant()?, name, (&fleet, &statics))?;
     let (moving, _) = rerun(&loaded, name, &dir.join("moving_loads"))?;
+    let moving = moving.peaks;
     let _ = writeln!(
-        md,
+        sheet.md,
         "### Moving-load consistency of \"{name}\"\n\nThe analysis rerun (a) with every wheel–rail contact force held at its static value through the coupled solution and (b) with the trains replaced by `moving` loads of those {} forces on the rail, from rest; (a) must reproduce (b) within {:.1} %. The last column compares the analysis itself (real vehicles, irregularity) with (b): the vehicle–bridge interaction, for the record.\n\n| point | peak of | (a) coupled, constant forces | (b) moving loads | difference | analysis (real vehicles) | vs (b) |\n|---|---|---|---|---|---|---|",
         statics.len(),
         m.limit * 100.0
@@ -543,9 +542,9 @@ fn moving_load_check(
             let (label, key, _) = keys(q);
             let diff = (va - vb).abs() / vb.abs();
             holds &= diff < m.limit;
-            let real = point(analyses, name, p).and_then(|x| x[key].as_f64());
+            let real = sheet.point(name, p).and_then(|x| x.peak(q));
             let _ = writeln!(
-                md,
+                sheet.md,
                 "| {p} | {label} | {va:.6e} | {vb:.6e} | {:.3} % | {} | {} |",
                 diff * 100.0,
                 real.map_or("failed".into(), |r| format!("{r:.6e}")),
@@ -562,10 +561,15 @@ fn moving_load_check(
         points.insert(p.clone(), Value::Object(e));
     }
     let _ = writeln!(
-        md,
+        sheet.md,
         "\nConsistency check {}.\n",
         if holds { "passed" } else { "FAILED" }
     );
+    sheet.findings.push(format!(
+        "The coupled model with constant wheel forces reproduces the moving-load solution of \"{name}\" within {:.1} %: {}.",
+        m.limit * 100.0,
+        yes(holds)
+    ));
     Ok(json!({
         "analysis": name,
         "axle_loads_N": statics,
@@ -598,20 +602,20 @@ fn train_speeds(d: &Deck, name: &str) -> Vec<f64> {
 }
 
 /// Resonance speeds v_i = f_n d / i (i = 1 … 4) and the analyses' speeds against them.
-fn resonance(d: &Deck, r: &ResonanceSpec, analyses: &Map<String, Value>, md: &mut String) -> Value {
-    let f = analyses
+fn resonance(sheet: &mut Sheet, d: &Deck, r: &ResonanceSpec) -> Value {
+    let f = sheet
+        .records
         .get(&r.modal)
-        .and_then(|a| a["freq_hz"].get(r.mode as usize - 1))
-        .and_then(Value::as_f64);
+        .and_then(|a| a.freq_hz.get(r.mode as usize - 1).copied().flatten());
     let _ = writeln!(
-        md,
+        sheet.md,
         "### Resonance speeds of mode {}
 ",
         r.mode
     );
     let Some(f) = f else {
         let _ = writeln!(
-            md,
+            sheet.md,
             "The modal analysis \"{}\" gave no mode {}.\n",
             r.modal, r.mode
         );
@@ -619,7 +623,7 @@ fn resonance(d: &Deck, r: &ResonanceSpec, analyses: &Map<String, Value>, md: &mu
     };
     const ORDERS: usize = 4;
     let _ = writeln!(
-        md,
+        sheet.md,
         "Mode {} of \"{}\": f = {f:.4} Hz (ω = {:.4} rad/s). Loads repeating every d excite it at the speeds v_i = f d / i (EN 1991-2 6.4.6.3.2):\n\n| d (m) | v₁ | v₂ | v₃ | v₄ |\n|---|---|---|---|---|",
         r.mode,
         r.modal,
@@ -632,11 +636,11 @@ fn resonance(d: &Deck, r: &ResonanceSpec, analyses: &Map<String, Value>, md: &mu
             .iter()
             .map(|v| format!("{v:.1} m/s ({:.0} km/h)", v * 3.6))
             .collect();
-        let _ = writeln!(md, "| {sp} | {} |", cells.join(" | "));
+        let _ = writeln!(sheet.md, "| {sp} | {} |", cells.join(" | "));
         table.push(json!({"spacing_m": sp, "speeds_m_s": v}));
     }
     let _ = writeln!(
-        md,
+        sheet.md,
         "\n| analysis | train speed | nearest resonance speed | d (m), i | v / v_i | resonance (within ±{:.0} %) |\n|---|---|---|---|---|---|",
         r.band * 100.0
     );
@@ -660,21 +664,124 @@ fn resonance(d: &Deck, r: &ResonanceSpec, analyses: &Map<String, Value>, md: &mu
             };
             let at = (v / vi - 1.0).abs() <= r.band;
             let _ = writeln!(
-                md,
+                sheet.md,
                 "| {name} | {v} m/s ({:.0} km/h) | {vi:.1} m/s | {sp}, {i} | {:.3} | {} |",
                 v * 3.6,
                 v / vi,
                 if at { "yes" } else { "no" }
             );
+            sheet.findings.push(format!(
+                "\"{name}\" at {v} m/s is {} resonance of mode {} (v / v_i = {:.3} for d = {sp} m, i = {i}).",
+                if at { "at" } else { "not at" },
+                r.mode,
+                v / vi
+            ));
             placed.push(json!({
                 "analysis": name, "speed_m_s": v, "nearest_m_s": vi, "spacing_m": sp,
                 "order": i, "ratio": v / vi, "resonance": at,
             }));
         }
     }
-    md.push('\n');
+    sheet.md.push('\n');
     json!({
         "modal": r.modal, "mode": r.mode, "freq_hz": f, "band": r.band,
         "speeds": table, "analyses": placed,
     })
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::transient::Peaks;
+
+    /// A record with one point "mid" of the given peak |uz|, |vz|, |az| and RMS.
+    fn record(peak: [f64; 3], rms: [f64; 3]) -> Record {
+        let p = Peaks {
+            name: "mid".into(),
+            uz_max: (peak[0], 0.1),
+            uz_min: (-0.5 * peak[0], 0.2),
+            vz_abs_max: peak[1],
+            az_abs_max: peak[2],
+            my_abs_max: 0.0,
+            static_abs_max: None,
+            rms: (rms[0], rms[1], rms[2]),
+            az_filtered_abs_max: None,
+        };
+        Record {
+            dofs: Some(10),
+            points: vec![PointRecord::from(&p)],
+            freq_hz: vec![],
+        }
+    }
+
+    /// The comparison reads the typed records: reduction 1 − case / baseline of every
+    /// peak and RMS, and its finding states the expectation.
+    #[test]
+    fn comparison_of_typed_records() {
+        let records: Records = [
+            ("base".to_string(), record([2.0, 4.0, 8.0], [1.0, 2.0, 4.0])),
+            ("case".to_string(), record([1.0, 3.0, 2.0], [0.5, 1.0, 1.0])),
+        ]
+        .into();
+        let mut sheet = Sheet {
+            records: &records,
+            md: String::new(),
+            findings: vec![],
+        };
+        let spec = deck::CompareSpec {
+            baseline: "base".into(),
+            case: "case".into(),
+            expect: Some(Change::Down),
+            source: None,
+        };
+        let v = compare(&mut sheet, &spec);
+        let mid = &v["points"]["mid"];
+        assert_eq!(mid["uz_abs_max_m"]["reduction"], 0.5);
+        assert_eq!(mid["vz_abs_max_m_s"]["reduction"], 0.25);
+        assert_eq!(mid["az_rms_m_s2"]["reduction"], 0.75);
+        assert_eq!(v["holds"], true);
+        assert_eq!(
+            sheet.findings,
+            ["\"case\" down against \"base\" everywhere: holds."]
+        );
+    }
+
+    /// A trend over records that fails at one step is found not to hold, and a missing
+    /// analysis (one that failed) never holds.
+    #[test]
+    fn trend_of_typed_records() {
+        let records: Records = [
+            ("a".to_string(), record([1.0, 1.0, 1.0], [1.0; 3])),
+            ("b".to_string(), record([2.0, 1.0, 0.5], [1.0; 3])),
+        ]
+        .into();
+        let mut sheet = Sheet {
+            records: &records,
+            md: String::new(),
+            findings: vec![],
+        };
+        let expect = |quantity| deck::Expectation {
+            point: "mid".into(),
+            quantity,
+            change: Change::Up,
+        };
+        let spec = deck::TrendSpec {
+            parameter: "speed".into(),
+            analyses: vec!["a".into(), "b".into()],
+            expect: vec![expect(Quantity::Uz), expect(Quantity::Az)],
+            source: None,
+        };
+        let v = trend(&mut sheet, &spec);
+        assert_eq!(v["expectations"][0]["holds"], true);
+        assert_eq!(v["expectations"][1]["holds"], false);
+        assert_eq!(
+            sheet.findings[1],
+            "speed increasing: peak |az| at mid up: does not hold."
+        );
+        let spec = deck::TrendSpec {
+            analyses: vec!["a".into(), "failed".into()],
+            ..spec
+        };
+        assert_eq!(trend(&mut sheet, &spec)["expectations"][0]["holds"], false);
+    }
 }

@@ -2,7 +2,9 @@
 //! (rayon; the cases are independent, so the results do not depend on the thread
 //! count), each in its own folder, with the envelopes of the peaks against speed.
 
-use crate::analysis::{run_one, Failure, Outcome, RunError};
+use crate::analysis::{
+    run_one, AnalysisType, Context, Failure, Finished, Outcome, PointRecord, Record, RunError,
+};
 use crate::deck::{Analysis, Deck};
 use rayon::prelude::*;
 use serde_json::{json, Map, Value};
@@ -61,30 +63,43 @@ pub fn in_shard(index: usize, shard: Option<(usize, usize)>) -> bool {
     shard.is_none_or(|(i, n)| index % n == i - 1)
 }
 
-/// Runs a sweep (or the shard's part of it); returns the summary entry and the printed
-/// table. A shard's entry holds its cases for [`merge`].
-pub fn run(
-    d: &Deck,
-    a: &Analysis,
-    range: [f64; 3],
-    out: &Path,
-    shard: Option<(usize, usize)>,
-) -> Result<(Value, String), RunError> {
-    let (cases, model) = run_cases(d, a, range, out, shard)?;
-    match shard {
-        Some((i, n)) => Ok((
-            json!({
-                "type": "speed_sweep_shard",
-                "shard": [i, n],
-                "cases": cases.iter().map(case_json).collect::<Vec<_>>(),
+/// A transient analysis run at every speed of `speeds_kmh`.
+pub struct SpeedSweep;
+
+impl AnalysisType for SpeedSweep {
+    /// Runs the sweep (or the shard's part of it). A shard's entry holds its cases for
+    /// [`merge`].
+    fn run(&self, ctx: &Context, a: &Analysis) -> Result<Finished, RunError> {
+        let Analysis::Transient {
+            speeds_kmh: Some(range),
+            ..
+        } = a
+        else {
+            unreachable!("a speed sweep is a transient analysis with speeds_kmh")
+        };
+        let (d, out) = (ctx.deck, ctx.out);
+        let (cases, model) = run_cases(d, a, *range, out, ctx.shard)?;
+        match ctx.shard {
+            Some((i, n)) => Ok(Finished {
+                entry: json!({
+                    "type": "speed_sweep_shard",
+                    "shard": [i, n],
+                    "cases": cases.iter().map(case_json).collect::<Vec<_>>(),
+                }),
+                table: format!(
+                    "analysis \"{}\": shard {i}/{n} of a speed sweep, {} speeds\n",
+                    a.name(),
+                    cases.len()
+                ),
+                warnings: vec![],
+                record: Record::default(),
             }),
-            format!(
-                "analysis \"{}\": shard {i}/{n} of a speed sweep, {} speeds\n",
-                a.name(),
-                cases.len()
-            ),
-        )),
-        None => envelope(d, a, range, out, cases, model),
+            None => envelope(d, a, *range, out, cases, model),
+        }
+    }
+
+    fn sharded(&self) -> bool {
+        true
     }
 }
 
@@ -96,7 +111,7 @@ pub fn merge(
     range: [f64; 3],
     out: &Path,
     shards: &[&Value],
-) -> Result<(Value, String), RunError> {
+) -> Result<Finished, RunError> {
     let bad = |message: String| RunError {
         analysis: a.name().to_string(),
         kind: Failure::Model,
@@ -242,7 +257,132 @@ fn run_cases(
     Ok((rows, (f1, f3)))
 }
 
-/// The envelopes of a sweep's cases (CSV) and its summary entry.
+/// The envelope CSV: per speed, every point's peak |uz|, |az|, filtered |az| and DAF.
+fn envelope_csv(rows: &[Case]) -> String {
+    let mut csv = String::from("speed_kmh,speed_m_s");
+    for p in &rows[0].1 {
+        let p = &p.name;
+        let _ = write!(
+            csv,
+            ",{p}_uz_abs_max_m,{p}_az_abs_max_m_s2,{p}_az_filtered_abs_max_m_s2,{p}_daf"
+        );
+    }
+    csv.push('\n');
+    for (v, peaks) in rows {
+        let _ = write!(csv, "{v},{}", v / 3.6);
+        for p in peaks {
+            let af = p.az_filtered_abs_max.unwrap_or(f64::NAN);
+            let _ = write!(
+                csv,
+                ",{:e},{:e},{af:e},{:e}",
+                p.uz_abs_max(),
+                p.az_abs_max,
+                daf(p)
+            );
+        }
+        csv.push('\n');
+    }
+    csv
+}
+
+/// The dynamic amplification max|uz| / max|uz_static| of a case's point (NaN without a
+/// quasi-static response).
+fn daf(p: &crate::transient::Peaks) -> f64 {
+    p.static_abs_max.map_or(f64::NAN, |s| p.uz_abs_max() / s)
+}
+
+/// One point's largest values over the speeds, each with the speed (km/h) where it
+/// occurs: −∞ and NaN where no case gave a finite value.
+struct PointEnvelope {
+    uz: (f64, f64),
+    az: (f64, f64),
+    daf: (f64, f64),
+    az_filtered: (f64, f64),
+}
+
+impl PointEnvelope {
+    /// The envelope of point `i` over the cases.
+    fn of(rows: &[Case], i: usize) -> Self {
+        let at_max = |f: &dyn Fn(&crate::transient::Peaks) -> f64| {
+            rows.iter()
+                .map(|(v, pk)| (f(&pk[i]), *v))
+                .filter(|x| x.0.is_finite())
+                .fold(
+                    (f64::NEG_INFINITY, f64::NAN),
+                    |m, x| if x.0 > m.0 { x } else { m },
+                )
+        };
+        PointEnvelope {
+            uz: at_max(&|p| p.uz_abs_max()),
+            az: at_max(&|p| p.az_abs_max),
+            daf: at_max(&daf),
+            az_filtered: at_max(&|p| p.az_filtered_abs_max.unwrap_or(f64::NAN)),
+        }
+    }
+
+    /// Its summary entry (without the EN checks).
+    fn entry(&self) -> Value {
+        let finite = |v: (f64, f64)| v.0.is_finite().then_some(v);
+        let daf = finite(self.daf);
+        let mut entry = json!({
+            "uz_abs_max_m": self.uz.0, "speed_at_uz_max_kmh": self.uz.1,
+            "az_abs_max_m_s2": self.az.0, "speed_at_az_max_kmh": self.az.1,
+            "daf_max": daf.map(|d| d.0),
+            "speed_at_daf_max_kmh": daf.map(|d| d.1),
+        });
+        if let Some(azf) = finite(self.az_filtered) {
+            entry["az_filtered_abs_max_m_s2"] = json!(azf.0);
+            entry["speed_at_az_filtered_max_kmh"] = json!(azf.1);
+        }
+        entry
+    }
+
+    /// The EN checks of its peaks on a bridge of determinant length `l_phi` (m): the
+    /// peak deck acceleration against EN 1990 A2.4.4.2.1's limit for `track`, the DAF
+    /// against EN 1991-2 6.4.5.2's Φ₂, Φ₃; the entry and the printed line.
+    fn checks(&self, track: crate::deck::TrackKind, l_phi: f64) -> (Value, String) {
+        let (phi2, phi3) = (solvers::en1991::phi2(l_phi), solvers::en1991::phi3(l_phi));
+        let limit = track.acceleration_limit();
+        let (azf, daf) = (self.az_filtered.0, self.daf.0);
+        // no finite filtered peak: no verdict (never a pass on -inf)
+        let verdict = azf.is_finite().then_some(azf <= limit);
+        let within = |phi: f64| daf.is_finite().then_some(daf <= phi);
+        let entry = json!({
+            "acceleration_limit_m_s2": limit,
+            "acceleration_pass": verdict,
+            "phi2": phi2,
+            "phi3": phi3,
+            "daf_within_phi2": within(phi2),
+            "daf_within_phi3": within(phi3),
+        });
+        let verdict = match verdict {
+            Some(true) => "pass",
+            Some(false) => "FAIL",
+            None => "not evaluated (no filtered peak)",
+        };
+        let line = format!("    EN 1990 A2: max filtered |az| = {azf:.4} m/s² (limit {limit}): {verdict}; DAF {daf:.4} against Φ₂ = {phi2:.4}, Φ₃ = {phi3:.4}\n");
+        (entry, line)
+    }
+}
+
+/// The resonance speeds (km/h) v_i = f₁ d / i (i = 1 … 4) of the sweep's standard
+/// train (its regular coach length d), when it runs one.
+fn resonance_kmh(d: &Deck, moving_train: Option<&str>, f1: f64) -> Vec<f64> {
+    moving_train
+        .or_else(|| {
+            d.load.iter().find_map(|l| match l {
+                crate::deck::Load::Moving { train: Some(t), .. } => Some(t.as_str()),
+                _ => None,
+            })
+        })
+        .and_then(crate::deck::hslm)
+        .map_or(vec![], |t| {
+            let v = solvers::en1991::resonance_speeds(f1, t.coach_length, 4);
+            v.into_iter().map(|v| v * 3.6).collect()
+        })
+}
+
+/// The envelopes of a sweep's cases (CSV), its summary entry, table and record.
 fn envelope(
     d: &Deck,
     a: &Analysis,
@@ -250,7 +390,7 @@ fn envelope(
     out: &Path,
     rows: Vec<Case>,
     (f1, f3): (f64, f64),
-) -> Result<(Value, String), RunError> {
+) -> Result<Finished, RunError> {
     let name = a.name().to_string();
     let Analysis::Transient {
         checks,
@@ -265,121 +405,62 @@ fn envelope(
     let kmh = speeds(range);
     let cutoff =
         acceleration_cutoff_hz.or(checks.map(|_| solvers::en1991::acceleration_cutoff_hz(f1, f3)));
-    let built = crate::deck::build(d, a.layers());
-    let failed = |kind: Failure, message: String| RunError {
-        analysis: name.clone(),
-        kind,
-        message,
-    };
-    let points: Vec<String> = rows[0].1.iter().map(|p| p.name.clone()).collect();
-    let mut csv = String::from("speed_kmh,speed_m_s");
-    for p in &points {
-        let _ = write!(
-            csv,
-            ",{p}_uz_abs_max_m,{p}_az_abs_max_m_s2,{p}_az_filtered_abs_max_m_s2,{p}_daf"
-        );
-    }
-    csv.push('\n');
-    for (v, peaks) in &rows {
-        let _ = write!(csv, "{v},{}", v / 3.6);
-        for p in peaks {
-            let daf = p.static_abs_max.map_or(f64::NAN, |s| p.uz_abs_max() / s);
-            let af = p.az_filtered_abs_max.unwrap_or(f64::NAN);
-            let _ = write!(
-                csv,
-                ",{:e},{:e},{af:e},{daf:e}",
-                p.uz_abs_max(),
-                p.az_abs_max
-            );
-        }
-        csv.push('\n');
-    }
     let file = format!("{name}_envelope.csv");
-    crate::output::write_atomic(&out.join(&file), &csv)
-        .map_err(|e| failed(Failure::Output, format!("cannot write {file}: {e}")))?;
+    crate::output::write_atomic(&out.join(&file), &envelope_csv(&rows)).map_err(|e| RunError {
+        analysis: name.clone(),
+        kind: Failure::Output,
+        message: format!("cannot write {file}: {e}"),
+    })?;
+    // EN 1991-2 6.4.5.2: the determinant length, by default the first beam's span
+    let checks = checks.map(|track| {
+        let l_phi = determinant_length.unwrap_or_else(|| {
+            let b = &crate::deck::build(d, a.layers()).beams[0].mesh;
+            b.x[b.x.len() - 1] - b.x[0]
+        });
+        (track, l_phi)
+    });
     let mut pts = Map::new();
+    let mut record = Record::default();
     let mut table = format!(
         "analysis \"{name}\": speed sweep, {} speeds {}..{} km/h\n",
         rows.len(),
         kmh[0],
         kmh[kmh.len() - 1]
     );
-    for (i, p) in points.iter().enumerate() {
-        let at_max = |f: &dyn Fn(&crate::transient::Peaks) -> f64| {
-            rows.iter()
-                .map(|(v, pk)| (f(&pk[i]), *v))
-                .filter(|x| x.0.is_finite())
-                .fold(
-                    (f64::NEG_INFINITY, f64::NAN),
-                    |m, x| if x.0 > m.0 { x } else { m },
-                )
-        };
-        let uz = at_max(&|p| p.uz_abs_max());
-        let az = at_max(&|p| p.az_abs_max);
-        let daf = at_max(&|p| p.static_abs_max.map_or(f64::NAN, |s| p.uz_abs_max() / s));
-        let azf = at_max(&|p| p.az_filtered_abs_max.unwrap_or(f64::NAN));
+    for (i, p) in rows[0].1.iter().map(|p| &p.name).enumerate() {
+        let env = PointEnvelope::of(&rows, i);
         let _ = writeln!(
             table,
             "  point {p:<14} max |uz| = {:.6e} m at {} km/h, max |az| = {:.4e} m/s² at {} km/h",
-            uz.0, uz.1, az.0, az.1
+            env.uz.0, env.uz.1, env.az.0, env.az.1
         );
-        let mut entry = json!({
-            "uz_abs_max_m": uz.0, "speed_at_uz_max_kmh": uz.1,
-            "az_abs_max_m_s2": az.0, "speed_at_az_max_kmh": az.1,
-            "daf_max": if daf.0.is_finite() { json!(daf.0) } else { Value::Null },
-            "speed_at_daf_max_kmh": if daf.0.is_finite() { json!(daf.1) } else { Value::Null },
-        });
-        if azf.0.is_finite() {
-            entry["az_filtered_abs_max_m_s2"] = json!(azf.0);
-            entry["speed_at_az_filtered_max_kmh"] = json!(azf.1);
-        }
-        if let Some(track) = checks {
-            // EN 1990 A2.4.4.2.1: the peak deck acceleration limit; EN 1991-2 6.4.5.2: Φ₂, Φ₃
-            let l_phi = determinant_length.unwrap_or_else(|| {
-                let b = &built.beams[0].mesh;
-                b.x[b.x.len() - 1] - b.x[0]
-            });
-            let (phi2, phi3) = (solvers::en1991::phi2(l_phi), solvers::en1991::phi3(l_phi));
-            let limit = track.acceleration_limit();
-            // no finite filtered peak: no verdict (never a pass on -inf)
-            let verdict = azf.0.is_finite().then_some(azf.0 <= limit);
-            entry["checks"] = json!({
-                "acceleration_limit_m_s2": limit,
-                "acceleration_pass": verdict,
-                "phi2": phi2,
-                "phi3": phi3,
-                "daf_within_phi2": if daf.0.is_finite() { json!(daf.0 <= phi2) } else { Value::Null },
-                "daf_within_phi3": if daf.0.is_finite() { json!(daf.0 <= phi3) } else { Value::Null },
-            });
-            let _ = writeln!(table, "    EN 1990 A2: max filtered |az| = {:.4} m/s² (limit {limit}): {}; DAF {:.4} against Φ₂ = {phi2:.4}, Φ₃ = {phi3:.4}", azf.0, match verdict { Some(true) => "pass", Some(false) => "FAIL", None => "not evaluated (no filtered peak)" }, daf.0);
+        let mut entry = env.entry();
+        if let Some((track, l_phi)) = checks {
+            let (checked, line) = env.checks(track, l_phi);
+            entry["checks"] = checked;
+            table.push_str(&line);
         }
         pts.insert(p.clone(), entry);
+        record
+            .points
+            .push(PointRecord::peaks(p, [env.uz.0, f64::NAN, env.az.0]));
     }
-    // the resonance speeds (km/h) of a standard train's regular coach length
-    let resonance: Vec<f64> = moving_train
-        .as_deref()
-        .or_else(|| {
-            d.load.iter().find_map(|l| match l {
-                crate::deck::Load::Moving { train: Some(t), .. } => Some(t.as_str()),
-                _ => None,
-            })
-        })
-        .and_then(crate::deck::hslm)
-        .map_or(vec![], |t| {
-            let v = solvers::en1991::resonance_speeds(f1, t.coach_length, 4);
-            v.into_iter().map(|v| v * 3.6).collect()
-        });
     let entry = json!({
         "type": "speed_sweep",
         "f1_hz": f1,
         "f3_hz": f3,
         "acceleration_cutoff_hz": cutoff,
-        "resonance_speeds_kmh": resonance,
+        "resonance_speeds_kmh": resonance_kmh(d, moving_train.as_deref(), f1),
         "speeds": rows.len(),
         "speed_range_kmh": range,
         "envelope_csv": file,
         "cases_folder": format!("{name}_sweep"),
         "points": pts,
     });
-    Ok((entry, table))
+    Ok(Finished {
+        entry,
+        table,
+        warnings: vec![],
+        record,
+    })
 }
