@@ -50,7 +50,6 @@ pub(super) fn run(run: &Run, warnings: &mut Vec<String>) -> Result<Outcome, RunE
         k,
         out,
         opts,
-        name,
         ..
     } = run;
     let model = crate::deck::ModelView {
@@ -59,7 +58,6 @@ pub(super) fn run(run: &Run, warnings: &mut Vec<String>) -> Result<Outcome, RunE
         dofs,
     };
     let fail = |message: String| run.fail(message);
-    let failed = |e: (Failure, String)| run.failed(e);
 
     use crate::transient::DeckLoads;
     use solvers::transient::{System, TimeGrid};
@@ -79,20 +77,13 @@ pub(super) fn run(run: &Run, warnings: &mut Vec<String>) -> Result<Outcome, RunE
     let steps = (duration / dt).round().max(1.0) as usize;
     let mut loads = DeckLoads::with_train(d, built, dofs, *speed, moving_train.as_deref());
     warnings.extend(load_warnings(d, (*dt, *duration), &loads));
-    let file = format!("{name}_history.csv");
-    let io = |e: std::io::Error| {
-        failed((
-            Failure::Output,
-            format!("cannot write {}: {e}", out.join(&file).display()),
-        ))
-    };
     let outputs = HistoryOutputs {
         points,
         layer_points,
         every: *output_every as usize,
         cutoff_hz: *acceleration_cutoff_hz,
     };
-    let mut writer = history_writer(run, &out.join(&file), outputs, *dt).map_err(io)?;
+    let mut watch = Watchers::create(run, out, outputs, (steps, *dt))?;
     let sys = System {
         nonlinear: Some(solvers::transient::Nonlinear {
             model: &built.model,
@@ -105,17 +96,9 @@ pub(super) fn run(run: &Run, warnings: &mut Vec<String>) -> Result<Outcome, RunE
         c: &c,
     };
     let grid = TimeGrid { dt: *dt, steps };
-    let mut series = vtk_series(run, out, *output_every as usize)?;
-    let frames = series.as_ref().and_then(|s| vehicle_frames(run, s));
-    let mut progress = crate::transient::Progress::new(name, steps);
-    let mut stop = crate::interrupt::Check;
-    let mut list: Vec<&mut dyn solvers::transient::StepObserver> =
-        vec![&mut writer, &mut progress, &mut stop];
-    if let Some(s) = series.as_mut() {
-        list.push(s);
-    }
-    let mut obs = crate::transient::Observers(list);
-    let (res, vehicle, control, newton) = match (integrator, modes) {
+    let frames = watch.series.as_ref().and_then(|s| vehicle_frames(run, s));
+    let mut obs = watch.observers();
+    let integrated = match (integrator, modes) {
         (IntegratorSpec::Modal, Some(nm)) => {
             let spec = ModalSpec {
                 modes: *nm as usize,
@@ -123,8 +106,13 @@ pub(super) fn run(run: &Run, warnings: &mut Vec<String>) -> Result<Outcome, RunE
                 rayleigh: (a0, a1),
                 static_correction: *static_correction,
             };
-            let r = modal_superposition(run, &m, spec, grid, &mut loads, &mut obs)?;
-            (r, None, None, None)
+            let result = modal_superposition(run, &m, spec, grid, &mut loads, &mut obs)?;
+            DirectOutcome {
+                result,
+                vehicle: None,
+                control: None,
+                newton: None,
+            }
         }
         _ => {
             let parts = DirectParts {
@@ -143,40 +131,132 @@ pub(super) fn run(run: &Run, warnings: &mut Vec<String>) -> Result<Outcome, RunE
                 out,
                 every: *output_every as usize,
             };
-            let o = direct_integration(run, (sys, params, grid), &mut loads, &mut obs, parts)?;
-            (o.result, o.vehicle, o.control, o.newton)
+            direct_integration(run, (sys, params, grid), &mut loads, &mut obs, parts)?
         }
     };
     drop(obs);
-    let res = res.map_err(|e| failed(transient_failure(built, dofs, e)));
-    let (mut peaks, layer_peaks) = writer.finish().map_err(io)?;
+    let ended = Ended {
+        out,
+        restart: (ckpt, streams),
+        spectra: *spectra,
+        daf: daf.then_some(points.as_slice()),
+    };
+    let result = complete(run, watch, integrated, ended, &mut loads)?;
+    if let Some(v) = &result.vehicle {
+        warnings.extend(contact_warning(v, steps));
+    }
+    Ok(Outcome::Transient(Box::new(result)))
+}
+
+/// The observers of a run's steps: the history writer, the progress line, the Ctrl-C
+/// check and the VTK series (when asked for); with the history file's name, the step
+/// count and Δt (s).
+struct Watchers {
+    writer: crate::transient::HistoryWriter,
+    progress: crate::transient::Progress,
+    stop: crate::interrupt::Check,
+    series: Option<crate::vtk::Series>,
+    file: String,
+    grid: (usize, f64),
+}
+
+impl Watchers {
+    /// The observers of a run of `steps` steps of `dt` (s), writing into `out`.
+    fn create(
+        run: &Run,
+        out: &std::path::Path,
+        outputs: HistoryOutputs,
+        (steps, dt): (usize, f64),
+    ) -> Result<Self, RunError> {
+        let file = format!("{}_history.csv", run.name);
+        let every = outputs.every;
+        let writer = history_writer(run, &out.join(&file), outputs, dt)
+            .map_err(|e| history_failed(run, out, &file, e))?;
+        Ok(Watchers {
+            writer,
+            progress: crate::transient::Progress::new(&run.name, steps),
+            stop: crate::interrupt::Check,
+            series: vtk_series(run, out, every)?,
+            file,
+            grid: (steps, dt),
+        })
+    }
+
+    /// The observers, each called after every step.
+    fn observers(&mut self) -> crate::transient::Observers<'_> {
+        let mut list: Vec<&mut dyn solvers::transient::StepObserver> =
+            vec![&mut self.writer, &mut self.progress, &mut self.stop];
+        if let Some(s) = self.series.as_mut() {
+            list.push(s);
+        }
+        crate::transient::Observers(list)
+    }
+}
+
+/// A failure to write the history file `file` in `out`.
+fn history_failed(run: &Run, out: &std::path::Path, file: &str, e: std::io::Error) -> RunError {
+    run.failed((
+        Failure::Output,
+        format!("cannot write {}: {e}", out.join(file).display()),
+    ))
+}
+
+/// What is done once the steps end in the output folder: the checkpoint and the streams set aside for a
+/// restart (dropped when the run completed), whether to write the amplitude spectra, and
+/// the output points of the quasi-static reference of the DAF, when asked for.
+struct Ended<'a> {
+    out: &'a std::path::Path,
+    restart: (std::path::PathBuf, [String; 4]),
+    spectra: bool,
+    daf: Option<&'a [crate::deck::PointSpec]>,
+}
+
+/// The result of a run whose steps ended: the history closed (valid up to its last step
+/// also when the integration failed, whose error then comes back); for a completed run
+/// no checkpoint left, the spectra and the quasi-static peaks.
+fn complete(
+    run: &Run,
+    watch: Watchers,
+    integrated: DirectOutcome,
+    ended: Ended,
+    loads: &mut crate::transient::DeckLoads,
+) -> Result<TransientResult, RunError> {
+    let out = ended.out;
+    let res = integrated
+        .result
+        .map_err(|e| run.failed(transient_failure(&run.built, &run.dofs, e)));
+    let Watchers { writer, file, .. } = watch;
+    let (steps, dt) = watch.grid;
+    let (mut peaks, layer_peaks) = writer
+        .finish()
+        .map_err(|e| history_failed(run, out, &file, e))?;
     res?;
     // complete: no restart needed, nothing left aside
+    let (ckpt, streams) = ended.restart;
     let _ = std::fs::remove_file(&ckpt);
     for f in &streams {
         crate::stream::drop_aside(&out.join(f));
     }
-    let spectra = match spectra {
-        true => Some(crate::spectrum::write(out, name, &out.join(&file)).map_err(fail)?),
+    let spectra = match ended.spectra {
+        true => Some(
+            crate::spectrum::write(out, &run.name, &out.join(&file)).map_err(|e| run.fail(e))?,
+        ),
         false => None,
     };
-    if *daf {
-        quasi_static_peaks(run, points, &mut loads, (steps, *dt), &mut peaks)?;
+    if let Some(points) = ended.daf {
+        quasi_static_peaks(run, points, loads, (steps, dt), &mut peaks)?;
     }
-    if let Some(v) = &vehicle {
-        warnings.extend(contact_warning(v, steps));
-    }
-    Ok(Outcome::Transient(Box::new(TransientResult {
+    Ok(TransientResult {
         steps,
-        dt: *dt,
+        dt,
         history_csv: file,
         peaks,
         layer_peaks,
-        vehicle,
-        control,
+        vehicle: integrated.vehicle,
+        control: integrated.control,
         spectra,
-        newton,
-    })))
+        newton: integrated.newton,
+    })
 }
 
 /// Modal superposition needs proportional damping: a model with element dashpots is
