@@ -335,6 +335,8 @@ pub struct RunOptions {
     pub restart: bool,
     /// SHA-256 of the deck text (hex): checkpoints carry it and a restart checks it.
     pub deck_hash: String,
+    /// Plausibility warnings are errors (`vbi run --strict`).
+    pub strict: bool,
 }
 
 /// Runs one analysis of a validated deck; transient histories are streamed into `out`.

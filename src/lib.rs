@@ -10,6 +10,7 @@ pub mod bench;
 pub mod checkpoint;
 pub mod control;
 pub mod deck;
+pub mod diagnostics;
 pub mod files;
 pub mod interrupt;
 pub mod lateral;

@@ -49,6 +49,10 @@ enum Cmd {
         /// analyses run in shard 1 only. `vbi merge` combines the shards' folders.
         #[arg(long, value_name = "I/N", value_parser = parse_shard)]
         shard: Option<(usize, usize)>,
+        /// Treat the plausibility warnings (docs/diagnostics.md) as errors: an analysis
+        /// that warns is recorded as failed (exit status 9), its files kept.
+        #[arg(long)]
+        strict: bool,
     },
     /// Combine the output folders of `vbi run --shard I/N` (one per shard) into the
     /// folder of the unsharded run: the same summary.json and envelope CSVs.
@@ -154,6 +158,8 @@ const EXIT_DECK: u8 = 2;
 const EXIT_SOLVE: u8 = 3;
 const EXIT_IO: u8 = 4;
 const EXIT_VERIFY: u8 = 5;
+/// `vbi run --strict`: an analysis gave implausible results.
+const EXIT_IMPLAUSIBLE: u8 = 9;
 
 /// The exit status of a failed analysis, by class.
 fn exit_status(kind: analysis::Failure) -> u8 {
@@ -190,6 +196,7 @@ fn main() -> ExitCode {
             checkpoint_every,
             restart,
             shard,
+            strict,
         } => run(
             &deck,
             &out,
@@ -197,6 +204,7 @@ fn main() -> ExitCode {
                 checkpoint_every: checkpoint_every.map(|n| n as usize),
                 restart,
                 deck_hash: String::new(),
+                strict,
             },
             shard,
         ),
@@ -458,11 +466,22 @@ fn run_analyses(d: &deck::Deck, place: Place, opts: &analysis::RunOptions) -> An
             Ok(f) => {
                 // a closed stdout (vbi run ... | head) must not abort the run
                 let _ = std::io::stdout().write_all(f.table.as_bytes());
+                let what = if opts.strict { "error" } else { "warning" };
                 for w in &f.warnings {
                     let w = deck::compact_numbers(w);
-                    eprintln!("warning: analysis \"{name}\": {w}");
+                    eprintln!("{what}: analysis \"{name}\": {w}");
                 }
-                done.analyses.insert(name.clone(), f.entry);
+                let mut entry = f.entry;
+                if opts.strict && !f.warnings.is_empty() {
+                    // its results stay (files and entry): the warnings make it fail
+                    let listed = f.warnings.join("; ");
+                    entry["error"] = serde_json::json!(format!(
+                        "implausible results (--strict): {}",
+                        deck::compact_numbers(&listed)
+                    ));
+                    done.code = ExitCode::from(EXIT_IMPLAUSIBLE);
+                }
+                done.analyses.insert(name.clone(), entry);
                 done.records.insert(name.clone(), f.record);
                 done.ran.push(vbi::report::Ran {
                     name,

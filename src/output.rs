@@ -384,9 +384,13 @@ pub fn table(r: &AnalysisResult) -> String {
                 s.push('\n');
             }
             if let Some(v) = &tr.vehicle {
-                let amax = v.bodies.iter().map(|b| b.1).fold(0.0, f64::max);
-                let pmin = v.contacts.iter().map(|c| c.3).fold(f64::INFINITY, f64::min);
-                let pmax = v.contacts.iter().map(|c| c.2).fold(0.0, f64::max);
+                let amax = v.bodies.iter().map(|b| b.az_abs_max).fold(0.0, f64::max);
+                let pmin = v
+                    .contacts
+                    .iter()
+                    .map(|c| c.min_n)
+                    .fold(f64::INFINITY, f64::min);
+                let pmax = v.contacts.iter().map(|c| c.max.value).fold(0.0, f64::max);
                 let _ = writeln!(
                     s,
                     "  vehicles: {} DOFs, contact force {:.4e}..{:.4e} N, max |body az| = {:.4e} m/s², contact iterations ≤ {}{}",
@@ -435,17 +439,27 @@ fn vehicle_entry(v: &crate::train::VehicleResult) -> Value {
     let contacts: Map<String, Value> = v
         .contacts
         .iter()
-        .map(|(n, p0, hi, lo)| {
-            (
-                n.clone(),
-                json!({"static_N": num(*p0), "max_N": num(*hi), "min_N": num(*lo)}),
-            )
+        .map(|c| {
+            let mut e = json!({
+                "static_N": num(c.static_n), "max_N": num(c.max.value), "min_N": num(c.min_n),
+                "t_at_max_s": num(c.max.t), "x_at_max_m": num(c.max.x),
+            });
+            if let Some(s) = c.longest_loss {
+                e["longest_loss_of_contact"] =
+                    json!({"duration_s": s.duration, "t_s": s.t, "x_m": s.x});
+            }
+            (c.name.clone(), e)
         })
         .collect();
     let bodies: Map<String, Value> = v
         .bodies
         .iter()
-        .map(|(n, a)| (n.clone(), json!({"az_abs_max_m_s2": num(*a)})))
+        .map(|b| {
+            (
+                b.name.clone(),
+                json!({"az_abs_max_m_s2": num(b.az_abs_max), "t_at_max_s": b.t}),
+            )
+        })
         .collect();
     let suspensions: Map<String, Value> = v
         .suspensions
@@ -461,7 +475,7 @@ fn vehicle_entry(v: &crate::train::VehicleResult) -> Value {
     let mut entry = json!({
         "history_csv": v.csv,
         "dofs": v.dofs,
-        "az_abs_max_m_s2": num(v.bodies.iter().map(|b| b.1).fold(0.0, f64::max)),
+        "az_abs_max_m_s2": num(v.bodies.iter().map(|b| b.az_abs_max).fold(0.0, f64::max)),
         "contacts": contacts,
         "bodies": bodies,
         "suspensions": suspensions,

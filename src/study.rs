@@ -517,7 +517,7 @@ fn moving_load_check(
         .ok_or("the analysis ran no trains")?
         .contacts
         .iter()
-        .map(|c| c.1)
+        .map(|c| c.static_n)
         .collect();
     let fleet = vehicle::Fleet::new(&d.parts.trains(&trains, speed)).map_err(|e| e.to_string())?;
     let loaded = moving_loads(d, variant()?, name, (&fleet, &statics))?;

@@ -78,9 +78,13 @@ impl AnalysisType for SpeedSweep {
             unreachable!("a speed sweep is a transient analysis with speeds_kmh")
         };
         let (d, out) = (ctx.deck, ctx.out);
-        let (cases, model) = run_cases(d, a, *range, out, ctx.shard)?;
-        match ctx.shard {
-            Some((i, n)) => Ok(Finished {
+        let Cases {
+            rows: cases,
+            warnings,
+            model,
+        } = run_cases(d, a, *range, out, ctx.shard)?;
+        let mut f = match ctx.shard {
+            Some((i, n)) => Finished {
                 entry: json!({
                     "type": "speed_sweep_shard",
                     "shard": [i, n],
@@ -93,9 +97,12 @@ impl AnalysisType for SpeedSweep {
                 ),
                 warnings: vec![],
                 record: Record::default(),
-            }),
-            None => envelope(d, a, *range, out, cases, model),
-        }
+            },
+            None => envelope(d, a, *range, out, cases, model)?,
+        };
+        f.entry["warnings"] = json!(warnings);
+        f.warnings = warnings;
+        Ok(f)
     }
 
     fn sharded(&self) -> bool {
@@ -136,7 +143,14 @@ pub fn merge(
         )));
     }
     let model = model_frequencies(d, a)?;
-    envelope(d, a, range, out, cases, model)
+    let mut f = envelope(d, a, range, out, cases, model)?;
+    f.warnings = shards
+        .iter()
+        .flat_map(|e| e["warnings"].as_array().into_iter().flatten())
+        .filter_map(|w| w.as_str().map(String::from))
+        .collect();
+    f.entry["warnings"] = json!(f.warnings);
+    Ok(f)
 }
 
 /// The model's f₁ and f₃ (Hz): the EN 1990 A2.4.4.2.1 cut-off and the resonance speeds.
@@ -162,14 +176,23 @@ fn model_frequencies(d: &Deck, a: &Analysis) -> Result<(f64, f64), RunError> {
     Ok((f[0], f[f.len() - 1]))
 }
 
-/// Runs the cases of a sweep in parallel (those of the shard); with f₁, f₃ (Hz).
+/// The cases a sweep ran, their warnings (each naming its speed) and the model's f₁, f₃
+/// (Hz).
+struct Cases {
+    rows: Vec<Case>,
+    warnings: Vec<String>,
+    model: (f64, f64),
+}
+
+/// Runs the cases of a sweep in parallel (those of the shard); with their warnings (each
+/// naming its speed) and f₁, f₃ (Hz).
 fn run_cases(
     d: &Deck,
     a: &Analysis,
     range: [f64; 3],
     out: &Path,
     shard: Option<(usize, usize)>,
-) -> Result<(Vec<Case>, (f64, f64)), RunError> {
+) -> Result<Cases, RunError> {
     let name = a.name().to_string();
     let failed = |kind: Failure, message: String| RunError {
         analysis: name.clone(),
@@ -214,7 +237,7 @@ fn run_cases(
             )));
         }
     }
-    let results: Vec<Result<Case, RunError>> = kmh
+    let results: Vec<Result<(Case, Vec<String>), RunError>> = kmh
         .par_iter()
         .map(|&v| {
             let mut case = a.clone();
@@ -244,17 +267,24 @@ fn run_cases(
             .crossing_time();
             *duration += crossing;
             let r = run_one(d, &case, Some(&dir))?;
+            let warnings = r.warnings.iter().map(|w| format!("at {v} km/h: {w}"));
             match r.outcome {
-                Outcome::Transient(t) => Ok((v, t.peaks)),
+                Outcome::Transient(t) => Ok(((v, t.peaks), warnings.collect())),
                 _ => unreachable!("a transient analysis"),
             }
         })
         .collect();
-    let mut rows = Vec::new();
+    let (mut rows, mut warnings) = (Vec::new(), Vec::new());
     for r in results {
-        rows.push(r?);
+        let (case, w) = r?;
+        rows.push(case);
+        warnings.extend(w);
     }
-    Ok((rows, (f1, f3)))
+    Ok(Cases {
+        rows,
+        warnings,
+        model: (f1, f3),
+    })
 }
 
 /// The envelope CSV: per speed, every point's peak |uz|, |az|, filtered |az| and DAF.

@@ -69,15 +69,19 @@ fn irregularity(
     }
 }
 
+mod peaks;
+pub use peaks::{BodyPeak, ContactPeaks, Extreme, Spell};
+
 /// Peaks of the vehicle outputs over a run.
 #[derive(Clone, Debug, PartialEq)]
 pub struct VehicleResult {
     /// The vehicle history CSV (file name in the output folder).
     pub csv: String,
-    /// Per contact: name, static force, largest and smallest force (N, up on the wheel).
-    pub contacts: Vec<(String, f64, f64, f64)>,
-    /// Per body: name and largest |vertical acceleration| (m/s²).
-    pub bodies: Vec<(String, f64)>,
+    /// Per contact: the static, largest and smallest force (N, up on the wheel) and
+    /// the longest spell without contact.
+    pub contacts: Vec<ContactPeaks>,
+    /// Per body: the largest |vertical acceleration| (m/s²) and its time.
+    pub bodies: Vec<BodyPeak>,
     /// Per suspension: name and largest |force| (N).
     pub suspensions: Vec<(String, f64)>,
     /// The contact iterations.
@@ -142,6 +146,8 @@ pub struct TrackCoupling {
     vz: Vec<f64>,
     az: Vec<f64>,
     fs: Vec<f64>,
+    /// The time of the last recorded step (s).
+    t: f64,
     result: VehicleResult,
 }
 
@@ -229,11 +235,16 @@ fn history_header(fleet: &Fleet) -> String {
 fn empty_result(fleet: &Fleet, csv: String) -> VehicleResult {
     VehicleResult {
         csv,
-        contacts: fleet
-            .contact_names()
-            .map(|n| (n.to_string(), 0.0, f64::NEG_INFINITY, f64::INFINITY))
+        contacts: fleet.contact_names().map(ContactPeaks::new).collect(),
+        bodies: fleet
+            .body_names()
+            .map(|n| BodyPeak {
+                name: n.to_string(),
+                car_body: fleet.car_body_names().any(|c| c == n),
+                az_abs_max: 0.0,
+                t: 0.0,
+            })
             .collect(),
-        bodies: fleet.body_names().map(|n| (n.to_string(), 0.0)).collect(),
         suspensions: fleet
             .suspension_names()
             .map(|n| (n.to_string(), 0.0))
@@ -292,6 +303,7 @@ impl TrackCoupling {
             vz: vec![0.0; nb],
             az: vec![0.0; nb],
             fs: vec![0.0; ns],
+            t: 0.0,
             result,
         })
     }
@@ -302,21 +314,20 @@ impl TrackCoupling {
             .fleet()
             .body_motion(&mut self.z, &mut self.vz, &mut self.az);
         self.on_track.fleet().suspension_forces(&mut self.fs);
-        for (c, &p) in self
+        let fleet = self.on_track.fleet();
+        for (j, (c, &p)) in self
             .result
             .contacts
             .iter_mut()
-            .zip(self.on_track.fleet().forces())
+            .zip(fleet.forces())
+            .enumerate()
         {
-            if step == 0 {
-                c.1 = p;
-            }
-            c.2 = c.2.max(p);
-            c.3 = c.3.min(p);
+            c.record(step, t, fleet.contact_x(j, t), p);
         }
         for (b, &a) in self.result.bodies.iter_mut().zip(&self.az) {
-            b.1 = b.1.max(a.abs());
+            b.record(t, a);
         }
+        self.t = t;
         for (s, &f) in self.result.suspensions.iter_mut().zip(&self.fs) {
             s.1 = s.1.max(f.abs());
         }
@@ -334,7 +345,7 @@ impl TrackCoupling {
             for ((pk, (h, q)), c) in l.peaks.iter_mut().zip(forces).zip(&self.result.contacts) {
                 pk.0 = pk.0.max(h.abs());
                 // the quotient of a wheel carrying at least a tenth of its static load
-                if *q > 0.1 * c.1 {
+                if *q > 0.1 * c.static_n {
                     pk.1 = pk.1.max(h.abs() / q);
                 }
             }
@@ -398,6 +409,9 @@ impl TrackCoupling {
     /// index (read back from the CSV, sampled every `every` steps).
     pub fn finish(mut self) -> std::io::Result<VehicleResult> {
         self.out.flush()?;
+        for c in &mut self.result.contacts {
+            c.close(self.t);
+        }
         self.result.stats = self.on_track.fleet().stats().clone();
         if let Some(l) = &self.lateral {
             self.result.lateral = self
@@ -481,10 +495,10 @@ impl PointCoupling for TrackCoupling {
             }
         }
         for c in &self.result.contacts {
-            w.f64s(&[c.1, c.2, c.3]);
+            c.save(w);
         }
         for b in &self.result.bodies {
-            w.f64(b.1);
+            w.f64s(&[b.az_abs_max, b.t]);
         }
         for x in &self.result.suspensions {
             w.f64(x.1);
@@ -504,12 +518,12 @@ impl PointCoupling for TrackCoupling {
             }
         }
         for c in &mut self.result.contacts {
-            let mut x = [0.0; 3];
-            r.f64s_into(&mut x)?;
-            (c.1, c.2, c.3) = (x[0], x[1], x[2]);
+            c.restore(r)?;
         }
         for b in &mut self.result.bodies {
-            b.1 = r.f64()?;
+            let mut x = [0.0; 2];
+            r.f64s_into(&mut x)?;
+            (b.az_abs_max, b.t) = (x[0], x[1]);
         }
         for x in &mut self.result.suspensions {
             x.1 = r.f64()?;

@@ -76,7 +76,8 @@ pub(super) fn run(run: &Run, warnings: &mut Vec<String>) -> Result<Outcome, RunE
     }
     let steps = (duration / dt).round().max(1.0) as usize;
     let mut loads = DeckLoads::with_train(d, built, dofs, *speed, moving_train.as_deref());
-    warnings.extend(load_warnings(d, (*dt, *duration), &loads));
+    warnings.extend(load_warnings(d, (*dt, *duration), &loads, *daf));
+    warnings.extend(unused_keys(run.a));
     let outputs = HistoryOutputs {
         points,
         layer_points,
@@ -144,6 +145,8 @@ pub(super) fn run(run: &Run, warnings: &mut Vec<String>) -> Result<Outcome, RunE
     let result = complete(run, watch, integrated, ended, &mut loads)?;
     if let Some(v) = &result.vehicle {
         warnings.extend(contact_warning(v, steps));
+        let ends = rail_ends(run);
+        warnings.extend(crate::diagnostics::train_warnings(v, &ends, &d.diagnostics));
     }
     Ok(Outcome::Transient(Box::new(result)))
 }
@@ -259,6 +262,60 @@ fn complete(
     })
 }
 
+/// The ends of the track's rails where the rigid track begins, with the rail's static
+/// compliance there (the vertical deflection under a unit force, from K; zero where the
+/// end's uz is fixed). None when K cannot be factored (a structure held by its mass
+/// alone): no compliance to judge.
+fn rail_ends(run: &Run) -> Vec<crate::diagnostics::RailEnd> {
+    use fe_core::{Dof, NodeDof};
+    let Some(track) = run.d.track.as_ref() else {
+        return vec![];
+    };
+    let mut ends = Vec::new();
+    for &r in &track.rail_ids {
+        let b = &run.built.beams[r];
+        for (end, s, rigid) in [
+            ("start", 0, track.rigid_before),
+            ("end", b.nodes.len() - 1, track.rigid_after),
+        ] {
+            if rigid > 0.0 {
+                let eq = run.dofs.eq(NodeDof::new(b.nodes[s], Dof::Uz));
+                ends.push((b.name.clone(), end, b.mesh.x[s], eq));
+            }
+        }
+    }
+    let mut fac = ends
+        .iter()
+        .any(|e| e.3.is_some())
+        .then(|| {
+            let mut fac = solvers::SymmetricFactor::analyze(run.k.symbolic()).ok()?;
+            fac.factor(run.k.as_ref()).ok()?;
+            Some(fac)
+        })
+        .flatten();
+    let n = run.dofs.n_eq();
+    let mut compliance = |eq: usize| {
+        let fac = fac.as_mut()?;
+        let mut u = vec![0.0; n];
+        u[eq] = 1.0;
+        fac.solve_in_place(faer::MatMut::from_column_major_slice_mut(&mut u, n, 1));
+        Some(u[eq])
+    };
+    ends.into_iter()
+        .filter_map(|(rail, end, x, eq)| {
+            Some(crate::diagnostics::RailEnd {
+                rail,
+                end,
+                x,
+                compliance: match eq {
+                    Some(eq) => compliance(eq)?,
+                    None => 0.0,
+                },
+            })
+        })
+        .collect()
+}
+
 /// Modal superposition needs proportional damping: a model with element dashpots is
 /// refused.
 fn no_element_dashpots(run: &Run) -> Result<(), RunError> {
@@ -277,15 +334,62 @@ fn load_warnings(
     d: &crate::deck::Deck,
     (dt, duration): (f64, f64),
     loads: &crate::transient::DeckLoads,
+    daf: bool,
 ) -> Vec<String> {
     let mut w = sampling_warnings(d, dt, loads);
-    if loads.has_moving() && loads.crossing_time() > duration + 0.5 * dt {
+    let left = loads.crossing_time();
+    if loads.has_moving() && left > duration + 0.5 * dt {
         w.push(format!(
-            "the moving loads leave the structure at t = {:.4} s, after the end of the run ({duration} s)",
-            loads.crossing_time()
+            "the moving loads leave the structure at t = {left:.4} s, after the end of the run ({duration} s){}; run to duration ≥ {left:.4} s",
+            if daf {
+                ": the peaks and the DAF are those of a crossing cut short, not of the crossing"
+            } else {
+                ": the peaks are those of a crossing cut short"
+            }
         ));
     }
     w
+}
+
+/// The keys of a transient analysis that its integrator does not read: each named
+/// (they would otherwise be ignored in silence).
+fn unused_keys(a: &Analysis) -> Vec<String> {
+    let Analysis::Transient {
+        integrator,
+        modes,
+        modal_damping,
+        static_correction,
+        beta,
+        gamma,
+        alpha,
+        rho_inf,
+        ..
+    } = a
+    else {
+        return vec![];
+    };
+    use IntegratorSpec::{GeneralizedAlpha, Hht, Modal, Newmark};
+    let applies: [(&str, bool, &[IntegratorSpec]); 7] = [
+        ("beta", beta.is_some(), &[Newmark, Modal]),
+        ("gamma", gamma.is_some(), &[Newmark, Modal]),
+        ("alpha", alpha.is_some(), &[Hht]),
+        ("rho_inf", rho_inf.is_some(), &[GeneralizedAlpha]),
+        ("modes", modes.is_some(), &[Modal]),
+        ("modal_damping", modal_damping.is_some(), &[Modal]),
+        ("static_correction", *static_correction, &[Modal]),
+    ];
+    applies
+        .iter()
+        .filter(|(_, given, members)| *given && !members.contains(integrator))
+        .map(|(key, _, members)| {
+            let names: Vec<&str> = members.iter().map(|m| m.name()).collect();
+            format!(
+                "`{key}` does not apply to integrator = \"{}\" (only to {}): it is ignored; remove it or choose that integrator",
+                integrator.name(),
+                names.join(", ")
+            )
+        })
+        .collect()
 }
 
 /// What the history CSV records: the output points, the layer points, every how many

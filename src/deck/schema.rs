@@ -62,6 +62,10 @@ pub struct Deck {
     /// Bogies for the hunting analysis (the CRH5 bogie of seed Table 6-4 by default).
     #[serde(default)]
     pub bogie: Vec<BogieSpec>,
+    /// The limits of the plausibility diagnostics: results beyond them are warned of
+    /// (errors under `vbi run --strict`).
+    #[serde(default)]
+    pub diagnostics: DiagnosticsSpec,
     /// The folder of the deck file (relative paths in the deck start here).
     #[serde(skip)]
     pub dir: std::path::PathBuf,
@@ -595,6 +599,18 @@ pub enum IntegratorSpec {
     /// Modal superposition with exact integration of each mode over a step
     /// (piecewise-linear load); needs `modes`.
     Modal,
+}
+
+impl IntegratorSpec {
+    /// The deck's name of the integrator.
+    pub fn name(self) -> &'static str {
+        match self {
+            IntegratorSpec::Newmark => "newmark",
+            IntegratorSpec::Hht => "hht",
+            IntegratorSpec::GeneralizedAlpha => "generalized_alpha",
+            IntegratorSpec::Modal => "modal",
+        }
+    }
 }
 
 /// Rayleigh damping C += a₀M + a₁K, given directly or by two frequencies and ratios.
@@ -1343,6 +1359,44 @@ pub enum Change {
     Down,
     /// Larger.
     Up,
+}
+
+/// The limits of the plausibility diagnostics of a run (`[diagnostics]`). Beyond them a
+/// result is physically implausible for a railway vehicle on a bridge: a warning names
+/// the quantity, where and when, the limit and what to do (`vbi run --strict` makes it
+/// an error). The defaults are generous, so that a sound model does not warn.
+#[derive(Clone, Debug, Deserialize, PartialEq)]
+#[serde(deny_unknown_fields, default)]
+pub struct DiagnosticsSpec {
+    /// A wheel's contact force above this multiple of its static force (–), default 3
+    /// (running-safety limits on the dynamic wheel force are of the order of twice the
+    /// static force: three times is an impact).
+    pub wheel_force_ratio: f64,
+    /// A wheel without contact longer than this (s), default 0.02 s: at 100 m/s the
+    /// wheel flies 2 m.
+    pub contact_loss_s: f64,
+    /// A car body's |vertical acceleration| above this (m/s²), default 9.81 m/s² (1 g:
+    /// the body would leave its secondary suspension; ride limits are about 1 m/s²).
+    pub car_body_az: f64,
+    /// A bogie's or wheelset's |vertical acceleration| above this (m/s²), default
+    /// 981 m/s² (100 g, beyond the axle-box accelerations measured at rail joints).
+    pub running_gear_az: f64,
+    /// The rail's static deflection under the static wheel load at a rail end where the
+    /// rigid track begins (m), default 0.5 mm: above it the wheels meet a step in the
+    /// support stiffness (the rigid track does not deflect).
+    pub support_step: f64,
+}
+
+impl Default for DiagnosticsSpec {
+    fn default() -> Self {
+        DiagnosticsSpec {
+            wheel_force_ratio: 3.0,
+            contact_loss_s: 0.02,
+            car_body_az: 9.81,
+            running_gear_az: 981.0,
+            support_step: 5e-4,
+        }
+    }
 }
 
 /// A response quantity at an output point: its peak |·| over the run.

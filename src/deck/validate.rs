@@ -18,6 +18,16 @@ mod vehicles;
 mod wheelsets;
 pub(crate) use vehicles::{read_axles, read_profile, vehicle_length};
 
+/// The diagnostics' limits: each positive.
+fn diagnostics(c: &mut Checker, l: &DiagnosticsSpec) {
+    let key = |k: &str| KeyPath::default().key("diagnostics").key(k);
+    c.positive(key("wheel_force_ratio"), l.wheel_force_ratio, "–");
+    c.positive(key("contact_loss_s"), l.contact_loss_s, "s");
+    c.positive(key("car_body_az"), l.car_body_az, "m/s²");
+    c.positive(key("running_gear_az"), l.running_gear_az, "m/s²");
+    c.positive(key("support_step"), l.support_step, "m");
+}
+
 /// Relative tolerance for "x is at a node" and "beams have equal length".
 pub(super) const GEOM_TOL: f64 = 1e-9;
 
@@ -343,6 +353,7 @@ pub(super) fn validate(d: &Deck, loc: &Locator) -> Vec<Issue> {
     vehicles::check(&mut c, d, &beams.meshes);
     controllers::check(&mut c, d);
     study::check(&mut c, d);
+    diagnostics(&mut c, &d.diagnostics);
     theory::check(&mut c, d);
     if let Some(n) = d.output.as_ref().and_then(|o| o.vtk_every) {
         if n < 1 {
