@@ -25,11 +25,16 @@ pub struct RailEnd {
 /// be caused by it.
 const NEAR_STEP: f64 = 2.0;
 
-/// The warnings on a train run: rail ends that meet the rigid track with a step in
-/// support stiffness, wheel forces above `wheel_force_ratio` × static, spells without
-/// contact longer than `contact_loss_s`, body accelerations above `car_body_az` (car
-/// bodies) or `running_gear_az` (bogies, wheelsets).
-pub fn train_warnings(v: &VehicleResult, ends: &[RailEnd], l: &DiagnosticsSpec) -> Vec<String> {
+/// The warnings on a train run of time step `dt` (s): rail ends that meet the rigid
+/// track with a step in support stiffness, wheel forces above `wheel_force_ratio` ×
+/// static, spells without contact longer than `contact_loss_s`, a time step too coarse
+/// for the wheels' bounce on their contact springs, body accelerations above
+/// `car_body_az` (car bodies) or `running_gear_az` (bogies, wheelsets).
+pub fn train_warnings(
+    v: &VehicleResult,
+    ends: &[RailEnd],
+    (l, dt): (&DiagnosticsSpec, f64),
+) -> Vec<String> {
     let q0 = v.contacts.iter().map(|c| c.static_n).fold(0.0, f64::max);
     let steps: Vec<&RailEnd> = ends
         .iter()
@@ -38,6 +43,7 @@ pub fn train_warnings(v: &VehicleResult, ends: &[RailEnd], l: &DiagnosticsSpec) 
     let mut w: Vec<String> = steps.iter().map(|e| support_step(e, q0, l)).collect();
     w.extend(wheel_force(v, &steps, l));
     w.extend(contact_loss(v, l));
+    w.extend(bounce_resolution(v, dt));
     for car_body in [true, false] {
         w.extend(body_acceleration(v, car_body, l));
     }
@@ -131,4 +137,23 @@ fn body_acceleration(v: &VehicleResult, car_body: bool, l: &DiagnosticsSpec) -> 
         b.az_abs_max,
         b.t
     ))
+}
+
+/// Fewest time steps per period of the vehicles' highest frequency on their contact
+/// springs below which the contact forces are not resolved.
+const STEPS_PER_BOUNCE: f64 = 10.0;
+
+/// A time step `dt` (s) that gives the wheels' bounce on their contact springs (the
+/// vehicles' highest frequency on rigid rails) fewer than [`STEPS_PER_BOUNCE`] steps per
+/// period.
+fn bounce_resolution(v: &VehicleResult, dt: f64) -> Option<String> {
+    let w = v.bounce_omega?;
+    let steps = std::f64::consts::TAU / (w * dt);
+    (steps < STEPS_PER_BOUNCE).then(|| {
+        format!(
+            "time step: the vehicles' highest frequency on their contact springs (the wheels' bounce, {:.4} Hz) gets {steps:.3} steps of dt = {dt} s per period (fewer than {STEPS_PER_BOUNCE}): the wheel–rail forces are not resolved (a dissipative integrator filters them out); use dt ≤ {:.3e} s",
+            w / std::f64::consts::TAU,
+            std::f64::consts::TAU / (w * STEPS_PER_BOUNCE)
+        )
+    })
 }

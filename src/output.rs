@@ -479,6 +479,7 @@ fn vehicle_entry(v: &crate::train::VehicleResult) -> Value {
         "contacts": contacts,
         "bodies": bodies,
         "suspensions": suspensions,
+        "bounce_freq_hz": v.bounce_omega.map(|w| num(w / std::f64::consts::TAU)),
         "contact_iterations_max": v.stats.iterations_max,
         "contact_last_correction_max": num(v.stats.last_correction_max),
         "first_lift_off": lift(&v.stats.first_lift_off),

@@ -234,25 +234,26 @@ fn convergence(
     Ok(entries)
 }
 
+/// The transient analysis `name` of deck `v`, to change.
+fn transient_mut<'a>(v: &'a mut Deck, name: &str) -> Result<&'a mut Analysis, String> {
+    v.analysis
+        .iter_mut()
+        .find(|a| matches!(a, Analysis::Transient { name: n, .. } if n == name))
+        .ok_or_else(|| format!("no transient analysis \"{name}\""))
+}
+
 /// Halves the analysis' Δt (doubling `output_every`); returns (old Δt, new Δt) in s.
 fn refine(v: &mut Deck, name: &str) -> Result<(f64, f64), String> {
-    for a in &mut v.analysis {
-        if let Analysis::Transient {
-            name: n,
-            dt,
-            output_every,
-            ..
-        } = a
-        {
-            if n == name {
-                let old = *dt;
-                *dt /= 2.0;
-                *output_every *= 2;
-                return Ok((old, *dt));
-            }
-        }
-    }
-    Err(format!("no transient analysis \"{name}\""))
+    let Analysis::Transient {
+        dt, output_every, ..
+    } = transient_mut(v, name)?
+    else {
+        unreachable!("a transient analysis")
+    };
+    let old = *dt;
+    *dt /= 2.0;
+    *output_every *= 2;
+    Ok((old, *dt))
 }
 
 /// Runs analysis `name` of deck `v` with its outputs in `dir`: its peaks and DOFs.
@@ -464,19 +465,12 @@ fn moving_loads(
             omega: None,
         });
     }
-    for a in &mut v.analysis {
-        if let Analysis::Transient {
-            name: n,
-            trains,
-            train_ids,
-            ..
-        } = a
-        {
-            if n == name {
-                trains.clear();
-                train_ids.clear();
-            }
-        }
+    if let Analysis::Transient {
+        trains, train_ids, ..
+    } = transient_mut(&mut v, name)?
+    {
+        trains.clear();
+        train_ids.clear();
     }
     Ok(v)
 }
@@ -493,23 +487,17 @@ fn moving_load_check(
     let dir = out.join("study");
     // the coupled solution with every contact force held at its static value
     let mut held = variant()?;
-    let (trains, speed) = held
-        .analysis
-        .iter_mut()
-        .find_map(|a| match a {
-            Analysis::Transient {
-                name: n,
-                train_ids,
-                speed,
-                contact,
-                ..
-            } if n == name => {
-                *contact = Some(ContactOverride::ConstantForce);
-                Some((train_ids.clone(), *speed))
-            }
-            _ => None,
-        })
-        .ok_or_else(|| format!("no transient analysis \"{name}\""))?;
+    let Analysis::Transient {
+        train_ids,
+        speed,
+        contact,
+        ..
+    } = transient_mut(&mut held, name)?
+    else {
+        unreachable!("a transient analysis")
+    };
+    *contact = Some(ContactOverride::ConstantForce);
+    let (trains, speed) = (train_ids.clone(), *speed);
     let (coupled, _) = rerun(&held, name, &dir.join("constant_force"))?;
     let statics: Vec<f64> = coupled
         .vehicle

@@ -88,6 +88,10 @@ pub struct VehicleResult {
     pub stats: CouplingStats,
     /// Vehicle DOFs.
     pub dofs: usize,
+    /// The vehicles' highest natural frequency ω (rad/s) on rigid rails with every
+    /// contact its tangent at the static compression (the wheels' bounce on their contact
+    /// springs; `vehicle::Fleet::rigid_rail_frequencies`), when it could be computed.
+    pub bounce_omega: Option<f64>,
     /// Sperling ride index Wz (vertical) of every car body, from its acceleration
     /// history at the output rate.
     pub sperling: Vec<(String, f64)>,
@@ -251,6 +255,7 @@ fn empty_result(fleet: &Fleet, csv: String) -> VehicleResult {
             .collect(),
         stats: CouplingStats::default(),
         dofs: fleet.dofs(),
+        bounce_omega: None,
         sperling: Vec::new(),
         lateral: Vec::new(),
         bodies_lateral: Vec::new(),
@@ -460,6 +465,11 @@ impl PointCoupling for TrackCoupling {
     /// The fleet's static equilibrium, recorded as step 0.
     fn equilibrate(&mut self, w0: &[f64], s: MatRef<'_, f64>, p: &mut [f64]) -> Result<(), String> {
         self.on_track.equilibrate(w0, s, p)?;
+        self.result.bounce_omega = self
+            .on_track
+            .fleet()
+            .rigid_rail_frequencies()
+            .and_then(|w| w.last().copied());
         self.record(0, 0.0).map_err(|e| e.to_string())
     }
 
@@ -503,6 +513,7 @@ impl PointCoupling for TrackCoupling {
         for x in &self.result.suspensions {
             w.f64(x.1);
         }
+        w.f64(self.result.bounce_omega.unwrap_or(f64::NAN));
         Ok(())
     }
 
@@ -528,6 +539,7 @@ impl PointCoupling for TrackCoupling {
         for x in &mut self.result.suspensions {
             x.1 = r.f64()?;
         }
+        self.result.bounce_omega = Some(r.f64()?).filter(|w| !w.is_nan());
         Ok(())
     }
 }

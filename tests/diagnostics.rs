@@ -251,5 +251,31 @@ fn a_speed_sweep_collects_the_warnings_of_its_cases() {
             &format!("at {v} km/h: `rho_inf` does not apply to integrator = \"newmark\""),
         );
     }
-    assert!(err.contains("warning: analysis \"run\": at 36 km/h: `rho_inf`"), "{err}");
+    assert!(
+        err.contains("warning: analysis \"run\": at 36 km/h: `rho_inf`"),
+        "{err}"
+    );
+}
+
+#[test]
+fn a_time_step_too_coarse_for_the_wheels_bounce_is_named() {
+    // the CRH5 wheelsets bounce on their Hertz springs at about 205 Hz: 2 ms steps give
+    // them 2.4 steps per period (generalized-α filters them out without a word)
+    let deck = two_cars("simply_supported", "")
+        .replace("dt = 1e-4", "dt = 2e-3\nintegrator = \"generalized_alpha\"");
+    let (code, err, summary) = run_text("coarse_dt", &deck);
+    assert_eq!(code, 0, "{err}");
+    let s = summary.unwrap();
+    let hz = s["analyses"]["crossing"]["vehicle"]["bounce_freq_hz"]
+        .as_f64()
+        .unwrap();
+    assert!((200.0..210.0).contains(&hz), "{hz}");
+    let w = warnings(&s, "crossing");
+    let m = warning(
+        &w,
+        "time step: the vehicles' highest frequency on their contact springs",
+    );
+    assert!(m.contains(&format!("bounce, {hz:.4} Hz) gets")), "{m}");
+    assert!(m.contains("use dt ≤ 4.888e-4 s"), "{m}");
+    assert_eq!(w.len(), 1, "{w:#?}");
 }

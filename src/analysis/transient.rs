@@ -146,7 +146,8 @@ pub(super) fn run(run: &Run, warnings: &mut Vec<String>) -> Result<Outcome, RunE
     if let Some(v) = &result.vehicle {
         warnings.extend(contact_warning(v, steps));
         let ends = rail_ends(run);
-        warnings.extend(crate::diagnostics::train_warnings(v, &ends, &d.diagnostics));
+        let limits = (&d.diagnostics, *dt);
+        warnings.extend(crate::diagnostics::train_warnings(v, &ends, limits));
     }
     Ok(Outcome::Transient(Box::new(result)))
 }

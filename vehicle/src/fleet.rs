@@ -18,6 +18,8 @@ use crate::planar::{VehicleError, GRAVITY};
 use crate::wheel_rail::ContactTable;
 use faer::linalg::solvers::{DenseSolveCore, Solve};
 use faer::{Mat, MatRef};
+
+mod modes;
 use fe_core::{AlphaParams, StateReader, StateWriter};
 
 /// A train: identical or different cars in a row at constant speed.
