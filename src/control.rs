@@ -257,13 +257,14 @@ fn controlled_modes(
     let fe_modes = solvers::eigen::solve(k, m, solvers::eigen::ModeRequest::Lowest(highest), &opts)
         .map_err(|e| format!("the controller's modes: {e}"))?;
     let omega = fe_modes.omega();
-    let [upper, lower] = d.layer[spec.layer_id].beam_ids;
+    let layer = &d.layer[spec.layer_id];
+    let upper = layer.beam_ids.0;
     let x_ref = spec.x_ref.unwrap_or_else(|| {
         let x = &built.beams[upper].mesh.x;
         0.5 * (x[0] + x[x.len() - 1])
     });
-    let probe = |b: usize| Probe::at(built, dofs, "", (b, x_ref));
-    let (pu, pl) = (probe(upper), probe(lower));
+    let pu = Probe::at(built, dofs, "", (upper, x_ref));
+    let pl = Probe::lower_of(built, dofs, "", (layer, x_ref));
     // on–off uses no gains; any positive weights will do
     let weights = (spec.alpha.unwrap_or(1.0), spec.beta.unwrap_or(1.0));
     wanted

@@ -186,7 +186,7 @@ fn en_checks(s: &mut String, summary: &Value) {
             .is_some_and(|p| p.values().any(|v| v["checks"].is_object()))
     }) {
         let _ = writeln!(s, "\n## EN checks of the speed sweeps\n");
-        let _ = writeln!(s, "| analysis | point | max filtered \\|az\\| (m/s²) | at (km/h) | limit | acceleration | max DAF | at (km/h) | Φ₂ | DAF ≤ Φ₂ |\n|---|---|---|---|---|---|---|---|---|---|");
+        let _ = writeln!(s, "EN 1990 A2.4.4.2.1: the peak deck acceleration against its limit. EN 1991-2 6.4.6.5(3): the design uses the larger of the trains' dynamic effect and Φ α LM71 (static, from the same model); this table says which governs, it is not a pass or fail.\n\n| analysis | point | max filtered \\|az\\| (m/s²) | at (km/h) | limit | acceleration | max dynamic \\|uz\\| (m) | φ′dyn | Φ₂ α LM71 (m) | governs (Φ₂) |\n|---|---|---|---|---|---|---|---|---|---|");
         for (n, a) in &sweeps {
             for (p, v) in a["points"].as_object().into_iter().flatten() {
                 let c = &v["checks"];
@@ -194,21 +194,26 @@ fn en_checks(s: &mut String, summary: &Value) {
                     continue;
                 }
                 let yes = |b: &Value| match b.as_bool() {
-                    Some(true) => "pass",
-                    Some(false) => "FAIL",
+                    Some(true) => "within",
+                    Some(false) => "EXCEEDED",
+                    None => "–",
+                };
+                let lm71 = &c["lm71"];
+                let governs = match lm71["governs_phi2"].as_str() {
+                    Some("dynamic") => "dynamic effect",
+                    Some(_) => "LM71 × Φ₂",
                     None => "–",
                 };
                 let _ = writeln!(
                     s,
-                    "| {n} | {p} | {:.4} | {} | {} | {} | {:.4} | {} | {:.4} | {} |",
+                    "| {n} | {p} | {:.4} | {} | {} | {} | {:.4e} | {:.4} | {:.4e} | {governs} |",
                     v["az_filtered_abs_max_m_s2"].as_f64().unwrap_or(f64::NAN),
                     v["speed_at_az_filtered_max_kmh"],
                     c["acceleration_limit_m_s2"],
                     yes(&c["acceleration_pass"]),
-                    v["daf_max"].as_f64().unwrap_or(f64::NAN),
-                    v["speed_at_daf_max_kmh"],
-                    c["phi2"].as_f64().unwrap_or(f64::NAN),
-                    yes(&c["daf_within_phi2"]),
+                    v["uz_abs_max_m"].as_f64().unwrap_or(f64::NAN),
+                    lm71["phi_dyn_prime"].as_f64().unwrap_or(f64::NAN),
+                    lm71["phi2_m"].as_f64().unwrap_or(f64::NAN),
                 );
             }
         }

@@ -463,6 +463,7 @@ fn moving_loads(
             x0: Some(x0),
             axles: vec![0.0],
             omega: None,
+            ramp: None,
         });
     }
     if let Analysis::Transient {

@@ -11,6 +11,8 @@ use serde_json::{json, Map, Value};
 use std::fmt::Write;
 use std::path::Path;
 
+mod en_checks;
+
 /// The speeds (km/h) of a sweep [from, to, step], both ends included.
 pub fn speeds(range: [f64; 3]) -> Vec<f64> {
     let [from, to, step] = range;
@@ -366,33 +368,6 @@ impl PointEnvelope {
         }
         entry
     }
-
-    /// The EN checks of its peaks on a bridge of determinant length `l_phi` (m): the
-    /// peak deck acceleration against EN 1990 A2.4.4.2.1's limit for `track`, the DAF
-    /// against EN 1991-2 6.4.5.2's Φ₂, Φ₃; the entry and the printed line.
-    fn checks(&self, track: crate::deck::TrackKind, l_phi: f64) -> (Value, String) {
-        let (phi2, phi3) = (solvers::en1991::phi2(l_phi), solvers::en1991::phi3(l_phi));
-        let limit = track.acceleration_limit();
-        let (azf, daf) = (self.az_filtered.0, self.daf.0);
-        // no finite filtered peak: no verdict (never a pass on -inf)
-        let verdict = azf.is_finite().then_some(azf <= limit);
-        let within = |phi: f64| daf.is_finite().then_some(daf <= phi);
-        let entry = json!({
-            "acceleration_limit_m_s2": limit,
-            "acceleration_pass": verdict,
-            "phi2": phi2,
-            "phi3": phi3,
-            "daf_within_phi2": within(phi2),
-            "daf_within_phi3": within(phi3),
-        });
-        let verdict = match verdict {
-            Some(true) => "pass",
-            Some(false) => "FAIL",
-            None => "not evaluated (no filtered peak)",
-        };
-        let line = format!("    EN 1990 A2: max filtered |az| = {azf:.4} m/s² (limit {limit}): {verdict}; DAF {daf:.4} against Φ₂ = {phi2:.4}, Φ₃ = {phi3:.4}\n");
-        (entry, line)
-    }
 }
 
 /// The resonance speeds (km/h) v_i = f₁ d / i (i = 1 … 4) of the sweep's standard
@@ -425,7 +400,6 @@ fn envelope(
     let Analysis::Transient {
         checks,
         acceleration_cutoff_hz,
-        determinant_length,
         moving_train,
         ..
     } = a
@@ -441,14 +415,9 @@ fn envelope(
         kind: Failure::Output,
         message: format!("cannot write {file}: {e}"),
     })?;
-    // EN 1991-2 6.4.5.2: the determinant length, by default the first beam's span
-    let checks = checks.map(|track| {
-        let l_phi = determinant_length.unwrap_or_else(|| {
-            let b = &crate::deck::build(d, a.layers()).beams[0].mesh;
-            b.x[b.x.len() - 1] - b.x[0]
-        });
-        (track, l_phi)
-    });
+    let checks = checks
+        .map(|track| en_checks::EnChecks::new(d, a, track))
+        .transpose()?;
     let mut pts = Map::new();
     let mut record = Record::default();
     let mut table = format!(
@@ -465,8 +434,8 @@ fn envelope(
             env.uz.0, env.uz.1, env.az.0, env.az.1
         );
         let mut entry = env.entry();
-        if let Some((track, l_phi)) = checks {
-            let (checked, line) = env.checks(track, l_phi);
+        if let Some(en) = &checks {
+            let (checked, line) = en.point(i, &env);
             entry["checks"] = checked;
             table.push_str(&line);
         }

@@ -29,6 +29,16 @@ struct Moving {
     speed: f64,
     x0: f64,
     omega: Option<f64>,
+    /// The smooth start's duration T (s), if any.
+    ramp: Option<f64>,
+}
+
+/// The factor ½(1 − cos πt/T) of a smooth start over T (s), 1 after it.
+fn ramp_factor(ramp: Option<f64>, t: f64) -> f64 {
+    match ramp {
+        Some(r) if t < r => 0.5 * (1.0 - (std::f64::consts::PI * t / r).cos()),
+        _ => 1.0,
+    }
 }
 
 /// The deck's loads over the equations as functions of time.
@@ -80,6 +90,7 @@ impl DeckLoads {
                     x0,
                     axles,
                     omega,
+                    ramp,
                     ..
                 } => {
                     let b = *b;
@@ -99,6 +110,7 @@ impl DeckLoads {
                         axles,
                         speed: speed.unwrap_or(*v),
                         omega: *omega,
+                        ramp: *ramp,
                     })
                 }
                 _ => None,
@@ -135,7 +147,7 @@ impl LoadHistory for DeckLoads {
             }
         }
         for m in &self.moving {
-            let g = m.omega.map_or(1.0, |w| (w * t).sin());
+            let g = m.omega.map_or(1.0, |w| (w * t).sin()) * ramp_factor(m.ramp, t);
             for &(fz, off) in &m.axles {
                 let amp = fz * g;
                 // consistent nodal loads Nᵀ(ξ)·F of the element under the axle
@@ -168,6 +180,29 @@ impl Probe {
         Self::at(built, dofs, &p.name, (p.beam_id, p.x))
     }
 
+    /// A probe of the rigid ground (the lower side of a foundation): always zero.
+    pub fn ground(name: &str) -> Self {
+        Self {
+            name: name.to_string(),
+            eqs: [None; 4],
+            n: [0.0; 4],
+            moment: [0.0; 4],
+        }
+    }
+
+    /// The probe on the lower side of a layer at x (m): its lower beam, or the ground.
+    pub fn lower_of(
+        built: &Built,
+        dofs: &DofMap,
+        name: &str,
+        (l, x): (&crate::deck::Layer, f64),
+    ) -> Self {
+        match l.beam_ids.1 {
+            Some(b) => Self::at(built, dofs, name, (b, x)),
+            None => Self::ground(name),
+        }
+    }
+
     /// The probe `name` on the beam of deck index `b` at x (m), a point of the beam.
     pub fn at(built: &Built, dofs: &DofMap, name: &str, (b, x): (usize, f64)) -> Self {
         let mesh = &built.beams[b].mesh;
@@ -189,6 +224,16 @@ impl Probe {
             .zip(self.moment)
             .map(|(e, b)| e.map_or(0.0, |e| b * u[e]))
             .sum()
+    }
+
+    /// Adds the consistent nodal forces Nᵀ fz of a vertical point force fz (N, up) at
+    /// the probe's place to `f` (over the equations).
+    pub fn add_force(&self, fz: f64, f: &mut [f64]) {
+        for (e, n) in self.eqs.iter().zip(self.n) {
+            if let Some(e) = e {
+                f[*e] += n * fz;
+            }
+        }
     }
 
     /// The interpolated value of a vector over the equations.
@@ -214,9 +259,9 @@ pub struct LayerProbe {
 impl LayerProbe {
     /// The probe of a deck layer point (layer k and c after the analysis' overrides).
     pub fn new(d: &Deck, built: &Built, dofs: &DofMap, p: &LayerPointSpec) -> Self {
-        let [upper, lower] = d.layer[p.layer_id]
-            .beam_ids
-            .map(|b| Probe::at(built, dofs, &p.name, (b, p.x)));
+        let l = &d.layer[p.layer_id];
+        let upper = Probe::at(built, dofs, &p.name, (l.beam_ids.0, p.x));
+        let lower = Probe::lower_of(built, dofs, &p.name, (l, p.x));
         Self {
             name: p.name.clone(),
             upper,

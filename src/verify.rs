@@ -95,8 +95,11 @@ pub fn exact_model(d: &Deck, a: &Analysis) -> Result<DampedDoubleBeam, String> {
             [c0, c1],
         ))
     };
-    let (upper, l, cu) = beam(layer.beam_ids[0])?;
-    let (lower, _, cl) = beam(layer.beam_ids[1])?;
+    let (upper, l, cu) = beam(layer.beam_ids.0)?;
+    let lower_id = layer.beam_ids.1.ok_or_else(|| {
+        "vbi verify solves double beams: the layer must join two beams, not a beam and the ground".to_string()
+    })?;
+    let (lower, _, cl) = beam(lower_id)?;
     let db = DampedDoubleBeam {
         elastic: DoubleBeam {
             length: l,

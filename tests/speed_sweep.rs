@@ -116,7 +116,8 @@ fn hslm_study_reports_en_checks_and_resonance_speeds() {
         .split("[[analysis]]")
         .nth(1)
         .unwrap()
-        .replace("[150, 420, 5]", "[320, 350, 5]");
+        .replace("[150, 420, 5]", "[320, 350, 5]")
+        .replace("line_speed_kmh = 350.0", "line_speed_kmh = 290.0");
     let (s, out) = run(
         "hslm_study",
         &format!("{model}[[analysis]]{a1}\n[output]\nplots = true\n"),
@@ -138,6 +139,30 @@ fn hslm_study_reports_en_checks_and_resonance_speeds() {
     assert!((c["phi3"].as_f64().unwrap() - 1.1258).abs() < 1e-4);
     let azf = p["az_filtered_abs_max_m_s2"].as_f64().unwrap();
     assert_eq!(c["acceleration_pass"].as_bool().unwrap(), azf <= 3.5);
+    // EN 1991-2 6.4.6.5(3): LM71 (4 × 250 kN at 1.6 m, 80 kN/m beyond the 6.4 m zone)
+    // centred on the 32 m span, by hand: Σ P a(3L² − 4a²)/(48EI) over a = 15.2, 13.6 m
+    // (twice) and 2q [3L²e²/2 − e⁴]/(48EI), e = 12.8 m; EI = 3.45e11 N·m², to 1e-9
+    let (l, ei): (f64, f64) = (32.0, 3.45e11);
+    let w = |a: f64| a * (3.0 * l * l - 4.0 * a * a) / (48.0 * ei);
+    let e: f64 = 12.8;
+    let hand = 2.0 * 250e3 * (w(15.2) + w(13.6))
+        + 2.0 * 80e3 * (1.5 * l * l * e * e - e.powi(4)) / (48.0 * ei);
+    let lm = &c["lm71"];
+    let y71 = lm["static_m"].as_f64().unwrap();
+    assert!((y71 / hand - 1.0).abs() < 1e-9, "{y71} against {hand}");
+    let phi2 = c["phi2"].as_f64().unwrap();
+    assert!((lm["phi2_m"].as_f64().unwrap() / (phi2 * hand) - 1.0).abs() < 1e-9);
+    // the verdict is which effect governs, as EN words it; no pass or fail of a DAF
+    let dynamic = p["uz_abs_max_m"].as_f64().unwrap();
+    assert_eq!(lm["dynamic_m"].as_f64().unwrap(), dynamic);
+    let governs = if dynamic > phi2 * y71 {
+        "dynamic"
+    } else {
+        "lm71"
+    };
+    assert_eq!(lm["governs_phi2"], governs);
+    assert!(c.get("daf_within_phi2").is_none());
+    assert_eq!(c["line_speed_kmh"].as_f64(), Some(290.0));
     // the resonance (i = 1, 336.9 km/h) lies inside the range: the peak is next to it
     let v = p["speed_at_uz_max_kmh"].as_f64().unwrap();
     assert!((v - f1 * 18.0 * 3.6).abs() <= 5.0, "peak at {v} km/h");

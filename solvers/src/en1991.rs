@@ -36,6 +36,9 @@ pub fn resonance_speeds(n0: f64, d: f64, orders: usize) -> Vec<f64> {
     (1..=orders).map(|i| n0 * d / i as f64).collect()
 }
 
+mod lm71;
+pub use lm71::{lm71_extreme, LM71_AXLE, LM71_SPACING, LM71_UDL, LM71_ZONE_MARGIN};
+
 #[cfg(test)]
 mod tests {
     use super::*;

@@ -268,18 +268,19 @@ fn add_layers(
         let (k, c) = layers[&l.name];
         let values = LayerHandle::new(k, c);
         layer_values.push(values.clone());
-        let [up, lo] = l.beam_ids.map(|i| &beams[i]);
+        let up = &beams[l.beam_ids.0];
+        // the lower beam's nodes and element shapes, or fixed ground nodes under the
+        // upper beam's stations (any shapes: their DOFs are not equations)
+        let (lower_nodes, lo) = match l.beam_ids.1 {
+            Some(i) => (beams[i].nodes.clone(), &beams[i]),
+            None => (ground_nodes(model, up), up),
+        };
         for e in 0..up.mesh.n_elements() {
             let len = up.mesh.x[e + 1] - up.mesh.x[e];
-            let el = ElasticLayer::new(
-                [up.nodes[e], up.nodes[e + 1]],
-                [lo.nodes[e], lo.nodes[e + 1]],
-                len,
-                k,
-                c,
-            )
-            .with_shapes(&up.vertical[e].1, &lo.vertical[e].1)
-            .with_handle(&values);
+            let lower = [lower_nodes[e], lower_nodes[e + 1]];
+            let el = ElasticLayer::new([up.nodes[e], up.nodes[e + 1]], lower, len, k, c)
+                .with_shapes(&up.vertical[e].1, &lo.vertical[e].1)
+                .with_handle(&values);
             if d.space == Space::Spatial {
                 for (action, k, c) in [
                     (LayerAction::Lateral, l.ky, l.cy),
@@ -289,7 +290,7 @@ fn add_layers(
                         let lateral = ElasticLayer::acting(
                             action,
                             [up.nodes[e], up.nodes[e + 1]],
-                            [lo.nodes[e], lo.nodes[e + 1]],
+                            lower,
                             len,
                             k,
                             c,
@@ -304,16 +305,36 @@ fn add_layers(
                 overlap,
                 element: model.add_element(Box::new(el)),
                 upper: up.nodes[e],
-                lower: lo.nodes[e],
+                lower: lower[0],
                 values: values.clone(),
                 upper_nodes: [up.nodes[e], up.nodes[e + 1]],
-                lower_nodes: [lo.nodes[e], lo.nodes[e + 1]],
+                lower_nodes: lower,
                 length: len,
                 layer: li,
             });
         }
     }
     (layer_cells, layer_values)
+}
+
+/// Depth (m) of the ground points of a foundation below its beam (where VTK draws them,
+/// as for a spring to ground).
+const GROUND_DEPTH: f64 = 0.25;
+
+/// Nodes of the rigid ground under the stations of `beam`, every DOF fixed: the lower
+/// side of a layer on the ground (a Winkler foundation).
+fn ground_nodes(model: &mut Model, beam: &BeamInfo) -> Vec<NodeId> {
+    beam.mesh
+        .x
+        .iter()
+        .map(|&x| {
+            let n = model.add_node_at(x, beam.y, beam.z - GROUND_DEPTH);
+            model
+                .fixed
+                .extend(fe_core::ALL_DOFS.map(|d| NodeDof::new(n, d)));
+            n
+        })
+        .collect()
 }
 
 /// The discrete springs, to ground or between beams (with rigid offsets in space).

@@ -88,10 +88,10 @@ fn resolve_ids(d: &mut Deck) -> Result<(), Unresolved> {
     }
     for (i, l) in d.layer.iter_mut().enumerate() {
         let k = root.key("layer").index(i);
-        l.beam_ids = [
-            beam(&l.upper, k.key("upper"))?,
-            beam(&l.lower, k.key("lower"))?,
-        ];
+        let lower = (l.lower != GROUND)
+            .then(|| beam(&l.lower, k.key("lower")))
+            .transpose()?;
+        l.beam_ids = (beam(&l.upper, k.key("upper"))?, lower);
     }
     for (i, s) in d.spring.iter_mut().enumerate() {
         let k = root.key("spring").index(i);

@@ -309,11 +309,13 @@ pub struct Layer {
     pub name: String,
     /// Upper beam name.
     pub upper: String,
-    /// Lower beam name.
+    /// Lower beam name, or `"ground"` ([`GROUND`]): a Winkler (viscoelastic)
+    /// foundation of the upper beam on rigid ground.
     pub lower: String,
-    /// The upper and lower beams' indices in the deck, resolved when the deck is valid (deck::parts).
+    /// The upper and lower beams' indices in the deck (no lower beam on the ground),
+    /// resolved when the deck is valid (deck::parts).
     #[serde(skip)]
-    pub beam_ids: [usize; 2],
+    pub beam_ids: (usize, Option<usize>),
     /// Stiffness per unit length (N/m²).
     pub k: f64,
     /// Viscous damping per unit length (N·s/m²), default 0.
@@ -509,6 +511,10 @@ pub enum Load {
         axles: Vec<f64>,
         /// Circular frequency Ω (rad/s) of a moving harmonic force fz·sin Ωt; default none.
         omega: Option<f64>,
+        /// A smooth start (s): the forces grow as ½(1 − cos πt/T) over 0 ≤ t ≤ T, so that
+        /// a load placed on the structure does not strike it; default none (full force
+        /// from t = 0).
+        ramp: Option<f64>,
     },
 }
 
@@ -816,6 +822,12 @@ pub enum Analysis {
         /// Determinant length L_Φ (m) of the DAF Φ₂, Φ₃ (EN 1991-2 6.4.5), default the
         /// span of the first beam.
         determinant_length: Option<f64>,
+        /// With `checks`: the maximum line speed (km/h); the sweep must reach 1.2 times
+        /// it (EN 1991-2 6.4.6.2(1)).
+        line_speed_kmh: Option<f64>,
+        /// With `checks`: the classification factor α of LM71 (EN 1991-2 6.3.2(3)),
+        /// default 1.
+        lm71_alpha: Option<f64>,
         /// Also write the amplitude spectra of the points' uz and az (`<name>_spectra.csv`).
         #[serde(default)]
         spectra: bool,
@@ -1398,6 +1410,9 @@ impl Default for DiagnosticsSpec {
         }
     }
 }
+
+/// The reserved name of the rigid ground as a layer's `lower` (no beam may take it).
+pub const GROUND: &str = "ground";
 
 /// A response quantity at an output point: its peak |·| over the run.
 #[derive(Copy, Clone, Debug, Deserialize, PartialEq, Eq)]

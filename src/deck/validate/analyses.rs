@@ -47,6 +47,37 @@ fn layer_overrides(c: &mut Checker, d: &Deck, k: &KeyPath, a: &Analysis) {
     }
 }
 
+/// The EN keys of a speed sweep: a line speed the sweep reaches 1.2 times, a positive α.
+fn en_sweep(c: &mut Checker, k: &KeyPath, a: &Analysis) {
+    let Analysis::Transient {
+        speeds_kmh,
+        line_speed_kmh,
+        lm71_alpha,
+        checks,
+        ..
+    } = a
+    else {
+        return;
+    };
+    if (line_speed_kmh.is_some() || lm71_alpha.is_some()) && checks.is_none() {
+        c.fail(
+            k.key("checks"),
+            "`line_speed_kmh` and `lm71_alpha` belong to the EN checks of a speed sweep: give `checks`".into(),
+        );
+    }
+    if let Some(alpha) = lm71_alpha {
+        c.positive(k.key("lm71_alpha"), *alpha, "–");
+    }
+    if let Some(v) = line_speed_kmh {
+        c.positive(k.key("line_speed_kmh"), *v, "km/h");
+        if let Some([_, to, _]) = speeds_kmh.filter(|_| v.is_finite()) {
+            if to < 1.2 * v * (1.0 - 1e-12) {
+                c.fail(k.key("speeds_kmh"), format!("EN 1991-2 6.4.6.2(1): a sweep for a line speed of {v} km/h reaches 1.2 × {v} = {} km/h; speeds_kmh ends at {to}", 1.2 * v));
+            }
+        }
+    }
+}
+
 /// A transient's steps, sweeps, checks, controller, damping and trains.
 fn transient(c: &mut Checker, d: &Deck, beams: &Beams, k: &KeyPath, a: &Analysis) {
     if let Analysis::Transient {
@@ -91,6 +122,7 @@ fn transient(c: &mut Checker, d: &Deck, beams: &Beams, k: &KeyPath, a: &Analysis
         if let Some(l) = determinant_length {
             c.positive(k.key("determinant_length"), *l, "m");
         }
+        en_sweep(c, k, a);
         c.controller_run(d, k.clone(), (controller, *layer_change), *integrator);
         if let Some([from, to, step]) = speeds_kmh {
             let n = (to - from) / step;

@@ -91,6 +91,12 @@ pub(super) fn check<'a>(
                 ),
             );
         }
+        if b.name == GROUND {
+            c.fail(
+                k.key("name"),
+                format!("\"{GROUND}\" is reserved for the rigid ground (a layer's `lower`): name the beam otherwise"),
+            );
+        }
         c.finite(k.key("x0"), b.x0, "m");
         c.finite(k.key("z"), b.z, "m");
         c.end(k.key("start"), &b.start, layers);

@@ -68,11 +68,15 @@ pub(super) fn check(c: &mut Checker, d: &Deck, beams: &Beams) {
             x0,
             axles,
             omega,
+            ramp,
             ..
         } = l
         {
             let k = root.key("load").index(i);
             beams.get(c, k.key("beam"), beam);
+            if let Some(t) = ramp {
+                c.positive(k.key("ramp"), *t, "s");
+            }
             if let Some(f) = axles_csv {
                 if let Err(e) = vehicles::read_axles(&d.dir.join(f)) {
                     c.fail(k.key("axles_csv"), e);

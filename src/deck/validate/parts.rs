@@ -13,7 +13,10 @@ pub(super) fn check(c: &mut Checker, d: &Deck, beams: &Beams) {
     for (i, l) in d.layer.iter().enumerate() {
         let k = root.key("layer").index(i);
         let up = beams.get(c, k.key("upper"), &l.upper);
-        let lo = beams.get(c, k.key("lower"), &l.lower);
+        // on the ground: a foundation of the upper beam alone
+        let lo = (l.lower != GROUND)
+            .then(|| beams.get(c, k.key("lower"), &l.lower))
+            .flatten();
         if l.upper == l.lower {
             c.fail(
                 k.key("lower"),

@@ -1,0 +1,157 @@
+//! The EN checks of a speed sweep's envelope at each output point: the peak deck
+//! acceleration against EN 1990 A2.4.4.2.1, and the dynamic check of EN 1991-2
+//! 6.4.6.5(3) — the dynamic effect of the swept trains against Φ × α × LM71 computed
+//! from the same model — worded as the code words them: the larger governs the design.
+
+use super::PointEnvelope;
+use crate::analysis::{Failure, RunError};
+use crate::deck::{Analysis, Deck, Load, TrackKind};
+use crate::transient::Probe;
+use serde_json::{json, Value};
+
+/// What the checks of one sweep share: the track's acceleration limit, the dynamic
+/// factors Φ₂, Φ₃ of the determinant length, LM71's α and, per output point, its static
+/// deflection under α × LM71 (m, downward; none without a moving load to place it on).
+pub(super) struct EnChecks {
+    track: TrackKind,
+    phi: (f64, f64),
+    alpha: f64,
+    lm71: Vec<Option<f64>>,
+    line_speed_kmh: Option<f64>,
+}
+
+impl EnChecks {
+    /// The checks of sweep `a` on `track`.
+    pub(super) fn new(d: &Deck, a: &Analysis, track: TrackKind) -> Result<Self, RunError> {
+        let Analysis::Transient {
+            determinant_length,
+            lm71_alpha,
+            line_speed_kmh,
+            ..
+        } = a
+        else {
+            unreachable!("a speed sweep is a transient analysis")
+        };
+        let built = crate::deck::build(d, a.layers());
+        // EN 1991-2 6.4.5.2: the determinant length, by default the first beam's span
+        let l_phi = determinant_length.unwrap_or_else(|| {
+            let x = &built.beams[0].mesh.x;
+            x[x.len() - 1] - x[0]
+        });
+        let alpha = lm71_alpha.unwrap_or(1.0);
+        Ok(EnChecks {
+            track,
+            phi: (solvers::en1991::phi2(l_phi), solvers::en1991::phi3(l_phi)),
+            alpha,
+            lm71: lm71_deflections(d, a, &built, alpha)?,
+            line_speed_kmh: *line_speed_kmh,
+        })
+    }
+
+    /// The checks of output point `i` from its envelope: the entry and the printed line.
+    pub(super) fn point(&self, i: usize, env: &PointEnvelope) -> (Value, String) {
+        let limit = self.track.acceleration_limit();
+        let (phi2, phi3) = self.phi;
+        let azf = env.az_filtered.0;
+        // no finite filtered peak: no verdict (never a pass on -inf)
+        let within = azf.is_finite().then_some(azf <= limit);
+        let mut entry = json!({
+            "acceleration_limit_m_s2": limit,
+            "acceleration_pass": within,
+            "phi2": phi2,
+            "phi3": phi3,
+            "line_speed_kmh": self.line_speed_kmh,
+        });
+        let acceleration = match within {
+            Some(true) => "within the limit",
+            Some(false) => "EXCEEDS the limit",
+            None => "not evaluated (no filtered peak) against the limit",
+        };
+        let mut line = format!(
+            "    EN 1990 A2.4.4.2.1: max filtered |az| = {azf:.4} m/s², {acceleration} {limit} m/s²\n"
+        );
+        if let Some(y71) = self.lm71[i] {
+            let (lm71, text) = self.dynamic_check(env, y71);
+            entry["lm71"] = lm71;
+            line.push_str(&text);
+        }
+        (entry, line)
+    }
+
+    /// EN 1991-2 6.4.6.5(3): the sweep's largest dynamic deflection (1 + φ′dyn) y_stat
+    /// against Φ₂ α LM71 and Φ₃ α LM71 (static deflection `y71`, m): which governs.
+    fn dynamic_check(&self, env: &PointEnvelope, y71: f64) -> (Value, String) {
+        let (phi2, phi3) = self.phi;
+        let phi_dyn = env.daf.0.is_finite().then_some(env.daf.0 - 1.0);
+        let dynamic = env.uz.0;
+        let (r2, r3) = (phi2 * y71, phi3 * y71);
+        let governs = |r: f64| if dynamic > r { "dynamic" } else { "lm71" };
+        let entry = json!({
+            "alpha": self.alpha,
+            "static_m": y71,
+            "phi2_m": r2,
+            "phi3_m": r3,
+            "dynamic_m": dynamic,
+            "phi_dyn_prime": phi_dyn,
+            "governs_phi2": governs(r2),
+            "governs_phi3": governs(r3),
+        });
+        let said = |r: f64| match governs(r) {
+            "dynamic" => "the dynamic effect governs",
+            _ => "LM71 × Φ governs",
+        };
+        let text = format!(
+            "    EN 1991-2 6.4.6.5(3): dynamic max |uz| = {dynamic:.4e} m (φ′dyn = {}) against Φ₂ α LM71 = {r2:.4e} m ({}) and Φ₃ α LM71 = {r3:.4e} m ({}); α = {}, Φ₂ = {phi2:.4}, Φ₃ = {phi3:.4}\n",
+            phi_dyn.map_or("–".into(), |p| format!("{p:.4}")),
+            said(r2),
+            said(r3),
+            self.alpha
+        );
+        (entry, text)
+    }
+}
+
+/// The static deflection (m, downward) of each output point of sweep `a` under α × LM71
+/// on the beam of the deck's first moving load, by the point's influence line: K u = a
+/// unit downward force at the point, and η(x) = the loaded beam's downward deflection at
+/// x (Maxwell's reciprocity), maximised over LM71's placements
+/// ([`solvers::en1991::lm71_extreme`]). None per point without a moving load.
+fn lm71_deflections(
+    d: &Deck,
+    a: &Analysis,
+    built: &crate::deck::Built,
+    alpha: f64,
+) -> Result<Vec<Option<f64>>, RunError> {
+    let Analysis::Transient { points, .. } = a else {
+        unreachable!("a speed sweep is a transient analysis")
+    };
+    let Some(beam) = d.load.iter().find_map(|l| match l {
+        Load::Moving { beam_id, .. } => Some(*beam_id),
+        _ => None,
+    }) else {
+        return Ok(vec![None; points.len()]);
+    };
+    let fail = |message: String| RunError {
+        analysis: a.name().to_string(),
+        kind: Failure::Model,
+        message: format!("LM71's static effect: {message}"),
+    };
+    let dofs = fe_core::DofMap::build(&built.model).map_err(|e| fail(e.to_string()))?;
+    let asm = fe_core::Assembler::new(&built.model, &dofs).map_err(|e| fail(e.to_string()))?;
+    let k = asm.assemble(&built.model, fe_core::Coeffs::STIFFNESS);
+    let mut fac =
+        solvers::SymmetricFactor::analyze(k.symbolic()).map_err(|e| fail(e.to_string()))?;
+    fac.factor(k.as_ref()).map_err(|e| fail(e.to_string()))?;
+    let n = dofs.n_eq();
+    let stations = &built.beams[beam].mesh.x;
+    Ok(points
+        .iter()
+        .map(|p| {
+            let mut u = vec![0.0; n];
+            Probe::new(built, &dofs, p).add_force(-1.0, &mut u);
+            fac.solve_in_place(faer::MatMut::from_column_major_slice_mut(&mut u, n, 1));
+            let eta = |x: f64| -Probe::at(built, &dofs, "", (beam, x)).value(&u);
+            Some(solvers::en1991::lm71_extreme(&eta, stations, alpha))
+        })
+        .collect())
+}
