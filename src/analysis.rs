@@ -11,6 +11,7 @@ mod modal;
 mod record;
 mod statics;
 mod transient;
+mod vehicle_modes;
 
 pub use record::{PointRecord, Record};
 
@@ -435,6 +436,9 @@ pub fn type_of(a: &Analysis) -> &'static dyn AnalysisType {
         Analysis::WheelsetOscillation { .. } | Analysis::Hunting { .. } => {
             &crate::lateral::WheelsetAnalysis
         }
+        Analysis::Modal {
+            vehicle: Some(_), ..
+        } => &vehicle_modes::VehicleModes,
         _ => &Structural,
     }
 }

@@ -64,16 +64,19 @@ fn model_table(s: &mut String, summary: &Value, ran: &[Ran]) {
     let _ = writeln!(s, "|---|---|---|---|---|---|---|");
     for r in ran {
         let a = &summary["analyses"][&r.name];
-        let m = &a["model"];
+        let m = |k: &str| match &a["model"][k] {
+            Value::Null => "–".to_string(),
+            v => v.to_string(),
+        };
         let _ = writeln!(
             s,
             "| {} | {} | {} | {} | {} | {} | {:.3} |",
             r.name,
             a["type"].as_str().unwrap_or("failed"),
-            m["nodes"],
-            m["elements"],
-            m["dofs"],
-            m["nnz"],
+            m("nodes"),
+            m("elements"),
+            m("dofs"),
+            m("nnz"),
             r.wall_s
         );
     }
@@ -123,6 +126,14 @@ fn modal_section(s: &mut String, a: &Value) {
             w.as_f64().unwrap_or(f64::NAN),
             fz.as_f64().unwrap_or(f64::NAN)
         );
+    }
+    if let Some(v) = a["vehicle"].as_str() {
+        let _ = writeln!(
+            s,
+            "\nThe modes of vehicle \"{v}\" alone: {}.",
+            a["basis"].as_str().unwrap_or("")
+        );
+        return;
     }
     let _ = writeln!(
         s,

@@ -144,6 +144,8 @@ pub fn verify_one(d: &Deck, a: &Analysis) -> Result<Verification, String> {
         shift: *shift,
         damped: false,
         layers: layers.clone(),
+        vehicle: None,
+        vehicle_id: None,
     };
     let r = run_one(d, &extended, None).map_err(|e| e.to_string())?;
     let Outcome::Modal(m) = r.outcome else {

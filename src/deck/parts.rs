@@ -123,6 +123,7 @@ fn resolve_ids(d: &mut Deck) -> Result<(), Unresolved> {
         *beam_id = beam(b, k.key("beam"))?;
     }
     let bogies = indices(d.bogie.iter().map(|b| b.name.as_str()));
+    let vehicles = indices(d.vehicle.iter().map(|v| v.name.as_str()));
     let train_names = indices(d.train.iter().map(|t| t.name.as_str()));
     let controllers = indices(d.controller.iter().map(|c| c.name.as_str()));
     for (i, a) in d.analysis.iter_mut().enumerate() {
@@ -134,6 +135,14 @@ fn resolve_ids(d: &mut Deck) -> Result<(), Unresolved> {
                 ..
             } => {
                 *bogie_id = Some(id(&bogies, b, "bogie", k.key("bogie"))?);
+                continue;
+            }
+            Analysis::Modal {
+                vehicle: Some(v),
+                vehicle_id,
+                ..
+            } => {
+                *vehicle_id = Some(id(&vehicles, v, "vehicle", k.key("vehicle"))?);
                 continue;
             }
             Analysis::Transient {

@@ -739,6 +739,12 @@ pub enum Analysis {
         /// Layer property overrides for this analysis, by layer name.
         #[serde(default)]
         layers: BTreeMap<String, LayerOverride>,
+        /// The modes of this `[[vehicle]]` alone instead of the structure's: on rigid
+        /// rails, each contact its tangent at the static wheel load.
+        vehicle: Option<String>,
+        /// Its index in the deck's vehicles, resolved when the deck is valid (deck::parts).
+        #[serde(skip)]
+        vehicle_id: Option<usize>,
     },
     /// Direct time integration from rest.
     Transient {

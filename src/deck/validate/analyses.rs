@@ -286,11 +286,19 @@ fn modes(c: &mut Checker, k: &KeyPath, a: &Analysis, max_dofs: f64) {
         modes,
         band_hz,
         shift,
+        vehicle,
+        damped,
         ..
     } = a
     {
+        if vehicle.is_some() && *damped {
+            c.fail(
+                k.key("damped"),
+                "the modes of a vehicle alone are undamped (its K and M): remove `damped`".into(),
+            );
+        }
         match (modes, band_hz) {
-            (Some(n), None) if *n as f64 > max_dofs => c.fail(
+            (Some(n), None) if *n as f64 > max_dofs && vehicle.is_none() => c.fail(
                 k.key("modes"),
                 format!("expected at most as many modes as the model has DOFs (at most {max_dofs}), found {n}"),
             ),

@@ -1,0 +1,176 @@
+//! The modes of a vehicle alone (issue 20, point 4): `type = "modal"` with `vehicle`,
+//! one car on rigid rails with its contacts at their static tangent, against the
+//! frequencies of its own mass and stiffness matrices built here from its data.
+
+mod common;
+use common::*;
+use faer::{Mat, Side};
+use vehicle::{ContactLaw, PlanarVehicle, GRAVITY};
+
+/// A deck with a 10 m beam (decks need a structure), the vehicles `vehicles` and a
+/// modal analysis of `vehicle`'s `modes` lowest modes.
+fn deck(vehicles: &str, vehicle: &str, modes: usize) -> String {
+    format!(
+        r#"[[section]]
+name = "s"
+EI = 4e6
+m = 100.0
+[[beam]]
+name = "b"
+section = "s"
+length = 10.0
+elements = 10
+start = "simply_supported"
+end = "simply_supported"
+{vehicles}
+[[analysis]]
+type = "modal"
+name = "car"
+vehicle = "{vehicle}"
+modes = {modes}"#
+    )
+}
+
+/// The frequencies (Hz) of the analysis "car".
+fn frequencies(test: &str, text: &str) -> Vec<f64> {
+    let (code, err, summary) = run_text(test, text);
+    assert_eq!(code, 0, "{err}");
+    let s = summary.unwrap();
+    let a = &s["analyses"]["car"];
+    assert!(a["vehicle"].as_str().is_some(), "{a}");
+    a["freq_hz"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .map(|f| f.as_f64().unwrap())
+        .collect()
+}
+
+#[test]
+fn a_quarter_car_has_the_two_roots_of_its_characteristic_equation() {
+    // body m₁ on k₁ over a wheelset m₂ on a linear contact k₂:
+    // m₁m₂ω⁴ − [m₁(k₁ + k₂) + m₂k₁]ω² + k₁k₂ = 0, to 1e-10
+    let (m1, m2, k1, k2): (f64, f64, f64, f64) = (4000.0, 500.0, 2e5, 1e8);
+    let vehicles = format!(
+        r#"[[vehicle]]
+name = "quarter"
+[[vehicle.body]]
+name = "body"
+mass = {m1:?}
+[[vehicle.body]]
+name = "wheel"
+mass = {m2:?}
+[[vehicle.suspension]]
+name = "spring"
+upper = "body"
+lower = "wheel"
+x = 0.0
+k = {k1:?}
+[[vehicle.contact]]
+name = "contact"
+body = "wheel"
+x = 0.0
+law = "linear"
+k = {k2:?}"#
+    );
+    let f = frequencies("quarter_car_modes", &deck(&vehicles, "quarter", 2));
+    let (a, b, c) = (m1 * m2, -(m1 * (k1 + k2) + m2 * k1), k1 * k2);
+    let disc = (b * b - 4.0 * a * c).sqrt();
+    let roots = [(-b - disc) / (2.0 * a), (-b + disc) / (2.0 * a)];
+    for (f, w2) in f.iter().zip(roots) {
+        let exact = w2.sqrt() / std::f64::consts::TAU;
+        assert!((f / exact - 1.0).abs() < 1e-10, "{f} against {exact}");
+    }
+}
+
+/// The frequencies (Hz) of (K, M) of a planar vehicle built from its data: each body's
+/// bounce z and (with a pitch inertia) pitch θ, a point at x moving by z + (x − x_b)θ;
+/// each suspension k bᵀb on the relative motion of its points; each Hertz contact its
+/// tangent 3P/(2δ) at the static wheel load P (δ = G (P/n)^{2/3}), `loads` per contact.
+fn own_frequencies(v: &PlanarVehicle, loads: &[f64]) -> Vec<f64> {
+    let mut dof = Vec::new();
+    for (i, b) in v.bodies.iter().enumerate() {
+        dof.push((i, false));
+        if b.pitch_inertia.is_some() {
+            dof.push((i, true));
+        }
+    }
+    let n = dof.len();
+    let row = |body: usize, x: f64| {
+        let mut r = vec![0.0; n];
+        for (j, &(i, pitch)) in dof.iter().enumerate() {
+            if i == body {
+                r[j] = if pitch { x - v.bodies[i].x } else { 1.0 };
+            }
+        }
+        r
+    };
+    let mut k = Mat::<f64>::zeros(n, n);
+    let mut add = |r: &[f64], s: f64| {
+        for i in 0..n {
+            for j in 0..n {
+                k[(i, j)] += s * r[i] * r[j];
+            }
+        }
+    };
+    for s in &v.suspensions {
+        let (u, l) = (row(s.upper, s.x), row(s.lower, s.x));
+        let r: Vec<f64> = u.iter().zip(&l).map(|(a, b)| a - b).collect();
+        add(&r, s.k);
+    }
+    for (c, p) in v.contacts.iter().zip(loads) {
+        let ContactLaw::Hertz { g, wheels } = c.law else {
+            panic!("a Hertz contact")
+        };
+        let delta = g * (p / wheels).powf(2.0 / 3.0);
+        add(&row(c.body, c.x), 1.5 * p / delta);
+    }
+    let m = Mat::<f64>::from_fn(n, n, |i, j| match (i == j, dof[i]) {
+        (false, _) => 0.0,
+        (true, (b, false)) => v.bodies[b].mass,
+        (true, (b, true)) => v.bodies[b].pitch_inertia.unwrap(),
+    });
+    // K φ = ω² M φ with a diagonal M: the eigenvalues of M^{-1/2} K M^{-1/2}
+    let a = Mat::<f64>::from_fn(n, n, |i, j| k[(i, j)] / (m[(i, i)] * m[(j, j)]).sqrt());
+    let mut w: Vec<f64> = a
+        .self_adjoint_eigenvalues(Side::Lower)
+        .unwrap()
+        .into_iter()
+        .map(|l| l.sqrt() / std::f64::consts::TAU)
+        .collect();
+    w.sort_by(f64::total_cmp);
+    w
+}
+
+#[test]
+fn the_crh5_car_has_the_frequencies_of_its_own_matrices() {
+    // seed Table 6-4: car body and two bogies bounce and pitch, four wheelsets bounce;
+    // symmetric, so each wheelset carries g (m_c/4 + m_b/2 + m_w) statically
+    let v = vehicle::presets::crh5();
+    let mass = |i: usize| v.bodies[i].mass;
+    let car = v
+        .bodies
+        .iter()
+        .position(|b| b.name.ends_with("car_body"))
+        .unwrap();
+    let bogie = v
+        .bodies
+        .iter()
+        .position(|b| b.name.contains("bogie"))
+        .unwrap();
+    let wheel = v.contacts[0].body;
+    let p = GRAVITY * (mass(car) / 4.0 + mass(bogie) / 2.0 + mass(wheel));
+    let own = own_frequencies(&v, &vec![p; v.contacts.len()]);
+    let f = frequencies(
+        "crh5_modes",
+        &deck(
+            "[[vehicle]]\nname = \"crh5\"\npreset = \"crh5\"",
+            "crh5",
+            10,
+        ),
+    );
+    assert_eq!(f.len(), own.len());
+    for (f, e) in f.iter().zip(&own) {
+        assert!((f / e - 1.0).abs() < 1e-10, "{f:?} against {own:?}");
+    }
+}
