@@ -435,6 +435,15 @@ pub fn table(r: &AnalysisResult) -> String {
 
 /// The summary of a run's vehicles: per contact, body and suspension, and the contact
 /// iterations.
+/// A running-safety quantity's largest value against the deck's limit, if it gives one.
+fn running_safety(max: f64, limit: Option<f64>) -> Value {
+    json!({
+        "max": num(max),
+        "limit": limit,
+        "within": limit.filter(|_| max.is_finite()).map(|l| max <= l),
+    })
+}
+
 fn vehicle_entry(v: &crate::train::VehicleResult) -> Value {
     let contacts: Map<String, Value> = v
         .contacts
@@ -443,6 +452,7 @@ fn vehicle_entry(v: &crate::train::VehicleResult) -> Value {
             let mut e = json!({
                 "static_N": num(c.static_n), "max_N": num(c.max.value), "min_N": num(c.min_n),
                 "t_at_max_s": num(c.max.t), "x_at_max_m": num(c.max.x),
+                "unloading_dQ_Q": num(c.unloading()),
             });
             if let Some(s) = c.longest_loss {
                 e["longest_loss_of_contact"] =
@@ -487,6 +497,8 @@ fn vehicle_entry(v: &crate::train::VehicleResult) -> Value {
         "first_tension": lift(&v.stats.first_tension),
         "sperling_wz": v.sperling.iter().map(|(n, w)| (n.clone(), num(*w))).collect::<Map<String, Value>>(),
     });
+    let unloading = v.contacts.iter().map(|c| c.unloading()).fold(0.0, f64::max);
+    entry["wheel_unloading"] = running_safety(unloading, v.limits.wheel_unloading);
     if !v.lateral.is_empty() {
         // spatial cars: lateral wheel forces, derailment quotients, lateral accelerations
         entry["wheels_lateral"] = v
@@ -500,7 +512,9 @@ fn vehicle_entry(v: &crate::train::VehicleResult) -> Value {
             })
             .collect::<Map<String, Value>>()
             .into();
-        entry["Y_over_Q_max"] = num(v.lateral.iter().map(|l| l.2).fold(0.0, f64::max));
+        let quotient = v.lateral.iter().map(|l| l.2).fold(0.0, f64::max);
+        entry["Y_over_Q_max"] = num(quotient);
+        entry["derailment_quotient"] = running_safety(quotient, v.limits.derailment_quotient);
         entry["ay_abs_max_m_s2"] = num(v.bodies_lateral.iter().map(|b| b.1).fold(0.0, f64::max));
         entry["bodies_lateral"] = v
             .bodies_lateral

@@ -101,6 +101,8 @@ pub struct VehicleResult {
     pub lateral: Vec<(String, f64, f64)>,
     /// Spatial cars, per body: name and largest |lateral acceleration| (m/s²).
     pub bodies_lateral: Vec<(String, f64)>,
+    /// The deck's running-safety limits.
+    pub limits: crate::deck::RunningSafetySpec,
 }
 
 /// The lateral outputs of spatial cars: the wheels' largest |Y| and |Y/Q|, the bodies'
@@ -259,6 +261,7 @@ fn empty_result(fleet: &Fleet, csv: String) -> VehicleResult {
         sperling: Vec::new(),
         lateral: Vec::new(),
         bodies_lateral: Vec::new(),
+        limits: Default::default(),
     }
 }
 
@@ -277,7 +280,10 @@ impl TrackCoupling {
             .map_err(|e| format!("cannot write {}: {e}", out.path.display()))?;
         let (nb, nc) = (fleet.body_names().count(), fleet.contacts());
         let ns = fleet.suspension_names().count();
-        let result = empty_result(&fleet, out.file);
+        let result = VehicleResult {
+            limits: model.deck.running_safety,
+            ..empty_result(&fleet, out.file)
+        };
         let lateral = fleet.is_spatial().then(|| LateralPeaks {
             peaks: vec![(0.0, 0.0); nc],
             y: vec![0.0; nb],

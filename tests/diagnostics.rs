@@ -279,3 +279,33 @@ fn a_time_step_too_coarse_for_the_wheels_bounce_is_named() {
     assert!(m.contains("use dt ≤ 4.888e-4 s"), "{m}");
     assert_eq!(w.len(), 1, "{w:#?}");
 }
+
+#[test]
+fn wheel_unloading_and_its_limit_are_reported_per_wheel() {
+    // ΔQ/Q = (Q₀ − Q_min)/Q₀ of each wheel, the largest against the deck's limit
+    let (code, err, summary) = run_text(
+        "unloading",
+        &two_cars(
+            "simply_supported",
+            "[running_safety]\nwheel_unloading = 0.6\nderailment_quotient = 0.8",
+        ),
+    );
+    assert_eq!(code, 0, "{err}");
+    let v = summary.unwrap()["analyses"]["crossing"]["vehicle"].clone();
+    let mut largest: f64 = 0.0;
+    for (name, c) in v["contacts"].as_object().unwrap() {
+        let (q0, qmin) = (
+            c["static_N"].as_f64().unwrap(),
+            c["min_N"].as_f64().unwrap(),
+        );
+        let dq = c["unloading_dQ_Q"].as_f64().unwrap();
+        assert_eq!(dq, (q0 - qmin) / q0, "{name}");
+        largest = largest.max(dq);
+    }
+    let u = &v["wheel_unloading"];
+    assert_eq!(u["max"].as_f64().unwrap(), largest);
+    assert_eq!(u["limit"].as_f64(), Some(0.6));
+    assert_eq!(u["within"].as_bool(), Some(largest <= 0.6));
+    // a planar run has no derailment quotient
+    assert!(v.get("derailment_quotient").is_none());
+}

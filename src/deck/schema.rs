@@ -66,6 +66,10 @@ pub struct Deck {
     /// (errors under `vbi run --strict`).
     #[serde(default)]
     pub diagnostics: DiagnosticsSpec,
+    /// The running-safety limits the trains' wheel unloading and derailment quotient
+    /// are checked against (none: reported without a verdict).
+    #[serde(default)]
+    pub running_safety: RunningSafetySpec,
     /// The folder of the deck file (relative paths in the deck start here).
     #[serde(skip)]
     pub dir: std::path::PathBuf,
@@ -1415,6 +1419,17 @@ impl Default for DiagnosticsSpec {
             support_step: 5e-4,
         }
     }
+}
+
+/// The running-safety limits of a train run (`[running_safety]`), as the design code of
+/// the line states them; each check is made only when its limit is given.
+#[derive(Copy, Clone, Debug, Default, Deserialize, PartialEq)]
+#[serde(deny_unknown_fields)]
+pub struct RunningSafetySpec {
+    /// The largest wheel unloading ΔQ/Q = (Q₀ − Q_min)/Q₀ allowed (–).
+    pub wheel_unloading: Option<f64>,
+    /// The largest derailment quotient Y/Q allowed (–; spatial cars).
+    pub derailment_quotient: Option<f64>,
 }
 
 /// The reserved name of the rigid ground as a layer's `lower` (no beam may take it).

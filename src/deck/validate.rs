@@ -354,6 +354,14 @@ pub(super) fn validate(d: &Deck, loc: &Locator) -> Vec<Issue> {
     controllers::check(&mut c, d);
     study::check(&mut c, d);
     diagnostics(&mut c, &d.diagnostics);
+    for (key, v) in [
+        ("wheel_unloading", d.running_safety.wheel_unloading),
+        ("derailment_quotient", d.running_safety.derailment_quotient),
+    ] {
+        if let Some(v) = v {
+            c.positive(KeyPath::default().key("running_safety").key(key), v, "–");
+        }
+    }
     theory::check(&mut c, d);
     if let Some(n) = d.output.as_ref().and_then(|o| o.vtk_every) {
         if n < 1 {

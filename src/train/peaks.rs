@@ -95,6 +95,11 @@ impl ContactPeaks {
         }
     }
 
+    /// The wheel unloading ΔQ/Q = (Q₀ − Q_min)/Q₀ (–): 1 when the wheel lost contact.
+    pub fn unloading(&self) -> f64 {
+        (self.static_n - self.min_n) / self.static_n
+    }
+
     /// Writes the peaks into a checkpoint (NaN for what is not there).
     pub fn save(&self, w: &mut StateWriter) {
         let l = self
