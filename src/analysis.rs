@@ -76,6 +76,10 @@ pub struct TransientResult {
     pub spectra: Option<String>,
     /// The Newton iterations, when the model has nonlinear elements.
     pub newton: Option<solvers::transient::NewtonStats>,
+    /// Each beam's extremes of uz, My, Vz along it over the run, and their CSV.
+    pub envelopes: (Vec<crate::envelope::BeamExtremes>, String),
+    /// The same of the quasi-static response K u = f(t), when the DAF was asked for.
+    pub static_envelopes: Option<(Vec<crate::envelope::BeamExtremes>, String)>,
 }
 
 /// One finished analysis with the model it ran on.

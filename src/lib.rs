@@ -11,6 +11,7 @@ pub mod checkpoint;
 pub mod control;
 pub mod deck;
 pub mod diagnostics;
+pub mod envelope;
 pub mod files;
 pub mod interrupt;
 pub mod lateral;

@@ -229,6 +229,10 @@ fn transient_entry(tr: &TransientResult, e: &mut Map<String, Value>) {
         pts.insert(p.name.clone(), v);
     }
     e.insert("points".into(), Value::Object(pts));
+    e.insert("envelopes".into(), envelopes_entry(&tr.envelopes));
+    if let Some(s) = &tr.static_envelopes {
+        e.insert("static_envelopes".into(), envelopes_entry(s));
+    }
     let layers: Map<String, Value> = tr
         .layer_peaks
         .iter()
@@ -435,6 +439,22 @@ pub fn table(r: &AnalysisResult) -> String {
 
 /// The summary of a run's vehicles: per contact, body and suspension, and the contact
 /// iterations.
+/// The beams' extremes along them and the envelope CSV.
+fn envelopes_entry((beams, csv): &(Vec<crate::envelope::BeamExtremes>, String)) -> Value {
+    let mut e = Map::new();
+    for b in beams {
+        let mut v = Map::new();
+        for ((lo, hi), key) in b.extremes.iter().zip(["uz_m", "my_Nm", "vz_N"]) {
+            v.insert(format!("{key}_min"), num(lo.0));
+            v.insert(format!("x_at_{key}_min"), num(lo.1));
+            v.insert(format!("{key}_max"), num(hi.0));
+            v.insert(format!("x_at_{key}_max"), num(hi.1));
+        }
+        e.insert(b.beam.clone(), Value::Object(v));
+    }
+    json!({"csv": csv, "beams": e})
+}
+
 /// A running-safety quantity's largest value against the deck's limit, if it gives one.
 fn running_safety(max: f64, limit: Option<f64>) -> Value {
     json!({

@@ -157,6 +157,7 @@ pub(super) fn run(run: &Run, warnings: &mut Vec<String>) -> Result<Outcome, RunE
 /// count and Δt (s).
 struct Watchers {
     writer: crate::transient::HistoryWriter,
+    envelopes: crate::envelope::BeamEnvelopes,
     progress: crate::transient::Progress,
     stop: crate::interrupt::Check,
     series: Option<crate::vtk::Series>,
@@ -178,6 +179,7 @@ impl Watchers {
             .map_err(|e| history_failed(run, out, &file, e))?;
         Ok(Watchers {
             writer,
+            envelopes: crate::envelope::BeamEnvelopes::new(&run.built, &run.dofs),
             progress: crate::transient::Progress::new(&run.name, steps),
             stop: crate::interrupt::Check,
             series: vtk_series(run, out, every)?,
@@ -188,8 +190,12 @@ impl Watchers {
 
     /// The observers, each called after every step.
     fn observers(&mut self) -> crate::transient::Observers<'_> {
-        let mut list: Vec<&mut dyn solvers::transient::StepObserver> =
-            vec![&mut self.writer, &mut self.progress, &mut self.stop];
+        let mut list: Vec<&mut dyn solvers::transient::StepObserver> = vec![
+            &mut self.writer,
+            &mut self.envelopes,
+            &mut self.progress,
+            &mut self.stop,
+        ];
         if let Some(s) = self.series.as_mut() {
             list.push(s);
         }
@@ -229,7 +235,12 @@ fn complete(
     let res = integrated
         .result
         .map_err(|e| run.failed(transient_failure(&run.built, &run.dofs, e)));
-    let Watchers { writer, file, .. } = watch;
+    let Watchers {
+        writer,
+        file,
+        envelopes,
+        ..
+    } = watch;
     let (steps, dt) = watch.grid;
     let (mut peaks, layer_peaks) = writer
         .finish()
@@ -247,10 +258,21 @@ fn complete(
         ),
         false => None,
     };
+    let write = |suffix: &str, e: &crate::envelope::BeamEnvelopes| {
+        let name = format!("{}_{suffix}.csv", run.name);
+        crate::output::write_atomic(&out.join(&name), &e.csv())
+            .map(|_| (e.extremes(), name.clone()))
+            .map_err(|err| history_failed(run, out, &name, err))
+    };
+    let mut static_envelopes = None;
     if let Some(points) = ended.daf {
-        quasi_static_peaks(run, points, loads, (steps, dt), &mut peaks)?;
+        let mut quasi = crate::envelope::BeamEnvelopes::new(&run.built, &run.dofs);
+        quasi_static_peaks(run, points, loads, (steps, dt), (&mut peaks, &mut quasi))?;
+        static_envelopes = Some(write("static_envelopes", &quasi)?);
     }
     Ok(TransientResult {
+        envelopes: write("envelopes", &envelopes)?,
+        static_envelopes,
         steps,
         dt,
         history_csv: file,
@@ -699,13 +721,17 @@ fn alpha_params(
 }
 
 /// The quasi-static response K u = f(t) at every step (0..=steps, Δt): each output
-/// point's largest |u|, the reference of the DAF, into `peaks`.
+/// point's largest |u|, the reference of the DAF, into `peaks`, and its envelopes
+/// along the beams.
 fn quasi_static_peaks(
     run: &Run,
     points: &[crate::deck::PointSpec],
     loads: &mut crate::transient::DeckLoads,
     (steps, dt): (usize, f64),
-    peaks: &mut [crate::transient::Peaks],
+    (peaks, envelopes): (
+        &mut [crate::transient::Peaks],
+        &mut crate::envelope::BeamEnvelopes,
+    ),
 ) -> Result<(), RunError> {
     use crate::transient::Probe;
     use solvers::transient::LoadHistory;
@@ -720,6 +746,7 @@ fn quasi_static_peaks(
         loads.load_into(step as f64 * dt, &mut f);
         let n = f.len();
         fac.solve_in_place(faer::MatMut::from_column_major_slice_mut(&mut f, n, 1));
+        envelopes.record(&f);
         for (mx, p) in max.iter_mut().zip(&probes) {
             *mx = mx.max(p.value(&f).abs());
         }

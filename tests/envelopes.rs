@@ -1,0 +1,152 @@
+//! Envelopes along the beams (issue 20, point 3): the least and greatest uz, My and Vz
+//! at every station over a run (`<name>_envelopes.csv`; with `daf`, those of the
+//! quasi-static response in `<name>_static_envelopes.csv`), against the influence
+//! lines of a simply supported beam under a crossing force.
+
+mod common;
+use common::*;
+
+/// A 10 m simply supported beam (EI = 4e6 N·m², 100 kg/m) of `elements` elements under
+/// 1 kN crossing at 10 m/s in 1 s (Δt = 1 ms: the force at x = 0.01 k m at step k).
+fn crossing(elements: usize) -> String {
+    format!(
+        r#"[[section]]
+name = "s"
+EI = 4e6
+m = 100.0
+[[beam]]
+name = "b"
+section = "s"
+length = 10.0
+elements = {elements}
+start = "simply_supported"
+end = "simply_supported"
+[[load]]
+type = "moving"
+beam = "b"
+fz = -1000.0
+speed = 10.0
+[[analysis]]
+type = "transient"
+name = "run"
+dt = 1e-3
+duration = 1.0
+daf = true
+output_every = 10
+points = [{{ name = "mid", beam = "b", x = 5.0 }}]"#
+    )
+}
+
+const L: f64 = 10.0;
+const EI: f64 = 4e6;
+const P: f64 = 1000.0;
+
+/// The static deflection (m, down) at x of the simple span under P at a.
+fn deflection(x: f64, a: f64) -> f64 {
+    if x > a {
+        return deflection(L - x, L - a);
+    }
+    let b = L - a;
+    P * b * x * (L * L - b * b - x * x) / (6.0 * L * EI)
+}
+
+/// The rows (x, columns by name) of an envelope CSV.
+fn rows(path: &std::path::Path) -> Vec<(f64, std::collections::HashMap<String, f64>)> {
+    let text = std::fs::read_to_string(path).unwrap();
+    let mut lines = text.lines();
+    let head: Vec<&str> = lines.next().unwrap().split(',').collect();
+    lines
+        .map(|l| {
+            let v: Vec<&str> = l.split(',').collect();
+            let cols = head[2..]
+                .iter()
+                .zip(&v[2..])
+                .map(|(h, x)| (h.to_string(), x.parse().unwrap()))
+                .collect();
+            (v[1].parse().unwrap(), cols)
+        })
+        .collect()
+}
+
+#[test]
+fn the_static_envelope_of_a_crossing_is_the_influence_line_envelope() {
+    // the quasi-static response at every step: at each node the deepest uz over the
+    // force's positions 0.01 k m equals max_k P δ(x, a_k) of the beam's influence line
+    // (Euler–Bernoulli elements give exact nodal values under consistent point loads),
+    // to 1e-9; and the greatest moment at midspan, reached with the force there, is
+    // PL/4 to 1e-9
+    let (code, err, summary) = run_text("static_envelope", &crossing(20));
+    assert_eq!(code, 0, "{err}");
+    let rows = rows(&out_dir("static_envelope").join("run_static_envelopes.csv"));
+    assert_eq!(rows.len(), 21);
+    let positions: Vec<f64> = (0..=1000).map(|k| 0.01 * k as f64).collect();
+    for (x, c) in &rows {
+        let exact = positions
+            .iter()
+            .map(|&a| deflection(*x, a))
+            .fold(0.0, f64::max);
+        let uz = -c["uz_m_min"];
+        assert!(
+            (uz - exact).abs() <= 1e-9 * exact.max(1e-12),
+            "x = {x}: {uz} against {exact}"
+        );
+        assert_eq!(c["uz_m_max"], 0.0);
+    }
+    let mid = &rows[10].1;
+    assert!((mid["my_Nm_max"] / (P * L / 4.0) - 1.0).abs() < 1e-9);
+    // the summary's extremes: the deepest point at midspan
+    let s = summary.unwrap();
+    let b = &s["analyses"]["run"]["static_envelopes"]["beams"]["b"];
+    assert_eq!(b["x_at_uz_m_min"].as_f64(), Some(5.0));
+    assert_eq!(
+        s["analyses"]["run"]["envelopes"]["csv"],
+        "run_envelopes.csv"
+    );
+}
+
+#[test]
+fn the_nodal_moments_converge_to_the_moment_envelope() {
+    // the greatest moment at x is P x (L − x)/L (the force at x); at a node next to the
+    // loaded element the element-end moment carries the element's fixed-end moment, so
+    // the envelope converges at O(h): measured 4.5e-3, 2.2e-3, 1.1e-3 at x = 2.5 m
+    let mut errors = Vec::new();
+    for n in [20, 40, 80] {
+        let name = format!("moment_envelope_{n}");
+        let (code, err, _) = run_text(&name, &crossing(n));
+        assert_eq!(code, 0, "{err}");
+        let rows = rows(&out_dir(&name).join("run_static_envelopes.csv"));
+        let (x, c) = rows.iter().find(|r| r.0 == 2.5).unwrap();
+        let exact = P * x * (L - x) / L;
+        errors.push(c["my_Nm_max"] / exact - 1.0);
+    }
+    for w in errors.windows(2) {
+        let order = (w[0] / w[1]).log2();
+        assert!((0.9..1.1).contains(&order), "{errors:?}");
+    }
+    assert!(errors[2].abs() < 1.2e-3, "{errors:?}");
+}
+
+#[test]
+fn the_dynamic_envelope_of_a_slow_crossing_tends_to_the_static_one() {
+    // at 0.25 m/s the speed parameter v/(2 f₁ L) is 0.004 (f₁ = 3.14 Hz): the dynamic
+    // envelope of uz lies within 1 % of the quasi-static one at every interior node
+    let text = crossing(20)
+        .replace("speed = 10.0", "speed = 0.25")
+        .replace("duration = 1.0", "duration = 40.0")
+        .replace("dt = 1e-3", "dt = 1e-2");
+    let (code, err, _) = run_text("slow_crossing", &text);
+    assert_eq!(code, 0, "{err}");
+    let dir = out_dir("slow_crossing");
+    let (dynamic, quasi) = (
+        rows(&dir.join("run_envelopes.csv")),
+        rows(&dir.join("run_static_envelopes.csv")),
+    );
+    for ((x, d), (_, q)) in dynamic
+        .iter()
+        .zip(&quasi)
+        .filter(|r| r.0 .0 > 0.0 && r.0 .0 < L)
+    {
+        let e = d["uz_m_min"] / q["uz_m_min"] - 1.0;
+        assert!(e.abs() < 1e-2, "x = {x}: {e}");
+    }
+}
