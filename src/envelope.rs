@@ -10,30 +10,33 @@ use fe_core::{DofMap, StateReader, StateWriter};
 use solvers::transient::StepObserver;
 use std::fmt::Write as _;
 
-/// One row of a quantity at a station: (weight, equations, coefficients) per element
-/// side, the value being Σ weight · coefficients · u.
-type Rows = Vec<(f64, [Option<usize>; 4], [f64; 4])>;
+/// The equations a station's section forces read: uz and ry of the station and of its
+/// neighbours (the DOFs of its one or two adjacent elements).
+const TERMS: usize = 6;
 
-/// The three quantities uz, My, Vz at one station of one beam.
+/// A station of a beam: its beam and x, the equation of its uz (none where fixed) and
+/// the terms of My and Vz on the equations `eqs` (the weights of the mean folded in;
+/// an absent equation — a fixed DOF, a missing neighbour — as coefficient 0 on
+/// equation 0).
 struct Station {
     beam: usize,
     x: f64,
-    rows: [Rows; 3],
+    uz: Option<usize>,
+    eqs: [usize; TERMS],
+    my: [f64; TERMS],
+    vz: [f64; TERMS],
 }
 
 impl Station {
-    /// The quantity `q` (0 uz, 1 My, 2 Vz) from the displacements `u`.
-    fn value(&self, q: usize, u: &[f64]) -> f64 {
-        self.rows[q]
-            .iter()
-            .map(|(w, eqs, c)| {
-                w * eqs
-                    .iter()
-                    .zip(c)
-                    .map(|(e, c)| e.map_or(0.0, |e| c * u[e]))
-                    .sum::<f64>()
-            })
-            .sum()
+    /// uz, My, Vz from the displacements `u`.
+    #[inline]
+    fn values(&self, u: &[f64]) -> [f64; 3] {
+        let (mut my, mut vz) = (0.0, 0.0);
+        for ((&e, a), b) in self.eqs.iter().zip(&self.my).zip(&self.vz) {
+            my += a * u[e];
+            vz += b * u[e];
+        }
+        [self.uz.map_or(0.0, |e| u[e]), my, vz]
     }
 }
 
@@ -75,20 +78,31 @@ impl BeamEnvelopes {
                     .filter(|(e, _)| *e < n)
                     .collect();
                 let w = 1.0 / ends.len() as f64;
-                let rows = [0, 1, 2].map(|q| {
-                    ends.iter()
-                        .map(|&(e, xi)| {
-                            let (eqs, shape) = side(e);
-                            let c = match q {
-                                0 => shape.deflection(xi),
-                                1 => shape.moment(xi),
-                                _ => shape.shear(),
-                            };
-                            (w, eqs, c)
-                        })
-                        .collect()
-                });
-                stations.push(Station { beam: b, x, rows });
+                // element e's DOF k is slot 2(e − s + 1) + k of [left node, this node, right node]
+                let mut st = Station {
+                    beam: b,
+                    x,
+                    uz: None,
+                    eqs: [0; TERMS],
+                    my: [0.0; TERMS],
+                    vz: [0.0; TERMS],
+                };
+                for &(e, xi) in &ends {
+                    let (eqs, shape) = side(e);
+                    let first = 2 * (e + 1 - s);
+                    let (m, v) = (shape.moment(xi), shape.shear());
+                    for (k, eq) in eqs.iter().enumerate() {
+                        if let Some(eq) = eq {
+                            st.eqs[first + k] = *eq;
+                            st.my[first + k] += w * m[k];
+                            st.vz[first + k] += w * v[k];
+                        }
+                    }
+                    if st.uz.is_none() {
+                        st.uz = eqs[if xi == 0.0 { 0 } else { 2 }];
+                    }
+                }
+                stations.push(st);
             }
         }
         let n = stations.len();
@@ -103,10 +117,14 @@ impl BeamEnvelopes {
     /// Takes the displacements `u` of one step into the envelopes.
     pub fn record(&mut self, u: &[f64]) {
         for ((s, lo), hi) in self.stations.iter().zip(&mut self.min).zip(&mut self.max) {
+            let v = s.values(u);
             for q in 0..3 {
-                let v = s.value(q, u);
-                lo[q] = lo[q].min(v);
-                hi[q] = hi[q].max(v);
+                if v[q] < lo[q] {
+                    lo[q] = v[q];
+                }
+                if v[q] > hi[q] {
+                    hi[q] = v[q];
+                }
             }
         }
     }
