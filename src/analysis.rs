@@ -80,6 +80,21 @@ pub struct TransientResult {
     pub envelopes: (Vec<crate::envelope::BeamExtremes>, String),
     /// The same of the quasi-static response K u = f(t), when the DAF was asked for.
     pub static_envelopes: Option<(Vec<crate::envelope::BeamExtremes>, String)>,
+    /// The pads' and layers' force extremes (per deck spring row and layer) and their
+    /// CSVs, when the model has any.
+    pub part_forces: Option<PartForcesResult>,
+}
+
+/// The force extremes of the pads (per deck `[[spring]]`, compression positive, N) and
+/// of the layers (q, N/m), and the CSV of each.
+#[derive(Debug)]
+pub struct PartForcesResult {
+    /// Per spring row: name, (least, its x), (greatest, its x).
+    pub pads: Vec<crate::envelope::PartExtremes>,
+    /// Per layer: the same.
+    pub layers: Vec<crate::envelope::PartExtremes>,
+    /// The pads' and the layers' CSV.
+    pub csv: (String, String),
 }
 
 /// One finished analysis with the model it ran on.

@@ -233,6 +233,28 @@ fn transient_entry(tr: &TransientResult, e: &mut Map<String, Value>) {
     if let Some(s) = &tr.static_envelopes {
         e.insert("static_envelopes".into(), envelopes_entry(s));
     }
+    if let Some(f) = &tr.part_forces {
+        let parts = |list: &[crate::envelope::PartExtremes], unit: &str| -> Value {
+            list.iter()
+                .map(|(n, lo, hi)| {
+                    let v = json!({
+                        format!("min_{unit}"): num(lo.0), "x_at_min_m": num(lo.1),
+                        format!("max_{unit}"): num(hi.0), "x_at_max_m": num(hi.1),
+                    });
+                    (n.clone(), v)
+                })
+                .collect::<Map<String, Value>>()
+                .into()
+        };
+        e.insert(
+            "pad_forces".into(),
+            json!({"csv": f.csv.0, "compression_positive": true, "springs": parts(&f.pads, "N")}),
+        );
+        e.insert(
+            "layer_forces".into(),
+            json!({"csv": f.csv.1, "layers": parts(&f.layers, "N_m")}),
+        );
+    }
     let layers: Map<String, Value> = tr
         .layer_peaks
         .iter()

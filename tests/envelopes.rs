@@ -150,3 +150,64 @@ fn the_dynamic_envelope_of_a_slow_crossing_tends_to_the_static_one() {
         assert!(e.abs() < 1e-2, "x = {x}: {e}");
     }
 }
+
+#[test]
+fn pad_and_layer_force_envelopes_follow_their_elements() {
+    // pads to ground without dashpots under the crossing beam: a pad's greatest
+    // compression is k × the deepest uz of its node (the beam envelope), to 1e-12
+    let k = 1e5;
+    let text = format!(
+        "{}\n[[spring]]\nbeam = \"b\"\nx = 1.0\nx_end = 9.0\nspacing = 1.0\nk = {k:?}\n",
+        crossing(20)
+    );
+    let (code, err, summary) = run_text("pad_forces", &text);
+    assert_eq!(code, 0, "{err}");
+    let dir = out_dir("pad_forces");
+    let beam = rows(&dir.join("run_envelopes.csv"));
+    let pads = std::fs::read_to_string(dir.join("run_pad_forces.csv")).unwrap();
+    let mut n = 0;
+    for line in pads.lines().skip(1) {
+        let v: Vec<&str> = line.split(',').collect();
+        let x: f64 = v[1].parse().unwrap();
+        let max: f64 = v[3].parse().unwrap();
+        let uz = beam.iter().find(|r| r.0 == x).unwrap().1["uz_m_min"];
+        assert!(
+            (max / (-k * uz) - 1.0).abs() < 1e-12,
+            "x = {x}: {max} against {}",
+            -k * uz
+        );
+        n += 1;
+    }
+    assert_eq!(n, 9);
+    let s = summary.unwrap();
+    let row = &s["analyses"]["run"]["pad_forces"]["springs"]["spring[0]"];
+    assert_eq!(row["x_at_max_m"].as_f64(), Some(5.0), "{row}");
+    // the controlled layer of ch5_case1 (on–off): the layer force envelope at x = 5 m
+    // holds the largest |q| of a layer point there, the values in force at each step
+    let deck = example("ch5_case1.toml").replace(
+        "type = \"transient\"",
+        "type = \"transient\"\nlayer_points = [{ name = \"q5\", layer = \"layer\", x = 5.0 }]",
+    );
+    let (code, err, summary) = run_text("layer_forces", &deck);
+    assert_eq!(code, 0, "{err}");
+    let s = summary.unwrap();
+    let dir = out_dir("layer_forces");
+    let mut checked = 0;
+    for (name, a) in s["analyses"].as_object().unwrap() {
+        let Some(q) = a["layer_points"]["q5"]["q_abs_max_N_m"].as_f64() else {
+            continue;
+        };
+        let csv = std::fs::read_to_string(dir.join(format!("{name}_layer_forces.csv"))).unwrap();
+        let at5 = csv
+            .lines()
+            .find(|l| l.split(',').nth(1) == Some("5"))
+            .unwrap()
+            .split(',')
+            .skip(2)
+            .map(|v| v.parse::<f64>().unwrap().abs())
+            .fold(0.0, f64::max);
+        assert!((at5 / q - 1.0).abs() < 1e-12, "{name}: {at5} against {q}");
+        checked += 1;
+    }
+    assert_eq!(checked, 4, "every transient of ch5_case1");
+}

@@ -158,6 +158,7 @@ pub(super) fn run(run: &Run, warnings: &mut Vec<String>) -> Result<Outcome, RunE
 struct Watchers {
     writer: crate::transient::HistoryWriter,
     envelopes: crate::envelope::BeamEnvelopes,
+    forces: crate::envelope::PartForces,
     progress: crate::transient::Progress,
     stop: crate::interrupt::Check,
     series: Option<crate::vtk::Series>,
@@ -180,6 +181,7 @@ impl Watchers {
         Ok(Watchers {
             writer,
             envelopes: crate::envelope::BeamEnvelopes::new(&run.built, &run.dofs),
+            forces: crate::envelope::PartForces::new(run.d, &run.built, &run.dofs),
             progress: crate::transient::Progress::new(&run.name, steps),
             stop: crate::interrupt::Check,
             series: vtk_series(run, out, every)?,
@@ -193,6 +195,7 @@ impl Watchers {
         let mut list: Vec<&mut dyn solvers::transient::StepObserver> = vec![
             &mut self.writer,
             &mut self.envelopes,
+            &mut self.forces,
             &mut self.progress,
             &mut self.stop,
         ];
@@ -239,6 +242,7 @@ fn complete(
         writer,
         file,
         envelopes,
+        forces,
         ..
     } = watch;
     let (steps, dt) = watch.grid;
@@ -270,7 +274,12 @@ fn complete(
         quasi_static_peaks(run, points, loads, (steps, dt), (&mut peaks, &mut quasi))?;
         static_envelopes = Some(write("static_envelopes", &quasi)?);
     }
+    let part_forces = match forces.is_empty() {
+        true => None,
+        false => Some(part_forces(run, out, &forces)?),
+    };
     Ok(TransientResult {
+        part_forces,
         envelopes: write("envelopes", &envelopes)?,
         static_envelopes,
         steps,
@@ -718,6 +727,29 @@ fn alpha_params(
         IntegratorSpec::Hht => AlphaParams::hht(alpha.unwrap_or(-0.05)),
         IntegratorSpec::GeneralizedAlpha => AlphaParams::generalized_alpha(rho_inf.unwrap_or(0.8)),
     }
+}
+
+/// The pads' and layers' force extremes, their CSVs written into `out`.
+fn part_forces(
+    run: &Run,
+    out: &std::path::Path,
+    f: &crate::envelope::PartForces,
+) -> Result<super::PartForcesResult, RunError> {
+    let (pads, layers) = f.csv();
+    let names = (
+        format!("{}_pad_forces.csv", run.name),
+        format!("{}_layer_forces.csv", run.name),
+    );
+    for (name, text) in [(&names.0, pads), (&names.1, layers)] {
+        crate::output::write_atomic(&out.join(name), &text)
+            .map_err(|e| history_failed(run, out, name, e))?;
+    }
+    let (pads, layers) = f.extremes();
+    Ok(super::PartForcesResult {
+        pads,
+        layers,
+        csv: names,
+    })
 }
 
 /// The quasi-static response K u = f(t) at every step (0..=steps, Δt): each output

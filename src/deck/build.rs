@@ -89,6 +89,20 @@ pub struct Built {
     /// Each layer element: its model element index, the upper and lower nodes at its
     /// start station, and its layer's values in force.
     pub layer_cells: Vec<LayerCell>,
+    /// Each discrete spring element: its deck `[[spring]]`, its x (m) and its model
+    /// element index.
+    pub spring_cells: Vec<SpringCell>,
+}
+
+/// One spring element of a deck `[[spring]]` (a pad of a row), as output sees it.
+#[derive(Copy, Clone, Debug)]
+pub struct SpringCell {
+    /// The deck spring's index.
+    pub spring: usize,
+    /// Its x (m) on the spring's beam.
+    pub x: f64,
+    /// Model element index.
+    pub element: usize,
 }
 
 /// A validated deck with the model built from it and its DOF numbering: what the parts
@@ -149,7 +163,7 @@ pub fn build(d: &Deck, overrides: &BTreeMap<String, LayerOverride>) -> Built {
     let mut model = Model::default();
     let beams = mesh_beams(d, &mut model, &layers);
     let (layer_cells, layer_values) = add_layers(d, &mut model, &beams, &layers);
-    add_springs(d, &mut model, &beams);
+    let spring_cells = add_springs(d, &mut model, &beams);
     add_masses(d, &mut model, &beams);
     let load_groups: Vec<(Vec<NodalLoad>, TimeFunction)> = d
         .load
@@ -167,6 +181,7 @@ pub fn build(d: &Deck, overrides: &BTreeMap<String, LayerOverride>) -> Built {
         layers,
         layer_values,
         layer_cells,
+        spring_cells,
     }
 }
 
@@ -338,8 +353,9 @@ fn ground_nodes(model: &mut Model, beam: &BeamInfo) -> Vec<NodeId> {
 }
 
 /// The discrete springs, to ground or between beams (with rigid offsets in space).
-fn add_springs(d: &Deck, model: &mut Model, beams: &[BeamInfo]) {
-    for s in &d.spring {
+fn add_springs(d: &Deck, model: &mut Model, beams: &[BeamInfo]) -> Vec<SpringCell> {
+    let mut cells = Vec::new();
+    for (spring, s) in d.spring.iter().enumerate() {
         let dof = s.dof.dof();
         let (from, to) = (&beams[s.beam_ids.0], s.beam_ids.1.map(|i| &beams[i]));
         for x in s.positions() {
@@ -359,9 +375,11 @@ fn add_springs(d: &Deck, model: &mut Model, beams: &[BeamInfo]) {
                 Some(kt) => el.with_tension(kt),
                 None => el,
             };
-            model.add_element(Box::new(el));
+            let element = model.add_element(Box::new(el));
+            cells.push(SpringCell { spring, x, element });
         }
     }
+    cells
 }
 
 /// The point masses.
