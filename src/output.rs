@@ -524,7 +524,13 @@ fn vehicle_entry(v: &crate::train::VehicleResult) -> Value {
             |(s, t, c)| json!({"step": s, "t_s": t, "contact": c}),
         )
     };
+    let trains: Vec<Value> = v
+        .trains
+        .iter()
+        .map(|(n, veh, cars, speed)| json!({"name": n, "vehicle": veh, "cars": cars, "speed_m_s": speed}))
+        .collect();
     let mut entry = json!({
+        "trains": trains,
         "history_csv": v.csv,
         "dofs": v.dofs,
         "az_abs_max_m_s2": num(v.bodies.iter().map(|b| b.az_abs_max).fold(0.0, f64::max)),

@@ -145,6 +145,18 @@ fn modal_section(s: &mut String, a: &Value) {
     );
 }
 
+/// The first lift-off of a summary's vehicles in words: the wheel, the time and step.
+fn lift_off(l: &Value) -> String {
+    match l["contact"].as_str() {
+        None => "none".into(),
+        Some(c) => format!(
+            "wheel \"{c}\" at t = {:.5} s (step {})",
+            l["t_s"].as_f64().unwrap_or(f64::NAN),
+            l["step"]
+        ),
+    }
+}
+
 /// A transient: the points' peaks and the vehicles' contact forces.
 fn transient_section(s: &mut String, a: &Value) {
     let _ = writeln!(s, "{} steps of {} s.\n", a["steps"], a["dt_s"]);
@@ -165,7 +177,7 @@ fn transient_section(s: &mut String, a: &Value) {
     }
     let v = &a["vehicle"];
     if v.is_object() {
-        let _ = writeln!(s, "\nVehicles ({} DOFs): largest body |az| {} m/s²; contact iterations ≤ {}, last correction ≤ {} of the wheel load; first lift-off: {}.\n", v["dofs"], f(&v["az_abs_max_m_s2"]), v["contact_iterations_max"], f(&v["contact_last_correction_max"]), if v["first_lift_off"].is_null() { "none".to_string() } else { v["first_lift_off"].to_string() });
+        let _ = writeln!(s, "\nVehicles ({} DOFs): largest body |az| {} m/s²; contact iterations ≤ {}, last correction ≤ {} of the wheel load; first lift-off: {}.\n", v["dofs"], f(&v["az_abs_max_m_s2"]), v["contact_iterations_max"], f(&v["contact_last_correction_max"]), lift_off(&v["first_lift_off"]));
         let _ = writeln!(
             s,
             "| contact | static (N) | max (N) | min (N) |\n|---|---|---|---|"

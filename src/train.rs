@@ -103,6 +103,8 @@ pub struct VehicleResult {
     pub bodies_lateral: Vec<(String, f64)>,
     /// The deck's running-safety limits.
     pub limits: crate::deck::RunningSafetySpec,
+    /// The trains that ran: name, vehicle type, cars and speed (m/s).
+    pub trains: Vec<(String, String, usize, f64)>,
 }
 
 /// The lateral outputs of spatial cars: the wheels' largest |Y| and |Y/Q|, the bodies'
@@ -262,6 +264,7 @@ fn empty_result(fleet: &Fleet, csv: String) -> VehicleResult {
         lateral: Vec::new(),
         bodies_lateral: Vec::new(),
         limits: Default::default(),
+        trains: Vec::new(),
     }
 }
 
@@ -280,8 +283,18 @@ impl TrackCoupling {
             .map_err(|e| format!("cannot write {}: {e}", out.path.display()))?;
         let (nb, nc) = (fleet.body_names().count(), fleet.contacts());
         let ns = fleet.suspension_names().count();
+        let trains = run
+            .trains
+            .iter()
+            .map(|&i| {
+                let t = &model.deck.train[i];
+                let speed = run.speed.unwrap_or(t.speed);
+                (t.name.clone(), t.vehicle.clone(), t.cars as usize, speed)
+            })
+            .collect();
         let result = VehicleResult {
             limits: model.deck.running_safety,
+            trains,
             ..empty_result(&fleet, out.file)
         };
         let lateral = fleet.is_spatial().then(|| LateralPeaks {

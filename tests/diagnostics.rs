@@ -119,6 +119,14 @@ fn a_rail_ending_free_where_the_rigid_track_begins_is_named_as_the_cause_of_the_
     // and in the report
     let report = std::fs::read_to_string(out_dir("free_rail_end").join("report.md")).unwrap();
     assert!(report.contains("> warning: wheel force: 8 of 8 wheels"));
+    // the report names the first lift-off in words, not as raw JSON
+    assert!(report.contains("first lift-off: wheel \""), "{report}");
+    // the summary names the train that ran
+    let t = &s["analyses"]["crossing"]["vehicle"]["trains"][0];
+    assert_eq!(t["name"], "pair");
+    assert_eq!(t["vehicle"], "crh5");
+    assert_eq!(t["cars"], 2);
+    assert_eq!(t["speed_m_s"], 50.0);
 }
 
 #[test]
