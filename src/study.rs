@@ -166,7 +166,7 @@ fn convergence(
     for name in &cv.analyses {
         let mut v = variant()?;
         for b in &mut v.beam {
-            b.elements *= 2;
+            b.refine();
         }
         let refined = refine(&mut v, name)?;
         let r = rerun(&v, name, &out.join("study").join(format!("{name}_refined")))?;

@@ -79,7 +79,7 @@ fn missing_field_is_named() {
         &t,
         line_of(&t, "[[beam]]"),
         "beam[0]",
-        "missing field `elements`",
+        "expected exactly one of `elements` (per span) or `element_size` (m)",
     );
 }
 

@@ -235,8 +235,8 @@ proptest! {
         let s: String = text.into_iter().collect();
         if let Ok(d) = deck::parse(&s, "edited.toml") {
             // a deck that passes validation must build and assemble
-            let total: i64 = d.beam.iter().map(|b| b.elements).sum();
-            if total < 5_000 {
+            let total: f64 = d.beam.iter().flat_map(|b| b.element_counts()).sum();
+            if total < 5_000.0 {
                 let _ = k_and_m(&d);
             }
         }

@@ -112,3 +112,37 @@ fn double_beam_on_a_layer_under_uniform_load_converges_to_the_series() {
     assert!((f1 - w1).abs() < 1e-6 * w1.abs(), "upper {f1} vs {w1}");
     assert!((f2 - w2).abs() < 1e-6 * w2.abs(), "lower {f2} vs {w2}");
 }
+
+#[test]
+fn element_size_gives_each_span_its_own_count() {
+    // `element_size = 1.0` on a 10 m span is `elements = 10`, to the bit; on spans of
+    // 10 and 20 m `element_size = 2.5` cuts 4 and 8 elements (13 stations)
+    let beam = |mesh: &str, spans: &str| {
+        format!(
+            "[[section]]\nname = \"s\"\nEI = 4e6\nm = 100.0\n[[beam]]\nname = \"b\"\nsection = \"s\"\n{spans}\n{mesh}\nstart = \"simply_supported\"\nend = \"simply_supported\"\n[[analysis]]\ntype = \"modal\"\nname = \"m\"\nmodes = 3\n"
+        )
+    };
+    assert_eq!(
+        modal_omegas(&beam("elements = 10", "length = 10.0")),
+        modal_omegas(&beam("element_size = 1.0", "length = 10.0"))
+    );
+    let d = vbi::deck::parse(
+        &beam("element_size = 2.5", "spans = [10.0, 20.0]"),
+        "t.toml",
+    )
+    .unwrap_or_else(|e| panic!("{e}"));
+    let r = vbi::analysis::run_one(&d, &d.analysis[0], None).unwrap();
+    assert_eq!(r.built.beams[0].mesh.x.len(), 13);
+    assert_eq!(r.built.beams[0].mesh.span_bounds, vec![0, 4, 12]);
+    // both keys, or neither, is an error naming them
+    let err = vbi::deck::parse(
+        &beam("elements = 4\nelement_size = 2.5", "length = 10.0"),
+        "t.toml",
+    )
+    .unwrap_err()
+    .to_string();
+    assert!(
+        err.contains("exactly one of `elements` (per span) or `element_size` (m)"),
+        "{err}"
+    );
+}

@@ -13,7 +13,7 @@ fuzz_target!(|data: &[u8]| {
         return;
     };
     // keep each input fast: a valid deck may ask for millions of elements
-    if d.beam.iter().map(|b| b.elements).sum::<i64>() > 2_000 {
+    if d.beam.iter().flat_map(|b| b.element_counts()).sum::<f64>() > 2_000.0 {
         return;
     }
     for a in &d.analysis {

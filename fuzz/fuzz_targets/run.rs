@@ -36,7 +36,7 @@ fuzz_target!(|data: &[u8]| {
     let Ok(d) = vbi::deck::parse(text, "fuzz.toml") else {
         return;
     };
-    if d.beam.iter().map(|b| b.elements).sum::<i64>() > MAX_ELEMENTS
+    if d.beam.iter().flat_map(|b| b.element_counts()).sum::<f64>() > MAX_ELEMENTS as f64
         || !d.analysis.iter().all(small)
     {
         return;
@@ -48,6 +48,7 @@ fuzz_target!(|data: &[u8]| {
         checkpoint_every: Some(97),
         restart: false,
         deck_hash: vbi::checkpoint::deck_hash(text),
+        strict: false,
     };
     for restart in [false, true] {
         opts.restart = restart;

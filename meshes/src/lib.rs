@@ -21,15 +21,21 @@ impl LineMesh {
     /// Station coordinates are computed from the span start (x = x_span + i·L/n), not by
     /// accumulating increments, so long viaducts carry no drift.
     pub fn spans(x0: f64, spans: &[f64], per_span: usize) -> Self {
+        Self::spans_counted(x0, spans, &vec![per_span; spans.len()])
+    }
+
+    /// Consecutive spans of lengths `spans` (m) from `x0`, span i cut into `counts[i]`
+    /// equal elements.
+    pub fn spans_counted(x0: f64, spans: &[f64], counts: &[usize]) -> Self {
         let mut x = vec![x0];
         let mut span_bounds = vec![0];
         let mut start = x0;
-        for &l in spans {
-            for i in 1..=per_span {
-                x.push(if i == per_span {
+        for (&l, &n) in spans.iter().zip(counts) {
+            for i in 1..=n {
+                x.push(if i == n {
                     start + l
                 } else {
-                    start + l * i as f64 / per_span as f64
+                    start + l * i as f64 / n as f64
                 });
             }
             start += l;

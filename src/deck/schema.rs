@@ -197,8 +197,12 @@ pub struct Beam {
     /// Lateral position of the axis (m, to the left), spatial decks only; default 0.
     #[serde(default)]
     pub y: f64,
-    /// Elements per span.
-    pub elements: i64,
+    /// Elements per span; or `element_size`.
+    pub elements: Option<i64>,
+    /// The largest element length (m) instead of `elements`: each span gets
+    /// ⌈span / element_size⌉ equal elements, so unequal spans get elements of about the
+    /// same length.
+    pub element_size: Option<f64>,
     /// Mass formulation, default consistent.
     #[serde(default)]
     pub mass: MassSpec,
@@ -214,6 +218,39 @@ pub struct Beam {
     /// Condition at the supports between spans, default simply supported.
     #[serde(default = "EndSpec::simply_supported")]
     pub supports: EndSpec,
+}
+
+impl Beam {
+    /// The span lengths (m): `length` or `spans`.
+    pub fn span_lengths(&self) -> Vec<f64> {
+        match (&self.length, &self.spans) {
+            (Some(l), None) => vec![*l],
+            (None, Some(s)) => s.clone(),
+            _ => vec![],
+        }
+    }
+
+    /// The elements of each span: `elements` in every span, or ⌈span / element_size⌉.
+    pub fn element_counts(&self) -> Vec<f64> {
+        self.span_lengths()
+            .iter()
+            .map(|l| match (self.elements, self.element_size) {
+                (Some(n), None) => n as f64,
+                (None, Some(h)) => (l / h - 1e-9).ceil().max(1.0),
+                _ => f64::NAN,
+            })
+            .collect()
+    }
+
+    /// The same beam with every element halved (the study's mesh refinement).
+    pub fn refine(&mut self) {
+        if let Some(n) = self.elements.as_mut() {
+            *n *= 2;
+        }
+        if let Some(h) = self.element_size.as_mut() {
+            *h /= 2.0;
+        }
+    }
 }
 
 /// A support condition at a beam node.

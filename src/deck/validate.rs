@@ -136,15 +136,17 @@ impl Checker<'_> {
 
 /// The line mesh of a beam whose geometry is valid.
 pub(super) fn beam_mesh(b: &Beam) -> Option<LineMesh> {
-    let spans: Vec<f64> = match (&b.length, &b.spans) {
-        (Some(l), None) => vec![*l],
-        (None, Some(s)) => s.clone(),
-        _ => return None,
-    };
+    let spans = b.span_lengths();
+    let counts = b.element_counts();
     let ok =
         !spans.is_empty() && spans.iter().all(|l| l.is_finite() && *l > 0.0) && b.x0.is_finite();
-    (ok && b.elements >= 1 && b.elements <= MAX_ELEMENTS)
-        .then(|| LineMesh::spans(b.x0, &spans, b.elements as usize))
+    let counted = counts
+        .iter()
+        .all(|n| n.is_finite() && (1.0..=MAX_ELEMENTS as f64).contains(n));
+    (ok && counted).then(|| {
+        let counts: Vec<usize> = counts.iter().map(|&n| n as usize).collect();
+        LineMesh::spans_counted(b.x0, &spans, &counts)
+    })
 }
 
 /// Largest number of DOFs of a model (docs/deck.md), whatever the machine.
@@ -180,8 +182,18 @@ impl Checker<'_> {
             .beam
             .iter()
             .map(|b| {
-                let spans = b.spans.as_ref().map_or(1, Vec::len) as f64;
-                (b.elements.clamp(0, MAX_ELEMENTS) as f64) * spans + 1.0
+                let counts = b.element_counts();
+                counts
+                    .iter()
+                    .map(|n| {
+                        if n.is_finite() {
+                            n.clamp(0.0, MAX_ELEMENTS as f64)
+                        } else {
+                            0.0
+                        }
+                    })
+                    .sum::<f64>()
+                    + 1.0
             })
             .sum();
         let dofs = nodes * per_node;

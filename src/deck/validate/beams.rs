@@ -82,14 +82,25 @@ pub(super) fn check<'a>(
                 "expected exactly one of `length` (m) or `spans` (list of m)".into(),
             ),
         }
-        if !(1..=MAX_ELEMENTS).contains(&b.elements) {
-            c.fail(
+        match (b.elements, b.element_size) {
+            (Some(n), None) if !(1..=MAX_ELEMENTS).contains(&n) => c.fail(
                 k.key("elements"),
                 format!(
-                    "expected an integer from 1 to {MAX_ELEMENTS} (elements per span), found {}",
-                    b.elements
+                    "expected an integer from 1 to {MAX_ELEMENTS} (elements per span), found {n}"
                 ),
-            );
+            ),
+            (None, Some(h)) => {
+                c.positive(k.key("element_size"), h, "m");
+                let most = b.element_counts().into_iter().fold(0.0, f64::max);
+                if h.is_finite() && h > 0.0 && most > MAX_ELEMENTS as f64 {
+                    c.fail(k.key("element_size"), format!("expected at most {MAX_ELEMENTS} elements per span, found {most} (element_size {h} m)"));
+                }
+            }
+            (Some(_), None) => {}
+            _ => c.fail(
+                k.clone(),
+                "expected exactly one of `elements` (per span) or `element_size` (m)".into(),
+            ),
         }
         if b.name == GROUND {
             c.fail(
