@@ -178,6 +178,36 @@ fn model_frequencies(d: &Deck, a: &Analysis) -> Result<(f64, f64), RunError> {
     Ok((f[0], f[f.len() - 1]))
 }
 
+/// What a sweep's cases and envelope read of its analysis: the EN checks' track, the
+/// acceleration filter's cut-off (Hz: the deck's, or with `checks` EN 1990
+/// A2.4.4.2.1's max(30 Hz, 1.5 f₁, f₃)) and the standard train replacing the loads'.
+struct Sweep<'a> {
+    checks: Option<crate::deck::TrackKind>,
+    cutoff: Option<f64>,
+    moving_train: Option<&'a str>,
+}
+
+impl<'a> Sweep<'a> {
+    /// Of sweep `a` on a model of f₁, f₃ (Hz).
+    fn of(a: &'a Analysis, (f1, f3): (f64, f64)) -> Self {
+        let Analysis::Transient {
+            checks,
+            acceleration_cutoff_hz,
+            moving_train,
+            ..
+        } = a
+        else {
+            unreachable!("validated: sweeps are transient")
+        };
+        Sweep {
+            checks: *checks,
+            cutoff: acceleration_cutoff_hz
+                .or(checks.map(|_| solvers::en1991::acceleration_cutoff_hz(f1, f3))),
+            moving_train: moving_train.as_deref(),
+        }
+    }
+}
+
 /// The cases a sweep ran, their warnings (each naming its speed) and the model's f₁, f₃
 /// (Hz).
 struct Cases {
@@ -215,20 +245,14 @@ fn run_cases(
         .filter(|(i, _)| in_shard(*i, shard))
         .map(|(_, v)| v)
         .collect();
-    let Analysis::Transient {
-        checks,
-        acceleration_cutoff_hz,
+    let (f1, f3) = model_frequencies(d, a)?;
+    let Sweep {
+        cutoff,
         moving_train,
         ..
-    } = a
-    else {
-        unreachable!("validated: sweeps are transient")
-    };
-    let (f1, f3) = model_frequencies(d, a)?;
+    } = Sweep::of(a, (f1, f3));
     let built = crate::deck::build(d, a.layers());
     let dofs = fe_core::DofMap::build(&built.model).map_err(|e| fail(e.to_string()))?;
-    let cutoff =
-        acceleration_cutoff_hz.or(checks.map(|_| solvers::en1991::acceleration_cutoff_hz(f1, f3)));
     if let (Some(fc), Analysis::Transient { dt, .. }) = (cutoff, a) {
         // the filtered accelerations need the response sampled above 2 fc
         if fc * dt >= 0.5 {
@@ -264,7 +288,7 @@ fn run_cases(
                 &built,
                 &dofs,
                 Some(v / 3.6),
-                moving_train.as_deref(),
+                moving_train,
             )
             .crossing_time();
             *duration += crossing;
@@ -397,18 +421,12 @@ fn envelope(
     (f1, f3): (f64, f64),
 ) -> Result<Finished, RunError> {
     let name = a.name().to_string();
-    let Analysis::Transient {
+    let Sweep {
         checks,
-        acceleration_cutoff_hz,
+        cutoff,
         moving_train,
-        ..
-    } = a
-    else {
-        unreachable!("validated: sweeps are transient")
-    };
+    } = Sweep::of(a, (f1, f3));
     let kmh = speeds(range);
-    let cutoff =
-        acceleration_cutoff_hz.or(checks.map(|_| solvers::en1991::acceleration_cutoff_hz(f1, f3)));
     let file = format!("{name}_envelope.csv");
     crate::output::write_atomic(&out.join(&file), &envelope_csv(&rows)).map_err(|e| RunError {
         analysis: name.clone(),
@@ -449,7 +467,7 @@ fn envelope(
         "f1_hz": f1,
         "f3_hz": f3,
         "acceleration_cutoff_hz": cutoff,
-        "resonance_speeds_kmh": resonance_kmh(d, moving_train.as_deref(), f1),
+        "resonance_speeds_kmh": resonance_kmh(d, moving_train, f1),
         "speeds": rows.len(),
         "speed_range_kmh": range,
         "envelope_csv": file,

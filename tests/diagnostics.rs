@@ -187,18 +187,7 @@ fn a_sound_track_does_not_warn_and_the_limits_are_the_decks() {
 /// at 10 m/s; the analysis' own keys in `keys`.
 fn moving_force(keys: &str) -> String {
     format!(
-        r#"[[section]]
-name = "s"
-EI = 4e6
-m = 100.0
-[[beam]]
-name = "b"
-section = "s"
-length = 10.0
-elements = 20
-start = "simply_supported"
-end = "simply_supported"
-[[load]]
+        r#"{}[[load]]
 type = "moving"
 beam = "b"
 fz = -1000.0
@@ -208,7 +197,8 @@ type = "transient"
 name = "run"
 dt = 1e-3
 points = [{{ name = "mid", beam = "b", x = 5.0 }}]
-{keys}"#
+{keys}"#,
+        span_10m(20)
     )
 }
 

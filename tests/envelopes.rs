@@ -10,18 +10,7 @@ use common::*;
 /// 1 kN crossing at 10 m/s in 1 s (Δt = 1 ms: the force at x = 0.01 k m at step k).
 fn crossing(elements: usize) -> String {
     format!(
-        r#"[[section]]
-name = "s"
-EI = 4e6
-m = 100.0
-[[beam]]
-name = "b"
-section = "s"
-length = 10.0
-elements = {elements}
-start = "simply_supported"
-end = "simply_supported"
-[[load]]
+        r#"{}[[load]]
 type = "moving"
 beam = "b"
 fz = -1000.0
@@ -33,7 +22,8 @@ dt = 1e-3
 duration = 1.0
 daf = true
 output_every = 10
-points = [{{ name = "mid", beam = "b", x = 5.0 }}]"#
+points = [{{ name = "mid", beam = "b", x = 5.0 }}]"#,
+        span_10m(elements)
     )
 }
 

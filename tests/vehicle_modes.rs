@@ -11,23 +11,13 @@ use vehicle::{ContactLaw, PlanarVehicle, GRAVITY};
 /// modal analysis of `vehicle`'s `modes` lowest modes.
 fn deck(vehicles: &str, vehicle: &str, modes: usize) -> String {
     format!(
-        r#"[[section]]
-name = "s"
-EI = 4e6
-m = 100.0
-[[beam]]
-name = "b"
-section = "s"
-length = 10.0
-elements = 10
-start = "simply_supported"
-end = "simply_supported"
-{vehicles}
+        r#"{}{vehicles}
 [[analysis]]
 type = "modal"
 name = "car"
 vehicle = "{vehicle}"
-modes = {modes}"#
+modes = {modes}"#,
+        span_10m(10)
     )
 }
 

@@ -6,6 +6,14 @@ pub mod seed_tables;
 use vbi::analysis::{run_one, Outcome};
 use vbi::deck;
 
+/// A deck's first lines: a 10 m simply supported beam "b" of `elements` elements,
+/// section "s" with EI = 4e6 N·m² and 100 kg/m (the seed's beam, §2.5.1).
+pub fn span_10m(elements: usize) -> String {
+    format!(
+        "[[section]]\nname = \"s\"\nEI = 4e6\nm = 100.0\n[[beam]]\nname = \"b\"\nsection = \"s\"\nlength = 10.0\nelements = {elements}\nstart = \"simply_supported\"\nend = \"simply_supported\"\n"
+    )
+}
+
 /// The text of an example deck.
 pub fn example(name: &str) -> String {
     std::fs::read_to_string(format!(
