@@ -390,6 +390,9 @@ fn run(
         Ok(l) => l,
         Err(code) => return code,
     };
+    // an earlier run's summary: the files this run does not rewrite are named after it
+    let started = std::time::SystemTime::now();
+    let earlier = out.join("summary.json").is_file();
     let place = Place {
         deck_path,
         out,
@@ -417,7 +420,41 @@ fn run(
     if let Err(code) = write_report(&d, place, (&deck_text, &summary, &ran), &study_text) {
         return code;
     }
+    if earlier {
+        if let Err(code) = name_stale_files(out, started, &mut summary) {
+            return code;
+        }
+    }
     code
+}
+
+/// The files of an earlier run in `out` that this run (started at `started`) did not
+/// rewrite: left in place (they may be the user's), named in a warning and in
+/// summary.json's `stale_files` (docs/reliability.md).
+fn name_stale_files(
+    out: &std::path::Path,
+    started: std::time::SystemTime,
+    summary: &mut serde_json::Value,
+) -> Result<(), ExitCode> {
+    let stale = vbi::files::stale_files(out, started);
+    if stale.is_empty() {
+        return Ok(());
+    }
+    let names: Vec<String> = stale.iter().map(|p| p.display().to_string()).collect();
+    let shown = names
+        .iter()
+        .take(10)
+        .cloned()
+        .collect::<Vec<_>>()
+        .join(", ");
+    eprintln!(
+        "warning: {} file(s) in {} are from an earlier run and were not rewritten by this one: {shown}{}; they do not belong to these results (remove them, or run into a fresh folder)",
+        names.len(),
+        out.display(),
+        if names.len() > 10 { ", …" } else { "" }
+    );
+    summary["stale_files"] = serde_json::json!(names);
+    write_summary(out, summary)
 }
 
 /// Where a run reads and writes: the deck, the output folder, and the shard of its

@@ -184,3 +184,68 @@ fn a_full_disk_leaves_whole_rows_and_a_valid_collection() {
     }
     assert!(checked >= 3, "{checked} files checked");
 }
+
+#[test]
+fn files_of_an_earlier_run_that_this_run_does_not_rewrite_are_named() {
+    // a deck with two transients, then the same folder with one of them: the other's
+    // history is left in place (it may be the user's) and named as stale, on stderr
+    // and in summary.json; a first run into a fresh folder names none
+    let two = example("moving_force_fryba.toml");
+    let dir = scratch("stale_files");
+    let out = dir.join("out");
+    let deck = dir.join("deck.toml");
+    std::fs::write(&deck, &two).unwrap();
+    let run = || {
+        vbi(&[
+            "run",
+            deck.to_str().unwrap(),
+            "--out",
+            out.to_str().unwrap(),
+        ])
+    };
+    let (code, _, err) = run();
+    assert_eq!(code, 0, "{err}");
+    assert!(!err.contains("earlier run"), "{err}");
+    let summary = |out: &std::path::Path| -> serde_json::Value {
+        serde_json::from_str(&std::fs::read_to_string(out.join("summary.json")).unwrap()).unwrap()
+    };
+    assert!(summary(&out).get("stale_files").is_none());
+    let names: Vec<String> = summary(&out)["analyses"]
+        .as_object()
+        .unwrap()
+        .keys()
+        .cloned()
+        .collect();
+    assert!(names.len() >= 2, "{names:?}");
+    // keep only the first analysis
+    let first = two
+        .split("[[analysis]]")
+        .take(2)
+        .collect::<Vec<_>>()
+        .join("[[analysis]]");
+    std::fs::write(&deck, first).unwrap();
+    let (code, _, err) = run();
+    assert_eq!(code, 0, "{err}");
+    let s = summary(&out);
+    let stale: Vec<&str> = s["stale_files"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .map(|v| v.as_str().unwrap())
+        .collect();
+    let gone = &names[1];
+    assert!(
+        stale.contains(&format!("{gone}_history.csv").as_str()),
+        "{stale:?}"
+    );
+    assert!(!stale.iter().any(|f| f.starts_with(&names[0])), "{stale:?}");
+    assert!(!stale.contains(&"summary.json"), "{stale:?}");
+    assert!(
+        err.contains("are from an earlier run and were not rewritten by this one"),
+        "{err}"
+    );
+    assert!(
+        out.join(format!("{gone}_history.csv")).exists(),
+        "left in place"
+    );
+}
