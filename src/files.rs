@@ -177,6 +177,39 @@ impl FolderLock {
     }
 }
 
+/// The files below `dir` (its subfolders included, links not followed, the folder lock
+/// left out) last modified before `since`: in an output folder that held an earlier
+/// run, what this run did not write, relative to `dir` and sorted.
+pub fn stale_files(dir: &Path, since: std::time::SystemTime) -> Vec<PathBuf> {
+    let mut out = Vec::new();
+    let mut todo = vec![dir.to_path_buf()];
+    while let Some(d) = todo.pop() {
+        let Ok(entries) = std::fs::read_dir(&d) else {
+            continue;
+        };
+        for e in entries.flatten() {
+            let Ok(meta) = e.path().symlink_metadata() else {
+                continue;
+            };
+            if meta.is_dir() {
+                todo.push(e.path());
+            } else if meta.is_file()
+                && e.file_name() != ".vbi.lock"
+                && meta.modified().is_ok_and(|m| m < since)
+            {
+                out.push(
+                    e.path()
+                        .strip_prefix(dir)
+                        .unwrap_or(&e.path())
+                        .to_path_buf(),
+                );
+            }
+        }
+    }
+    out.sort();
+    out
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -212,37 +245,4 @@ mod tests {
         assert!(FolderLock::take(&dir).is_ok());
         std::fs::remove_dir_all(&dir).unwrap();
     }
-}
-
-/// The files below `dir` (its subfolders included, links not followed, the folder lock
-/// left out) last modified before `since`: in an output folder that held an earlier
-/// run, what this run did not write, relative to `dir` and sorted.
-pub fn stale_files(dir: &Path, since: std::time::SystemTime) -> Vec<PathBuf> {
-    let mut out = Vec::new();
-    let mut todo = vec![dir.to_path_buf()];
-    while let Some(d) = todo.pop() {
-        let Ok(entries) = std::fs::read_dir(&d) else {
-            continue;
-        };
-        for e in entries.flatten() {
-            let Ok(meta) = e.path().symlink_metadata() else {
-                continue;
-            };
-            if meta.is_dir() {
-                todo.push(e.path());
-            } else if meta.is_file()
-                && e.file_name() != ".vbi.lock"
-                && meta.modified().is_ok_and(|m| m < since)
-            {
-                out.push(
-                    e.path()
-                        .strip_prefix(dir)
-                        .unwrap_or(&e.path())
-                        .to_path_buf(),
-                );
-            }
-        }
-    }
-    out.sort();
-    out
 }

@@ -391,8 +391,9 @@ fn run(
         Err(code) => return code,
     };
     // an earlier run's summary: the files this run does not rewrite are named after it
+    // (not on a restart, which continues the earlier run and keeps its VTK frames)
     let started = std::time::SystemTime::now();
-    let earlier = out.join("summary.json").is_file();
+    let earlier = !opts.restart && out.join("summary.json").is_file();
     let place = Place {
         deck_path,
         out,
