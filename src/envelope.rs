@@ -254,15 +254,22 @@ impl PartForces {
             .map(|&cell| {
                 let el = &built.model.elements[cell.element];
                 let n = el.dofs().len();
-                let mut k = faer::Mat::<f64>::zeros(n, n);
+                let (mut k, mut c) = (faer::Mat::<f64>::zeros(n, n), faer::Mat::<f64>::zeros(n, n));
                 el.stiffness(k.as_mut());
+                el.damping(c.as_mut());
                 let s = &d.spring[cell.spring];
-                // K = k w wᵀ: the weights are K's first row over k (w₀ = 1)
+                // K + C = (k + c) w wᵀ: the weights are its first row over k + c (w₀ = 1);
+                // a spring with neither carries no force
+                let scale = if s.k + s.c > 0.0 {
+                    1.0 / (s.k + s.c)
+                } else {
+                    0.0
+                };
                 let terms = el
                     .dofs()
                     .iter()
                     .enumerate()
-                    .filter_map(|(j, nd)| Some((dofs.eq(*nd)?, k[(0, j)] / s.k)))
+                    .filter_map(|(j, nd)| Some((dofs.eq(*nd)?, (k[(0, j)] + c[(0, j)]) * scale)))
                     .collect();
                 Pad {
                     cell,

@@ -201,3 +201,17 @@ fn pad_and_layer_force_envelopes_follow_their_elements() {
     }
     assert_eq!(checked, 4, "every transient of ch5_case1");
 }
+
+#[test]
+fn a_dashpot_without_spring_has_a_force_envelope() {
+    // k = 0, c = 1e3 N·s/m: its force is −c δ̇, finite (0/0 weights once made it NaN)
+    let text = format!(
+        "{}\n[[spring]]\nbeam = \"b\"\nx = 5.0\nk = 0.0\nc = 1e3\n",
+        crossing(20)
+    );
+    let (code, err, summary) = run_text("dashpot_forces", &text);
+    assert_eq!(code, 0, "{err}");
+    let row = &summary.unwrap()["analyses"]["run"]["pad_forces"]["springs"]["spring[0]"];
+    let (lo, hi) = (row["min_N"].as_f64().unwrap(), row["max_N"].as_f64().unwrap());
+    assert!(lo < 0.0 && hi > 0.0, "{row}");
+}

@@ -31,10 +31,10 @@ impl Cumulative {
         let part = |v: f64| (sign * v).max(0.0);
         let df: Vec<f64> = x.iter().map(|&x| part(eta(x))).collect();
         let mut f = vec![0.0];
-        for w in x.windows(2) {
+        for (w, d) in x.windows(2).zip(df.windows(2)) {
             let h = w[1] - w[0];
             let mid = part(eta(0.5 * (w[0] + w[1])));
-            let step = h / 6.0 * (part(eta(w[0])) + 4.0 * mid + part(eta(w[1])));
+            let step = h / 6.0 * (d[0] + 4.0 * mid + d[1]);
             f.push(f[f.len() - 1] + step);
         }
         Cumulative {
