@@ -349,6 +349,49 @@ fn mass_and_damping(
     (m, c, (a0, a1))
 }
 
+/// The stiffness of the elements with rigid modes (the beams) formed element by element
+/// from their deformations in the time loop (issue 26, `fe_core::DeformationForces`):
+/// the members, and K and C = a₀M + C_e + a₁K without their stiffness.
+pub(crate) struct MemberForces {
+    forces: fe_core::DeformationForces,
+    k_rest: fe_core::SpMat,
+    c_rest: fe_core::SpMat,
+    a1: f64,
+}
+
+impl MemberForces {
+    /// The model's members with the Rayleigh coefficients (a₀, a₁).
+    pub(crate) fn new(asm: &Assembler, built: &Built, (a0, a1): (f64, f64)) -> Self {
+        let forces = fe_core::DeformationForces::new(&built.model, asm);
+        let without =
+            |coeffs| asm.assemble_without_stiffness_of(&built.model, coeffs, forces.members());
+        let (k_rest, c_rest) = (
+            without(Coeffs::STIFFNESS),
+            without(Coeffs {
+                m: a0,
+                c: 1.0,
+                k: a1,
+            }),
+        );
+        Self {
+            forces,
+            k_rest,
+            c_rest,
+            a1,
+        }
+    }
+
+    /// The time loop's view of them.
+    pub(crate) fn elementwise(&self) -> solvers::transient::Elementwise<'_> {
+        solvers::transient::Elementwise {
+            forces: &self.forces,
+            k_rest: &self.k_rest,
+            c_rest: &self.c_rest,
+            a1: self.a1,
+        }
+    }
+}
+
 /// How an analysis runs besides what the deck says: checkpoints and restarts.
 #[derive(Clone, Debug, Default)]
 pub struct RunOptions {

@@ -193,3 +193,61 @@ fn bounce_resolution(v: &VehicleResult, dt: f64) -> Option<String> {
         )
     })
 }
+
+/// The fewest significant digits a time history may carry without a warning.
+pub const HISTORY_DIGITS: f64 = 6.0;
+
+/// The warning on the round-off of a direct integration's steps (issue 26): each
+/// step's solve with H loses about ε ρ_H of the response (`solvers::transient::
+/// SolveRoundoff`; ρ_H = 1 + βΔt²ω²_max of the stiffest element against its mass,
+/// growing like Δt²/h⁴ on a beam). The loop refines the solve where that matters;
+/// when even the refinements leave fewer than [`HISTORY_DIGITS`] digits, the warning
+/// names the equation's place, its element length and the way out: longer elements or
+/// a shorter time step (ρ_H falls like h⁻⁴ and Δt²).
+pub fn solve_roundoff(
+    built: &crate::deck::Built,
+    dofs: &fe_core::DofMap,
+    r: &solvers::transient::SolveRoundoff,
+    dt: f64,
+) -> Option<String> {
+    let left = r.remaining();
+    if left <= 10f64.powf(-HISTORY_DIGITS) {
+        return None;
+    }
+    let node = dofs.dofs()[r.equation].node;
+    let place = built.beams.iter().find_map(|b| {
+        let i = b.nodes.iter().position(|n| *n == node)?;
+        let x = &b.mesh.x;
+        let h = if i + 1 < x.len() {
+            x[i + 1] - x[i]
+        } else {
+            x[i] - x[i - 1]
+        };
+        Some((format!("beam \"{}\" at x = {:.3} m", b.name, x[i]), h))
+    });
+    // the ρ_H at which the refinements would leave HISTORY_DIGITS digits
+    let target = 10f64.powf(-HISTORY_DIGITS / (solvers::transient::MAX_REFINEMENTS + 1) as f64)
+        / f64::EPSILON;
+    let shrink = r.ratio / target;
+    let (at, advice) = match place {
+        Some((at, h)) => (
+            format!("{at}, element length {h:.4} m"),
+            format!(
+                "use elements of at least {:.4} m there, or a time step of at most {:.3e} s",
+                h * shrink.powf(0.25),
+                dt / shrink.sqrt()
+            ),
+        ),
+        None => (
+            format!("equation {}", r.equation),
+            format!("use a time step of at most {:.3e} s", dt / shrink.sqrt()),
+        ),
+    };
+    Some(format!(
+        "time integration round-off: the step's solve loses about {:.1} digits (ρ_H = {:.3e}: the stiffness βΔt²K against the mass of the DOF at {at}); refined {} times per step, the history carries about {:.1} significant digits, fewer than {HISTORY_DIGITS}: {advice}",
+        r.ratio.log10(),
+        r.ratio,
+        r.refinements,
+        (-left.log10()).max(0.0)
+    ))
+}

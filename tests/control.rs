@@ -209,11 +209,14 @@ fn a_switching_layer_that_pumps_energy_in_is_stopped_with_its_energy_balance() {
     // deformation holds other modes, so stiffening a deformed layer feeds them energy
     // (parametric excitation) that nothing removes. The energy balance names it: the run
     // stops (exit 6) once the control has fed in ≥ 90 % of an energy grown 10³ times
-    // beyond what the structure held while the loads dominated.
+    // beyond what the structure held while the loads dominated. The growth starts from
+    // round-off, so its onset moves with it: the semi-active run stopped at 12.8 s with
+    // the assembled K u and at 17.85 s with the beams' forces from their deformations
+    // (issue 26); 24 s covers it.
     let dir = scratch("pumping_layer");
     let text = example("ch4_case3.toml");
     let head = text.split("[[analysis]]").next().unwrap();
-    for (law, duration) in [("on_off", 10.0), ("semi", 16.0)] {
+    for (law, duration) in [("on_off", 10.0), ("semi", 24.0)] {
         let deck = dir.join(format!("{law}.toml"));
         std::fs::write(
             &deck,

@@ -7,7 +7,7 @@
 use crate::line::{LineElement, LineShape, Plane};
 use crate::Bending;
 use faer::MatMut;
-use fe_core::{Dof, Element, NodeDof, NodeId};
+use fe_core::{Dof, Element, NodeDof, NodeId, RigidMotion};
 
 /// How the beam's mass matrix is formed.
 #[derive(Copy, Clone, Debug, PartialEq, Eq)]
@@ -81,6 +81,12 @@ impl Element for Beam2d {
                 out[(i, j)] = k[i][j];
             }
         }
+    }
+
+    /// The plane's rigid motion ([`Bending::rigid_motion`]).
+    fn rigid_motion(&self) -> Option<RigidMotion> {
+        let relative = Bending::rigid_motion([0, 1, 2, 3], self.length).to_vec();
+        Some(RigidMotion { relative })
     }
 
     fn mass(&self, mut out: MatMut<'_, f64>) {

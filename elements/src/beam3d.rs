@@ -17,7 +17,7 @@
 use crate::line::{LineElement, LineShape, Plane};
 use crate::{Bending, MassKind};
 use faer::MatMut;
-use fe_core::{Element, NodeDof, NodeId, ALL_DOFS};
+use fe_core::{Element, NodeDof, NodeId, RelativeDof, RigidMotion, ALL_DOFS};
 
 /// Section and material constants of a spatial beam.
 #[derive(Copy, Clone, Debug, PartialEq)]
@@ -102,6 +102,20 @@ impl Element for Beam3d {
         put4(&mut out, LATERAL, s.lateral.stiffness(l));
         put2(&mut out, AXIAL, s.ea / l, -s.ea / l);
         put2(&mut out, TWIST, s.gj / l, -s.gj / l);
+    }
+
+    /// The rigid motion of a beam along x, action by action: each bending plane's
+    /// ([`Bending::rigid_motion`]), node b's axial displacement and twist relative to
+    /// node a's.
+    fn rigid_motion(&self) -> Option<RigidMotion> {
+        let planes = [VERTICAL, LATERAL].map(|at| Bending::rigid_motion(at, self.length));
+        let pairs = [AXIAL, TWIST].map(|[a, b]| RelativeDof {
+            dof: b,
+            reference: a,
+            arm: None,
+        });
+        let relative = planes.into_iter().flatten().chain(pairs).collect();
+        Some(RigidMotion { relative })
     }
 
     fn mass(&self, mut out: MatMut<'_, f64>) {

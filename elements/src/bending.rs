@@ -20,6 +20,7 @@
 
 use crate::line::{gauss4, LineShape};
 use crate::{hermite, MassKind};
+use fe_core::RelativeDof;
 
 /// The shear flexibility and rotary inertia of a Timoshenko section plane.
 #[derive(Copy, Clone, Debug, PartialEq)]
@@ -52,6 +53,25 @@ impl Bending {
             None => LineShape::euler_bernoulli(l, self.ei),
             Some(s) => LineShape::timoshenko(l, self.ei, s.gas),
         }
+    }
+
+    /// The deformations of a plane [w_a, ψ_a, w_b, ψ_b] at the local indices `at`,
+    /// relative to the rigid motion w = w_a + ψ_a (x − x_a), ψ = ψ_a of an element of
+    /// length `l`: d_wb = (w_b − w_a) − ψ_a l, d_ψb = ψ_b − ψ_a (the plane stiffness
+    /// annihilates the motion, Euler–Bernoulli and Timoshenko alike: ψ − w′ = 0).
+    pub fn rigid_motion(at: [usize; 4], l: f64) -> [RelativeDof; 2] {
+        [
+            RelativeDof {
+                dof: at[2],
+                reference: at[0],
+                arm: Some((at[1], l)),
+            },
+            RelativeDof {
+                dof: at[3],
+                reference: at[1],
+                arm: None,
+            },
+        ]
     }
 
     /// The element stiffness of this plane (module docs).

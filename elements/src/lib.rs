@@ -66,3 +66,125 @@ pub(crate) mod test_util {
         d / s
     }
 }
+
+#[cfg(test)]
+mod deformation_forces {
+    //! The beams' stiffness forces from their deformations (fe_core::DeformationForces)
+    //! against the assembled product (issue 26).
+    use super::*;
+    use fe_core::{Assembler, Coeffs, DeformationForces, DofMap, Model, NodeDof};
+
+    /// A plane chain of 40 elements of 1/128 m (every other one Timoshenko) held in w at
+    /// its middle, and a spatial chain of 3 elements of 1/4 m.
+    fn models() -> Vec<Model> {
+        // dyadic lengths: a rigid motion with dyadic values is then exact at the nodes
+        let (h, ei) = (1.0 / 128.0, 4e6);
+        let mut plane = Model::default();
+        let nodes: Vec<_> = (0..=40)
+            .map(|i| plane.add_node(i as f64 * h, 0.0))
+            .collect();
+        for (i, w) in nodes.windows(2).enumerate() {
+            let shear = (i % 2 == 1).then_some(Shear {
+                gas: 1e9,
+                rotary_inertia: 0.1,
+            });
+            let b = Bending { ei, shear };
+            plane.add_element(Box::new(Beam2d::new(
+                w[0],
+                w[1],
+                h,
+                b,
+                100.0,
+                MassKind::Consistent,
+            )));
+        }
+        plane.fixed.push(NodeDof::new(nodes[20], fe_core::Dof::Uz));
+        let mut space = Model::default();
+        let nodes: Vec<_> = (0..4)
+            .map(|i| space.add_node(i as f64 * 0.25, 0.0))
+            .collect();
+        let section = Section3d {
+            ea: 1.6e9,
+            vertical: Bending::euler_bernoulli(6.4e6),
+            lateral: Bending::euler_bernoulli(1e6),
+            gj: 2e5,
+            mass_per_length: 60.0,
+            polar_inertia: 0.05,
+        };
+        for w in nodes.windows(2) {
+            space.add_element(Box::new(Beam3d::new(
+                w[0],
+                w[1],
+                0.25,
+                section,
+                MassKind::Consistent,
+            )));
+        }
+        vec![plane, space]
+    }
+
+    #[test]
+    fn the_forces_from_deformations_are_k_u_and_exactly_zero_for_a_rigid_motion() {
+        for model in models() {
+            let dofs = DofMap::build(&model).unwrap();
+            let asm = Assembler::new(&model, &dofs).unwrap();
+            let k = asm.assemble(&model, Coeffs::STIFFNESS);
+            let forces = DeformationForces::new(&model, &asm);
+            assert_eq!(forces.members().len(), model.elements.len());
+            let rest =
+                asm.assemble_without_stiffness_of(&model, Coeffs::STIFFNESS, forces.members());
+            assert!(
+                rest.val().iter().all(|v| *v == 0.0),
+                "every element is a member"
+            );
+            let n = dofs.n_eq();
+            let product = |x: &[f64]| {
+                let mut y = vec![0.0; n];
+                assembled_product(&k, x, &mut y);
+                y
+            };
+            let elementwise = |x: &[f64]| {
+                let mut y = vec![0.0; n];
+                forces.add((x, x, 0.0), 1.0, &mut y);
+                y
+            };
+            let misfit = |a: &[f64], b: &[f64]| {
+                a.iter()
+                    .zip(b)
+                    .fold(0.0f64, |m, (a, b)| m.max((a - b).abs()))
+            };
+            // values of order one: both are K u to the product's round-off
+            let u: Vec<f64> = (0..n)
+                .map(|i| ((i * 7919) % 1009) as f64 / 1009.0 - 0.5)
+                .collect();
+            let size = k.val().iter().fold(0.0f64, |m, v| m.max(v.abs()));
+            assert!(misfit(&product(&u), &elementwise(&u)) < 1e-13 * size);
+            // a rigid motion (w = (x − x_held)/16 through the held node, v = x/16, both
+            // slopes 1/16, a translation along x, a twist) with exact values: the forces
+            // from the deformations are exactly zero (the assembled product's are its
+            // round-off ε Σ|K_ij||u_j|, unless K's entries are exact too, as here)
+            let held = model.nodes[model.fixed.first().map_or(0, |d| d.node.0)].x;
+            let rigid: Vec<f64> = dofs
+                .dofs()
+                .iter()
+                .map(|nd| match nd.dof {
+                    fe_core::Dof::Uz => (model.nodes[nd.node.0].x - held) / 16.0,
+                    fe_core::Dof::Uy => model.nodes[nd.node.0].x / 16.0,
+                    _ => 1.0 / 16.0,
+                })
+                .collect();
+            assert!(elementwise(&rigid).iter().all(|f| *f == 0.0));
+        }
+    }
+
+    /// y += K x.
+    fn assembled_product(k: &fe_core::SpMat, x: &[f64], y: &mut [f64]) {
+        let pat = k.symbolic();
+        let (cp, ri) = (pat.col_ptr(), pat.row_idx());
+        for j in 0..pat.ncols() {
+            for p in cp[j]..cp[j + 1] {
+                y[ri[p]] += k.val()[p] * x[j];
+            }
+        }
+    }
+}

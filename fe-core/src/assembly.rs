@@ -143,7 +143,7 @@ impl Assembler {
     /// Copies element `ie`'s displacements and velocities from the global vectors into
     /// `ul`, `vl` (0 at eliminated DOFs); returns its equation numbers.
     fn gather(&self, ie: usize, u: &[f64], v: &[f64], ul: &mut [f64], vl: &mut [f64]) -> &[usize] {
-        let eqs = &self.eqs[self.eq_offsets[ie]..self.eq_offsets[ie + 1]];
+        let eqs = self.element_eqs(ie);
         for (k, &q) in eqs.iter().enumerate() {
             (ul[k], vl[k]) = if q == usize::MAX {
                 (0.0, 0.0)
@@ -152,6 +152,11 @@ impl Assembler {
             };
         }
         eqs
+    }
+
+    /// The equation of each of element `ie`'s DOFs (`usize::MAX` when eliminated).
+    pub fn element_eqs(&self, ie: usize) -> &[usize] {
+        &self.eqs[self.eq_offsets[ie]..self.eq_offsets[ie + 1]]
     }
 
     /// Whether the model has nonlinear elements.
@@ -279,6 +284,27 @@ impl Assembler {
         for ie in elements {
             self.add_element(ie, model.elements[ie].as_ref(), coeffs, vals, &mut work);
         }
+    }
+
+    /// Assembles m·M + c·C of every element and k·K of those not in `members` (sorted
+    /// indices): the matrices that the time loop multiplies when the members' stiffness
+    /// is formed element by element ([`crate::DeformationForces`]).
+    pub fn assemble_without_stiffness_of(
+        &self,
+        model: &Model,
+        coeffs: Coeffs,
+        members: &[usize],
+    ) -> SpMat {
+        let mut out = self.new_matrix();
+        let vals = out.val_mut();
+        let mut work = ElementWork::new();
+        let own = Coeffs { k: 0.0, ..coeffs };
+        for (ie, e) in model.elements.iter().enumerate() {
+            let member = members.binary_search(&ie).is_ok();
+            let c = if member { own } else { coeffs };
+            self.add_element(ie, e.as_ref(), c, vals, &mut work);
+        }
+        out
     }
 
     /// Scatter-adds element `ie`'s m·M + c·C + k·K into the values `vals`.

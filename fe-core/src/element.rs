@@ -46,6 +46,43 @@ pub trait Element: Send + Sync + std::fmt::Debug {
     fn is_linear(&self) -> bool {
         true
     }
+    /// The element's rigid-body motions as its DOFs see them, when K_e annihilates them
+    /// (`None`, the default: a spring to ground, a mass, or an element whose stiffness is
+    /// far below a fine beam's EI/h³ and needs no such care).
+    ///
+    /// K_e u is unchanged when a rigid motion is subtracted from u, but formed from what
+    /// is left — values of the size of the element's deformation — it no longer cancels
+    /// terms of the size of the motion: the round-off of the assembled product K u,
+    /// ε Σ|K_ij||u_j|, grows like ε κ(K) ∝ (L/h)⁴ on a beam, that of
+    /// [`crate::DeformationForces`] does not (docs/time-integration.md).
+    fn rigid_motion(&self) -> Option<RigidMotion> {
+        None
+    }
+}
+
+/// A rigid-body motion of an element in its DOFs' terms: the deformation of each
+/// `relative` DOF is its value less that of a reference DOF of the same direction at the
+/// element's first node, less the arm term of a reference rotation,
+/// d_t = (x_t − x_r) − a x_ρ; every other DOF's deformation is zero (the references'
+/// by definition, any DOF left out because the element's K_e does not read it).
+/// Differences of nearby values are taken first, so that d is exact or rounds at its own
+/// size.
+#[derive(Clone, Debug, PartialEq)]
+pub struct RigidMotion {
+    /// The DOFs with a deformation, by local index.
+    pub relative: Vec<RelativeDof>,
+}
+
+/// One DOF's deformation d_t = (x_t − x_r) − a x_ρ (local indices; a = 0 without a
+/// rotation: then ρ = r).
+#[derive(Copy, Clone, Debug, PartialEq)]
+pub struct RelativeDof {
+    /// The DOF t.
+    pub dof: usize,
+    /// Its reference r (same direction, first node).
+    pub reference: usize,
+    /// The reference rotation ρ whose arm a (m) moves t: (ρ, a).
+    pub arm: Option<(usize, f64)>,
 }
 
 /// f = K_e u + C_e v for a linear element, with stack scratch (no allocation for

@@ -12,6 +12,7 @@
 mod alpha;
 mod assembly;
 pub mod coupling;
+mod deformation;
 mod dof;
 mod dof_map;
 mod element;
@@ -22,9 +23,12 @@ mod state;
 
 pub use alpha::AlphaParams;
 pub use assembly::{Assembler, Coeffs, SpMat};
+pub use deformation::DeformationForces;
 pub use dof::{Dof, NodeDof, NodeId, ALL_DOFS};
 pub use dof_map::DofMap;
-pub use element::{linear_internal_force, Element, ElementState, MAX_LOCAL_DOFS};
+pub use element::{
+    linear_internal_force, Element, ElementState, RelativeDof, RigidMotion, MAX_LOCAL_DOFS,
+};
 pub use error::FeError;
 pub use model::{Model, NodalLoad, Node};
 pub use state::{Snapshot, StateReader, StateWriter};

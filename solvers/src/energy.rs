@@ -9,7 +9,7 @@
 //! (γ < ½, or β < γ/2 with Ω = ω_max Δt beyond 1/√(γ/2 − β)) makes E grow geometrically
 //! while the work of bounded forces grows only with the amplitude.
 
-use crate::transient::axpy;
+use crate::transient::{axpy, InternalForces};
 use fe_core::SpMat;
 
 /// Steps between evaluations of E (two sparse products each).
@@ -27,8 +27,13 @@ pub fn energy(
     (ku, mv): (&mut [f64], &mut [f64]),
 ) -> f64 {
     ku.fill(0.0);
-    mv.fill(0.0);
     axpy(ku, k, u, 1.0);
+    energy_of(ku, m, (u, v), mv)
+}
+
+/// E with K u given in `ku`.
+fn energy_of(ku: &[f64], m: &SpMat, (u, v): (&[f64], &[f64]), mv: &mut [f64]) -> f64 {
+    mv.fill(0.0);
     axpy(mv, m, v, 1.0);
     let dot = |a: &[f64], b: &[f64]| a.iter().zip(b).map(|(x, y)| x * y).sum::<f64>();
     0.5 * (dot(u, ku) + dot(v, mv))
@@ -37,7 +42,8 @@ pub fn energy(
 /// The bound E(t) ≤ [`WORK_FACTOR`] · max_{τ ≤ t} [E(0) + W(τ)] of a linear structure,
 /// evaluated every [`ENERGY_EVERY`] steps and at the last.
 pub struct EnergyBound<'a> {
-    k: &'a SpMat,
+    /// K u as the time loop forms it.
+    k: InternalForces<'a>,
     m: &'a SpMat,
     /// E(0) + W(t) (J).
     supplied: f64,
@@ -48,8 +54,8 @@ pub struct EnergyBound<'a> {
 }
 
 impl<'a> EnergyBound<'a> {
-    /// The bound of the structure (K, M) from the state (u, v).
-    pub fn new(k: &'a SpMat, m: &'a SpMat, u: &[f64], v: &[f64]) -> Self {
+    /// The bound of the structure (K u as `k` forms it, M) from the state (u, v).
+    pub fn new(k: InternalForces<'a>, m: &'a SpMat, u: &[f64], v: &[f64]) -> Self {
         let n = u.len();
         let mut b = Self {
             k,
@@ -59,7 +65,7 @@ impl<'a> EnergyBound<'a> {
             ku: vec![0.0; n],
             mv: vec![0.0; n],
         };
-        b.supplied = energy((k, m), (u, v), (&mut b.ku, &mut b.mv));
+        b.supplied = b.energy(u, v);
         b.budget = b.supplied;
         b
     }
@@ -81,7 +87,7 @@ impl<'a> EnergyBound<'a> {
             return Ok(());
         }
         self.budget = self.budget.max(self.supplied);
-        let e = energy((self.k, self.m), (u, v), (&mut self.ku, &mut self.mv));
+        let e = self.energy(u, v);
         if e > 0.0 && e > WORK_FACTOR * self.budget {
             return Err(format!(
                 "the structure's energy grew to {e:.3e} J, {:.1e} times the {:.3e} J that its initial state and the work of the forces on it (loads, contacts, control) have supplied: the time integration is unstable (Newmark γ < ½, or a time step beyond the stability limit ω_max Δt ≤ 1/√(γ/2 − β) of β < γ/2)",
@@ -90,6 +96,13 @@ impl<'a> EnergyBound<'a> {
             ));
         }
         Ok(())
+    }
+
+    /// E of the state (u, v).
+    fn energy(&mut self, u: &[f64], v: &[f64]) -> f64 {
+        self.ku.fill(0.0);
+        self.k.add_stiffness(u, 1.0, &mut self.ku);
+        energy_of(&self.ku, self.m, (u, v), &mut self.mv)
     }
 
     /// The bound's state for a checkpoint: (supplied, budget).

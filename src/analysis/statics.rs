@@ -15,7 +15,10 @@ pub(super) fn run(run: &Run, warnings: &mut Vec<String>) -> Result<Outcome, RunE
     if f.iter().all(|&v| v == 0.0) {
         warnings.push("the deck has no load on a free DOF: the displacements are zero".into());
     }
-    let u = solvers::statics::solve(&run.k, &f).map_err(|e| run.solve_failed(e))?;
+    let members = super::MemberForces::new(&run.asm, &run.built, (0.0, 0.0));
+    let internal = members.elementwise().internal();
+    let u = solvers::statics::solve_refined(&run.k, &f, Some(&internal))
+        .map_err(|e| run.solve_failed(e))?;
     nonlinear_branches(run, &u, &f)?;
     Ok(Outcome::Static(u))
 }

@@ -89,7 +89,9 @@ pub(super) fn run(run: &Run, warnings: &mut Vec<String>) -> Result<Outcome, RunE
     };
     let mut watch = Watchers::create(run, out, outputs, (steps, *dt), loads.clone())?;
     warnings.extend(watch.reaction_warnings(run));
+    let members = super::MemberForces::new(asm, built, (a0, a1));
     let sys = System {
+        elementwise: Some(members.elementwise()),
         nonlinear: Some(solvers::transient::Nonlinear {
             model: &built.model,
             asm,
@@ -100,6 +102,12 @@ pub(super) fn run(run: &Run, warnings: &mut Vec<String>) -> Result<Outcome, RunE
         m: &m,
         c: &c,
     };
+    if direct {
+        let roundoff = solvers::transient::SolveRoundoff::of(&sys, params, *dt);
+        warnings.extend(crate::diagnostics::solve_roundoff(
+            built, dofs, &roundoff, *dt,
+        ));
+    }
     let grid = TimeGrid { dt: *dt, steps };
     let frames = watch.series.as_ref().and_then(|s| vehicle_frames(run, s));
     let wheels = watch.reactions.as_ref().map(|r| r.wheels());
@@ -817,15 +825,24 @@ fn quasi_static_peaks(
         solvers::SymmetricFactor::analyze(k.symbolic()).map_err(|e| run.fail(e.to_string()))?;
     fac.factor(k.as_ref()).map_err(|e| run.solve_failed(e))?;
     let probes: Vec<Probe> = points.iter().map(|p| Probe::new(built, dofs, p)).collect();
-    let mut f = vec![0.0; dofs.n_eq()];
+    let n = dofs.n_eq();
+    let (mut f, mut u, mut r) = (vec![0.0; n], vec![0.0; n], vec![0.0; n]);
     let mut max = vec![0.0f64; probes.len()];
+    // refined against K u formed element by element while the first correction shows
+    // round-off above 1e-14 (issue 26): the conditioning is K's, the same at every step
+    let members = super::MemberForces::new(&run.asm, built, (0.0, 0.0));
+    let internal = members.elementwise().internal();
+    let mut refine = true;
     for step in 0..=steps {
         loads.load_into(step as f64 * dt, &mut f);
-        let n = f.len();
-        fac.solve_in_place(faer::MatMut::from_column_major_slice_mut(&mut f, n, 1));
-        envelopes.record(&f);
+        u.copy_from_slice(&f);
+        fac.solve_in_place(faer::MatMut::from_column_major_slice_mut(&mut u, n, 1));
+        if refine && u.iter().any(|x| *x != 0.0) {
+            refine = internal.refine_static(&mut fac, &f, &mut u, &mut r) > 1e-14;
+        }
+        envelopes.record(&u);
         for (mx, p) in max.iter_mut().zip(&probes) {
-            *mx = mx.max(p.value(&f).abs());
+            *mx = mx.max(p.value(&u).abs());
         }
     }
     for (pk, mx) in peaks.iter_mut().zip(max) {

@@ -1,6 +1,7 @@
 //! Helpers shared by the integration tests.
 #![allow(dead_code)]
 
+pub mod discrete_beam;
 pub mod seed_tables;
 
 use vbi::analysis::{run_one, Outcome};

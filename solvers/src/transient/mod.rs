@@ -13,6 +13,7 @@
 //! buffers: nothing is allocated per step.
 
 mod contacts;
+mod internal;
 mod newton;
 mod state;
 mod stepper;
@@ -25,6 +26,10 @@ use fe_core::{SpMat, StateReader, StateWriter};
 use stepper::{Parts, Stepper};
 
 pub use fe_core::AlphaParams;
+pub use internal::{
+    Elementwise, InternalForces, SolveRoundoff, MAX_REFINEMENTS, MAX_STATIC_REFINEMENTS,
+    REFINED_TO, REFINE_ABOVE,
+};
 
 /// The load vector over the equations at a time.
 pub trait LoadHistory {
@@ -129,6 +134,10 @@ pub struct System<'a> {
     pub c: &'a SpMat,
     /// Nonlinear elements, solved by Newton iterations within each step.
     pub nonlinear: Option<Nonlinear<'a>>,
+    /// The stiffness of the elements with rigid modes formed element by element from
+    /// their deformations (issue 26; [`Elementwise`]), or `None`: K u + C v as products
+    /// with K and C. The effective matrix is formed from K and C either way.
+    pub elementwise: Option<Elementwise<'a>>,
 }
 
 /// The nonlinear elements of a model and the Newton settings.

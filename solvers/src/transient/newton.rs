@@ -2,17 +2,18 @@
 //! subsystem on moving contacts tried again on each tangent).
 
 use super::contacts::Contacts;
-use super::{axpy, norm, Nonlinear, System};
+use super::{axpy, norm, InternalForces, Nonlinear};
 use crate::coupled::PointCoupling;
 use crate::{SolveError, SymmetricFactor};
 use faer::MatMut;
 use fe_core::{AlphaParams, SpMat};
 
-/// What one step's Newton iterations read: the system, the settings, the step and its
-/// time t (s), the last state (u, v, a), the loads (f_{n+1}, f_n) and the linear
-/// effective matrix.
+/// What one step's Newton iterations read: the mass and the linear internal forces in
+/// force, the settings, the step and its time t (s), the last state (u, v, a), the
+/// loads (f_{n+1}, f_n) and the linear effective matrix.
 pub(super) struct StepData<'a> {
-    pub(super) sys: System<'a>,
+    pub(super) m: &'a SpMat,
+    pub(super) internal: InternalForces<'a>,
     pub(super) nl: Nonlinear<'a>,
     pub(super) p: AlphaParams,
     pub(super) dt: f64,
@@ -143,12 +144,12 @@ impl Newton {
             own.add_loads(&mut self.r, -1.0);
         }
         let scale = norm(&self.r);
-        axpy(&mut self.r, d.sys.m, &self.tmp, -1.0);
+        axpy(&mut self.r, d.m, &self.tmp, -1.0);
         let inertia = norm(&self.tmp);
-        axpy(&mut self.r, d.sys.c, &self.vf, -1.0);
+        d.internal.add_damping(&self.vf, -1.0, &mut self.r);
         // full elastic internal force K u_f + Δf_nl(u_f, v_f)
         self.tmp.fill(0.0);
-        axpy(&mut self.tmp, d.sys.k, &self.uf, 1.0);
+        d.internal.add_stiffness(&self.uf, 1.0, &mut self.tmp);
         let tf = d.t - af * d.dt;
         d.nl.asm
             .add_nonlinear_force_change(d.nl.model, tf, &self.uf, &self.vf, &mut self.tmp);

@@ -2,7 +2,7 @@
 //! and the checkpoints it writes.
 
 use super::stepper::{At, Parts, Stepper};
-use super::{axpy, norm, Checkpoints, LoadHistory, NewtonStats, TransientError};
+use super::{norm, Checkpoints, LoadHistory, NewtonStats, TransientError};
 use crate::coupled::static_state;
 use crate::energy::EnergyBound;
 use crate::{SolveError, SymmetricFactor};
@@ -32,7 +32,8 @@ impl Stepper<'_> {
         };
         // K holds only the initial stiffness of nonlinear elements: no bound for them
         if self.newton.is_none() {
-            let mut bound = EnergyBound::new(self.sys.k, self.sys.m, &self.u, &self.v);
+            let internal = super::InternalForces::of(&self.sys);
+            let mut bound = EnergyBound::new(internal, self.sys.m, &self.u, &self.v);
             if resume.is_some() {
                 bound.restore(energy);
             }
@@ -70,8 +71,9 @@ impl Stepper<'_> {
                 .map_err(SolveError::BadRequest)?;
         }
         let loads_norm = norm(rhs);
-        axpy(rhs, sys.c, v, -1.0);
-        axpy(rhs, sys.k, u, -1.0);
+        let internal = super::InternalForces::of(&sys);
+        internal.add_damping(v, -1.0, rhs);
+        internal.add_stiffness(u, -1.0, rhs);
         if let Some(nl) = sys.nonlinear {
             // a0 balances the full internal force, nonlinear part included
             let mut tmp = vec![0.0; n];

@@ -5,8 +5,8 @@
 use super::contacts::Contacts;
 use super::newton::{Newton, NewtonFailure, StepData};
 use super::{
-    axpy, ControlFailure, LoadHistory, MatrixChange, NewtonStats, Nonlinear, StepObserver, System,
-    TransientError,
+    axpy, ControlFailure, InternalForces, LoadHistory, MatrixChange, NewtonStats, Nonlinear,
+    StepObserver, System, TransientError,
 };
 use crate::coupled::PointCoupling;
 use crate::energy::EnergyBound;
@@ -55,10 +55,11 @@ impl At {
     }
 }
 
-/// K(t) = K + Δk L and C(t) = C + Δc L for a controller's matrix change (allocated at
-/// its first change), the change in force, L's values, and the change's forces
-/// −(Δk L u + Δc L v) at the start and the end of the step (their work over the step
-/// feeds the energy bound).
+/// The products' K(t) = K + Δk L and C(t) = C + Δc L for a controller's matrix change
+/// (allocated at its first change; K and C those of [`InternalForces`]: less the
+/// members' stiffness when it is formed element by element), the change in force, L's
+/// values, and the change's forces −(Δk L u + Δc L v) at the start and the end of the
+/// step (their work over the step feeds the energy bound).
 struct Revalued {
     k: SpMat,
     c: SpMat,
@@ -68,16 +69,17 @@ struct Revalued {
     q_end: Vec<f64>,
 }
 
-/// The system with the matrices in force: K(t), C(t) after a controller's matrix
-/// change, else the assembled ones.
-fn current<'a>(sys: System<'a>, revalued: &'a Option<Revalued>) -> System<'a> {
+/// The internal forces with the matrices in force: K(t), C(t) after a controller's
+/// matrix change, else the system's.
+fn current<'a>(sys: System<'a>, revalued: &'a Option<Revalued>) -> InternalForces<'a> {
+    let own = InternalForces::of(&sys);
     match revalued {
-        Some(r) => System {
+        Some(r) => InternalForces {
             k: &r.k,
             c: &r.c,
-            ..sys
+            ..own
         },
-        None => sys,
+        None => own,
     }
 }
 
@@ -123,6 +125,16 @@ pub(super) struct Stepper<'s> {
     pub(super) bound: Option<EnergyBound<'s>>,
     contact: Contacts,
     revalued: Option<Revalued>,
+    refine: Refinement,
+}
+
+/// The refinement of each step's solve (none on most meshes): `times` corrections
+/// H δ = r − H a with H a formed from M and the internal forces, the balance r kept in
+/// `saved` ([`super::SolveRoundoff`]).
+struct Refinement {
+    times: usize,
+    saved: Vec<f64>,
+    res: Vec<f64>,
 }
 
 impl<'s> Stepper<'s> {
@@ -149,6 +161,8 @@ impl<'s> Stepper<'s> {
             _ => None,
         };
         let predictors = if parts.controller.is_some() { n } else { 0 };
+        let times = super::SolveRoundoff::of(&sys, p, dt).refinements;
+        let buffer = if times > 0 { n } else { 0 };
         Ok(Self {
             sys,
             p,
@@ -163,7 +177,7 @@ impl<'s> Stepper<'s> {
             vt: vec![0.0; n],
             u_pred: vec![0.0; predictors],
             v_pred: vec![0.0; predictors],
-            fused: one_pattern(&sys),
+            fused: one_pattern(sys.m, &InternalForces::of(&sys)),
             h,
             ck,
             fac,
@@ -171,6 +185,11 @@ impl<'s> Stepper<'s> {
             bound: None,
             contact: Contacts::new(n, nc, coupled),
             revalued: None,
+            refine: Refinement {
+                times,
+                saved: vec![0.0; buffer],
+                res: vec![0.0; buffer],
+            },
         })
     }
 
@@ -206,23 +225,29 @@ impl<'s> Stepper<'s> {
             );
         }
         let n = self.u.len();
-        let sys = self.sys;
+        let (sys, own) = (self.sys, InternalForces::of(&self.sys));
         let rv = self.revalued.get_or_insert_with(|| Revalued {
-            k: sys.k.clone(),
-            c: sys.c.clone(),
+            k: own.k.clone(),
+            c: own.c.clone(),
             change: (0.0, 0.0),
             unit: ch.unit.to_vec(),
             q_start: vec![0.0; n],
             q_end: vec![0.0; n],
         });
         if (ch.dk, ch.dc) != rv.change {
-            let nominal = sys.k.val().iter().zip(sys.c.val());
+            let nominal = own.k.val().iter().zip(own.c.val());
             let now = rv.k.val_mut().iter_mut().zip(rv.c.val_mut().iter_mut());
             for (((k, c), (k0, c0)), l) in now.zip(nominal).zip(ch.unit) {
                 (*k, *c) = (k0 + ch.dk * l, c0 + ch.dc * l);
             }
             rv.change = (ch.dk, ch.dc);
-            effective_values(&mut self.h, (sys.m, &rv.c, &rv.k), self.p, self.dt);
+            let change = Some((ch.unit, rv.change));
+            effective_values(
+                &mut self.h,
+                (sys.m, sys.c, sys.k),
+                change,
+                (self.p, self.dt),
+            );
             self.fac.factor(self.h.as_ref()).map_err(|e| {
                 at.diverged(format!("the effective matrix re-valued for the controller's change cannot be factored: {e}"))
             })?;
@@ -286,8 +311,9 @@ impl<'s> Stepper<'s> {
             (&mut self.tmp, &mut self.vt),
         );
         let (a, vt, tmp) = (&self.a, &self.vt, &self.tmp);
-        let sys = current(self.sys, &self.revalued);
-        subtract_mck(&mut self.rhs, sys, self.fused, (p.alpha_m, a), vt, tmp);
+        let internal = current(self.sys, &self.revalued);
+        let inertia = (self.sys.m, p.alpha_m, &a[..]);
+        subtract_mck(&mut self.rhs, inertia, (internal, self.fused), vt, tmp);
         if let Some(cp) = parts.coupling.as_deref_mut() {
             // tmp = ũ_f: u_f = ũ_f + (1 − αf)βΔt² a_{n+1}
             let t_f = at.time - af * dt;
@@ -301,9 +327,36 @@ impl<'s> Stepper<'s> {
                 )
                 .map_err(|m| at.coupling(m))?;
         }
+        if self.refine.times > 0 {
+            self.refine.saved.copy_from_slice(&self.rhs);
+        }
         self.fac
             .solve_in_place(MatMut::from_column_major_slice_mut(&mut self.rhs, n, 1));
+        self.refine_solve();
         Ok(())
+    }
+
+    /// The refinement of a_{n+1} (in `rhs`) against the balance it solved (`saved`):
+    /// a ← a + H⁻¹(r − H a), H a = (1 − αm) M a + (1 − αf)γΔt C a + (1 − αf)βΔt² K a
+    /// with C a and K a formed as the balance forms them (the members element by
+    /// element): the solve's backward error, of relative size ε ρ_H, is cut by that
+    /// factor per correction.
+    fn refine_solve(&mut self) {
+        let (p, dt, n) = (self.p, self.dt, self.u.len());
+        let (cm, cc) = (1.0 - p.alpha_m, (1.0 - p.alpha_f) * p.gamma * dt);
+        let internal = current(self.sys, &self.revalued);
+        for _ in 0..self.refine.times {
+            let res = &mut self.refine.res;
+            res.copy_from_slice(&self.refine.saved);
+            axpy(res, self.sys.m, &self.rhs, -cm);
+            internal.add_damping(&self.rhs, -cc, res);
+            internal.add_stiffness(&self.rhs, -self.ck, res);
+            self.fac
+                .solve_in_place(MatMut::from_column_major_slice_mut(res, n, 1));
+            for (a, d) in self.rhs.iter_mut().zip(res.iter()) {
+                *a += d;
+            }
+        }
     }
 
     /// Newton's corrections of a_{n+1} (in `rhs`) for the nonlinear elements, counted in
@@ -318,7 +371,8 @@ impl<'s> Stepper<'s> {
             return Ok(());
         };
         let data = StepData {
-            sys: current(self.sys, &self.revalued),
+            m: self.sys.m,
+            internal: current(self.sys, &self.revalued),
             nl: *nl,
             p: self.p,
             dt: self.dt,
@@ -435,70 +489,79 @@ fn newmark_update(
     (finite, work)
 }
 
-/// Whether M, C and K share one sparsity pattern (they do when one assembler built
-/// them), so that [`subtract_mck`] can stream it once.
-fn one_pattern(sys: &System) -> bool {
-    let (k, m, c) = (sys.k.symbolic(), sys.m.symbolic(), sys.c.symbolic());
+/// Whether M and the products' C and K share one sparsity pattern (they do when one
+/// assembler built them), so that [`subtract_mck`] can stream it once.
+fn one_pattern(m: &SpMat, f: &InternalForces) -> bool {
+    let (k, m, c) = (f.k.symbolic(), m.symbolic(), f.c.symbolic());
     [m, c]
         .iter()
         .all(|s| s.col_ptr() == k.col_ptr() && s.row_idx() == k.row_idx())
 }
 
-/// y −= s·M x + C v + K u: in one pass over the common pattern when `fused` (the step's
-/// three products read the indices once, not three times), else three products.
+/// y −= s·M x + C v + K u: the products in one pass over the common pattern when
+/// `fused` (the step's three products read the indices once, not three times), else
+/// three products; then the members' deformation forces ([`InternalForces`]).
 fn subtract_mck(
     y: &mut [f64],
-    sys: System,
-    fused: bool,
-    (s, x): (f64, &[f64]),
+    (m, s, x): (&SpMat, f64, &[f64]),
+    (f, fused): (InternalForces, bool),
     v: &[f64],
     u: &[f64],
 ) {
-    if !fused {
-        axpy(y, sys.m, x, -s);
-        axpy(y, sys.c, v, -1.0);
-        axpy(y, sys.k, u, -1.0);
-        return;
-    }
-    let pat = sys.k.symbolic();
-    let (cp, ri) = (pat.col_ptr(), pat.row_idx());
-    let (mv, cv, kv) = (sys.m.val(), sys.c.val(), sys.k.val());
-    for j in 0..pat.ncols() {
-        let (xj, vj, uj) = (s * x[j], v[j], u[j]);
-        for p in cp[j]..cp[j + 1] {
-            y[ri[p]] -= mv[p] * xj + cv[p] * vj + kv[p] * uj;
+    if fused {
+        let pat = f.k.symbolic();
+        let (cp, ri) = (pat.col_ptr(), pat.row_idx());
+        let (mv, cv, kv) = (m.val(), f.c.val(), f.k.val());
+        let columns = cp.windows(2).zip(x.iter().zip(v).zip(u));
+        for (range, ((xj, vj), uj)) in columns {
+            let (xj, at) = (s * xj, range[0]..range[1]);
+            let entries = ri[at.clone()].iter().zip(&mv[at.clone()]);
+            for ((&r, mp), (cp, kp)) in entries.zip(cv[at.clone()].iter().zip(&kv[at])) {
+                y[r] -= mp * xj + cp * vj + kp * uj;
+            }
         }
+    } else {
+        axpy(y, m, x, -s);
+        axpy(y, f.c, v, -1.0);
+        axpy(y, f.k, u, -1.0);
     }
+    f.subtract_members((v, u), y);
 }
 
 /// The effective matrix H = (1 − αm) M + (1 − αf) γΔt C + (1 − αf) βΔt² K on the shared
 /// pattern, with its stiffness coefficient (1 − αf) βΔt².
 fn effective_matrix(sys: System, p: AlphaParams, dt: f64) -> (SpMat, f64) {
     let mut h = sys.k.clone();
-    let ck = effective_values(&mut h, (sys.m, sys.c, sys.k), p, dt);
+    let ck = effective_values(&mut h, (sys.m, sys.c, sys.k), None, (p, dt));
     (h, ck)
 }
 
-/// H's values from M, C, K (on H's pattern); returns the stiffness coefficient.
+/// H's values from M, C, K (on H's pattern), with a controller's change (L's values,
+/// (Δk, Δc)) in C + Δc L and K + Δk L; returns the stiffness coefficient.
 fn effective_values(
     h: &mut SpMat,
     (m, c, k): (&SpMat, &SpMat, &SpMat),
-    p: AlphaParams,
-    dt: f64,
+    change: Option<(&[f64], (f64, f64))>,
+    (p, dt): (AlphaParams, f64),
 ) -> f64 {
     let (cm, cc, ck) = (
         1.0 - p.alpha_m,
         (1.0 - p.alpha_f) * p.gamma * dt,
         (1.0 - p.alpha_f) * p.beta * dt * dt,
     );
-    for (((hv, kv), mv), cv) in h
+    let values = h
         .val_mut()
         .iter_mut()
         .zip(k.val())
         .zip(m.val())
-        .zip(c.val())
-    {
-        *hv = cm * mv + cc * cv + ck * kv;
+        .zip(c.val());
+    match change {
+        None => values.for_each(|(((hv, kv), mv), cv)| *hv = cm * mv + cc * cv + ck * kv),
+        Some((unit, (dk, dc))) => {
+            for ((((hv, k0), mv), c0), l) in values.zip(unit) {
+                *hv = cm * mv + cc * (c0 + dc * l) + ck * (k0 + dk * l);
+            }
+        }
     }
     ck
 }

@@ -26,6 +26,17 @@ impl StepObserver for Energy<'_> {
     }
 }
 
+/// The linear system (K, M, C), its products assembled.
+fn linear_system<'a>(k: &'a SpMat, m: &'a SpMat, c: &'a SpMat) -> System<'a> {
+    System {
+        k,
+        m,
+        c,
+        nonlinear: None,
+        elementwise: None,
+    }
+}
+
 #[test]
 fn average_acceleration_conserves_energy_of_free_vibration() {
     // trapezoidal rule: discrete energy is an exact invariant of undamped linear
@@ -41,12 +52,7 @@ fn average_acceleration_conserves_energy_of_free_vibration() {
         e: Vec::new(),
     };
     integrate(
-        System {
-            k: &k,
-            m: &m,
-            c: &c,
-            nonlinear: None,
-        },
+        linear_system(&k, &m, &c),
         AlphaParams::newmark(0.25, 0.5),
         TimeGrid {
             dt: 1e-3,
@@ -83,12 +89,7 @@ fn a_run_resumed_from_a_checkpoint_continues_bit_for_bit() {
     // uninterrupted run exactly
     let (k, m, _) = bar(12);
     let c = m.clone() * faer::Scale(0.3);
-    let sys = System {
-        k: &k,
-        m: &m,
-        c: &c,
-        nonlinear: None,
-    };
+    let sys = linear_system(&k, &m, &c);
     let p = AlphaParams::hht(-0.1).unwrap();
     let grid = TimeGrid {
         dt: 2e-3,
@@ -144,12 +145,7 @@ fn a_run_resumed_from_a_checkpoint_continues_bit_for_bit() {
     let (k2, m2, _) = bar(10);
     let c2 = m2.clone() * faer::Scale(0.3);
     let err = integrate_coupled(
-        System {
-            k: &k2,
-            m: &m2,
-            c: &c2,
-            nonlinear: None,
-        },
+        linear_system(&k2, &m2, &c2),
         p,
         grid,
         (&zeros[..10], &zeros[..10]),
@@ -205,12 +201,7 @@ fn second_order_convergence_in_the_time_step() {
             let dt = t_end / steps as f64;
             let mut obs = Tip(Vec::new(), n / 2);
             integrate(
-                System {
-                    k: &k,
-                    m: &m,
-                    c: &c,
-                    nonlinear: None,
-                },
+                linear_system(&k, &m, &c),
                 params,
                 TimeGrid { dt, steps },
                 &phi,
@@ -243,12 +234,7 @@ fn divergence_is_reported_with_step_and_time() {
         .collect();
     let mut obs = Tip(Vec::new(), 3);
     let e = integrate(
-        System {
-            k: &k,
-            m: &m,
-            c: &c,
-            nonlinear: None,
-        },
+        linear_system(&k, &m, &c),
         AlphaParams::newmark(0.0, 0.5),
         TimeGrid { dt, steps: 100_000 },
         &u0,
@@ -281,12 +267,7 @@ fn run_bar(p: AlphaParams, dt: f64, steps: usize) -> (Result<usize, TransientErr
         m: &m,
         e: Vec::new(),
     };
-    let sys = System {
-        k: &k,
-        m: &m,
-        c: &c,
-        nonlinear: None,
-    };
+    let sys = linear_system(&k, &m, &c);
     let grid = TimeGrid { dt, steps };
     let zero = vec![0.0; 30];
     let mut load = Resonant(exact[0].sqrt());
@@ -452,6 +433,7 @@ fn a_matrix_change_from_the_first_step_is_the_run_on_the_changed_matrices() {
         m: &m,
         c,
         nonlinear: None,
+        elementwise: None,
     };
     integrate_coupled(
         sys(&k, &zero),
@@ -478,4 +460,33 @@ fn a_matrix_change_from_the_first_step_is_the_run_on_the_changed_matrices() {
         .flat_map(|(a, b)| a[..n].iter().zip(&b[..n]).map(|(x, y)| (x - y).abs()))
         .fold(0.0f64, f64::max);
     assert!(worst < 1e-12 * largest, "{worst:e} against {largest:e}");
+}
+
+#[test]
+fn the_solve_is_refined_where_its_round_off_calls_for_it() {
+    // ρ_H = max H_ii/M_ii: the bar's stiffest DOF against its mass; the refinements are
+    // the fewest k with (ε ρ_H)^(k+1) ≤ 1e-13, none below ε ρ_H = 1e-12 and none where
+    // corrections cannot converge (ε ρ_H ≥ ½)
+    let (k, m, _) = bar(50);
+    let c = k.clone() * faer::Scale(0.0);
+    let sys = linear_system(&k, &m, &c);
+    let p = AlphaParams::newmark(0.25, 0.5);
+    let diag = |a: &SpMat, i: usize| a.get(i, i).copied().unwrap_or(0.0);
+    let ratio = |dt: f64| {
+        (0..50)
+            .map(|i| (diag(&m, i) + 0.25 * dt * dt * diag(&k, i)) / diag(&m, i))
+            .fold(1.0f64, f64::max)
+    };
+    for dt in [1e-3, 1e2, 1e4, 1e6, 1e9] {
+        let r = SolveRoundoff::of(&sys, p, dt);
+        assert!((r.ratio - ratio(dt)).abs() < 1e-12 * r.ratio);
+        let loss = f64::EPSILON * r.ratio;
+        let expected = match loss {
+            l if l <= REFINE_ABOVE || l >= 0.5 => 0,
+            l => (1..=MAX_REFINEMENTS)
+                .find(|k| l.powi(*k as i32 + 1) <= REFINED_TO)
+                .unwrap_or(MAX_REFINEMENTS),
+        };
+        assert_eq!(r.refinements, expected, "Δt = {dt}: ε ρ_H = {loss:e}");
+    }
 }

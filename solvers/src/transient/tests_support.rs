@@ -113,6 +113,7 @@ impl Duffing {
             m: &m,
             c: &c,
             nonlinear: Some(nl),
+            elementwise: None,
         };
         let p = AlphaParams::newmark(0.25, 0.5);
         integrate_coupled(sys, p, grid, (&[0.3], &[0.0]), &mut NoLoad, states, hooks)
