@@ -96,6 +96,14 @@ enum Cmd {
         /// The shell.
         shell: clap_complete::Shell,
     },
+    /// Print the man page (roff) of vbi, or with --out write it and one page per
+    /// subcommand (vbi.1, vbi-run.1, …) into DIR: e.g.
+    /// `vbi man --out ~/.local/share/man/man1`.
+    Man {
+        /// Folder for the pages (created if missing).
+        #[arg(long, short)]
+        out: Option<PathBuf>,
+    },
     /// Validate a deck without running it.
     Check {
         /// The model deck (TOML).
@@ -238,6 +246,13 @@ fn main() -> ExitCode {
             clap_complete::generate(shell, &mut Cli::command(), "vbi", &mut std::io::stdout());
             ExitCode::SUCCESS
         }
+        Cmd::Man { out } => match man_pages(out.as_deref()) {
+            Ok(()) => ExitCode::SUCCESS,
+            Err(e) => {
+                eprintln!("error: cannot write the man pages: {e}");
+                ExitCode::from(1)
+            }
+        },
         Cmd::Export {
             deck,
             out,
@@ -824,4 +839,34 @@ fn merge(deck_path: &std::path::Path, out: &std::path::Path, shards: &[PathBuf])
         out.display()
     );
     ExitCode::SUCCESS
+}
+
+/// The man pages (clap_mangen): vbi.1 to stdout, or vbi.1 and vbi-SUB.1 for every
+/// subcommand into `out`.
+fn man_pages(out: Option<&std::path::Path>) -> std::io::Result<()> {
+    use clap::CommandFactory;
+    let cmd = Cli::command();
+    let Some(dir) = out else {
+        return clap_mangen::Man::new(cmd).render(&mut std::io::stdout());
+    };
+    std::fs::create_dir_all(dir)?;
+    let mut pages = vec![("vbi".to_string(), cmd.clone())];
+    for sub in cmd.get_subcommands().filter(|s| s.get_name() != "help") {
+        let name = format!("vbi-{}", sub.get_name());
+        let page = sub
+            .clone()
+            .display_name(&name)
+            .bin_name(format!("vbi {}", sub.get_name()));
+        pages.push((name, page));
+    }
+    for (name, page) in pages {
+        let mut text = Vec::new();
+        let source = format!("vbi {}", env!("CARGO_PKG_VERSION"));
+        clap_mangen::Man::new(page)
+            .title(name.clone())
+            .source(source)
+            .render(&mut text)?;
+        std::fs::write(dir.join(format!("{name}.1")), text)?;
+    }
+    Ok(())
 }

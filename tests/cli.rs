@@ -1,5 +1,6 @@
 //! `vbi run` end to end: summary.json with the headline numbers and units, mode shapes as
-//! CSV, a readable table on stdout; `vbi check` on every example deck; shell completions.
+//! CSV, a readable table on stdout; `vbi check` on every example deck; shell completions
+//! and the man page.
 
 mod common;
 use common::*;
@@ -130,4 +131,49 @@ fn shell_completions_name_every_subcommand() {
     }
     let (code, _, _) = vbi(&["completions", "cmd.exe"]);
     assert_eq!(code, 2);
+}
+
+#[test]
+fn the_man_pages_cover_every_subcommand() {
+    // `vbi man` (clap_mangen) prints vbi.1 (roff) with the SUBCOMMANDS section;
+    // `vbi man --out DIR` writes it and one page per subcommand, titled vbi-SUB, whose
+    // synopsis is `vbi SUB`; `man` renders them (headed vbi-SUB(1)) where it is installed
+    let (code, page, err) = vbi(&["man"]);
+    assert_eq!(code, 0, "{err}");
+    assert!(
+        page.contains(".TH vbi 1") && page.contains(".SH SUBCOMMANDS"),
+        "{page}"
+    );
+    let dir = scratch("man");
+    let (code, _, err) = vbi(&["man", "--out", dir.to_str().unwrap()]);
+    assert_eq!(code, 0, "{err}");
+    for sub in [
+        "run",
+        "merge",
+        "verify",
+        "plot",
+        "check",
+        "bench",
+        "export",
+        "completions",
+        "man",
+    ] {
+        assert!(
+            page.contains(&format!("vbi\\-{sub}(1)")),
+            "{sub} missing in vbi.1"
+        );
+        let file = dir.join(format!("vbi-{sub}.1"));
+        let text = std::fs::read_to_string(&file).unwrap_or_else(|e| panic!("{sub}: {e}"));
+        assert!(text.contains(&format!(".TH vbi-{sub} 1")), "{text}");
+        assert!(text.contains(&format!("\\fBvbi {sub}\\fR")), "{text}");
+        if let Ok(o) = std::process::Command::new("man")
+            .arg(&file)
+            .env("MANPAGER", "cat")
+            .output()
+        {
+            if o.status.success() {
+                assert!(String::from_utf8_lossy(&o.stdout).contains(&format!("vbi-{sub}(1)")));
+            }
+        }
+    }
 }
