@@ -404,6 +404,10 @@ pub struct RunOptions {
     pub deck_hash: String,
     /// Plausibility warnings are errors (`vbi run --strict`).
     pub strict: bool,
+    /// No progress bars and no tables on stdout (`vbi run --quiet`; the cases of a sweep,
+    /// which has one bar for all of them, run quiet); warnings and errors still go to
+    /// stderr.
+    pub quiet: bool,
 }
 
 /// Runs one analysis of a validated deck; transient histories are streamed into `out`.

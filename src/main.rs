@@ -26,6 +26,10 @@ use vbi::{analysis, deck, output};
 struct Cli {
     #[command(subcommand)]
     cmd: Cmd,
+    /// No progress bars and no result tables on stdout (warnings and errors still go to
+    /// stderr; the files are the same).
+    #[arg(long, short, global = true)]
+    quiet: bool,
 }
 
 #[derive(Subcommand)]
@@ -230,6 +234,7 @@ fn main() -> ExitCode {
                 restart,
                 deck_hash: String::new(),
                 strict,
+                quiet: cli.quiet,
             },
             shard,
         ),
@@ -563,7 +568,9 @@ fn run_analyses(d: &deck::Deck, place: Place, opts: &analysis::RunOptions) -> An
         match kind.run(&ctx, a) {
             Ok(f) => {
                 // a closed stdout (vbi run ... | head) must not abort the run
-                let _ = std::io::stdout().write_all(f.table.as_bytes());
+                if !opts.quiet {
+                    let _ = std::io::stdout().write_all(f.table.as_bytes());
+                }
                 let what = if opts.strict { "error" } else { "warning" };
                 for w in &f.warnings {
                     let w = deck::compact_numbers(w);

@@ -3,7 +3,7 @@
 //! count), each in its own folder, with the envelopes of the peaks against speed.
 
 use crate::analysis::{
-    run_one, AnalysisType, Context, Failure, Finished, Outcome, PointRecord, Record, RunError,
+    AnalysisType, Context, Failure, Finished, Outcome, PointRecord, Record, RunError,
 };
 use crate::deck::{Analysis, Deck};
 use rayon::prelude::*;
@@ -106,7 +106,7 @@ impl AnalysisType for SpeedSweep {
             rows: cases,
             warnings,
             model,
-        } = run_cases(d, a, *range, out, ctx.shard)?;
+        } = run_cases(a, *range, ctx)?;
         let mut f = match ctx.shard {
             Some((i, n)) => Finished {
                 entry: json!({
@@ -238,15 +238,10 @@ struct Cases {
     model: (f64, f64),
 }
 
-/// Runs the cases of a sweep in parallel (those of the shard); with their warnings (each
-/// naming its speed) and f₁, f₃ (Hz).
-fn run_cases(
-    d: &Deck,
-    a: &Analysis,
-    range: [f64; 3],
-    out: &Path,
-    shard: Option<(usize, usize)>,
-) -> Result<Cases, RunError> {
+/// Runs the cases of a sweep in parallel (those of the context's shard), one progress bar
+/// over them; with their warnings (each naming its speed) and f₁, f₃ (Hz).
+fn run_cases(a: &Analysis, range: [f64; 3], ctx: &Context) -> Result<Cases, RunError> {
+    let (d, out, shard) = (ctx.deck, ctx.out, ctx.shard);
     let name = a.name().to_string();
     let failed = |kind: Failure, message: String| RunError {
         analysis: name.clone(),
@@ -290,6 +285,11 @@ fn run_cases(
         Analysis::Transient { train_ids, .. } => train_ids,
         _ => &[],
     };
+    let bar = crate::transient::Progress::cases(&name, kmh.len(), ctx.opts.quiet);
+    let quiet = crate::analysis::RunOptions {
+        quiet: true,
+        ..Default::default()
+    };
     let results: Vec<Result<(Case, Vec<String>), RunError>> = kmh
         .par_iter()
         .map(|&v| {
@@ -324,7 +324,8 @@ fn run_cases(
             .crossing_time()
             .max(crate::train::crossing_time(d, &built, trains, v / 3.6).map_err(&fail)?);
             *duration += crossing;
-            let r = run_one(d, &case, Some(&dir))?;
+            let r = crate::analysis::run_one_with(d, &case, Some(&dir), &quiet)?;
+            bar.case_done();
             let warnings = r.warnings.iter().map(|w| format!("at {v} km/h: {w}"));
             match r.outcome {
                 Outcome::Transient(t) => {

@@ -587,21 +587,51 @@ pub struct Progress {
 impl Progress {
     /// A bar over `steps` steps labelled with the analysis name.
     pub fn new(name: &str, steps: usize) -> Self {
-        let bar = indicatif::ProgressBar::with_draw_target(
-            Some(steps as u64),
-            indicatif::ProgressDrawTarget::stderr_with_hz(4),
-        );
-        if let Ok(style) = indicatif::ProgressStyle::with_template(
-            "{msg} [{bar:40}] {pos}/{len} steps, {elapsed} elapsed, ETA {eta}",
-        ) {
-            bar.set_style(style.progress_chars("=> "));
-        }
-        bar.set_message(name.to_string());
         Self {
-            bar,
+            bar: bar(name, steps, "steps"),
             every: (steps / 500).max(1),
         }
     }
+
+    /// No bar: a case of a sweep (whose own bar counts the cases), or `vbi run --quiet`.
+    pub fn hidden() -> Self {
+        Self {
+            bar: indicatif::ProgressBar::hidden(),
+            every: usize::MAX,
+        }
+    }
+
+    /// One bar over the `cases` speeds of a sweep (hidden when `hide`), advanced by
+    /// [`Progress::case_done`] from any thread.
+    pub fn cases(name: &str, cases: usize, hide: bool) -> Self {
+        match hide {
+            true => Self::hidden(),
+            false => Self {
+                bar: bar(name, cases, "speeds"),
+                every: usize::MAX,
+            },
+        }
+    }
+
+    /// One more case of the sweep done.
+    pub fn case_done(&self) {
+        self.bar.inc(1);
+    }
+}
+
+/// A bar on stderr over `len` items of `unit`, labelled `name`.
+fn bar(name: &str, len: usize, unit: &str) -> indicatif::ProgressBar {
+    let bar = indicatif::ProgressBar::with_draw_target(
+        Some(len as u64),
+        indicatif::ProgressDrawTarget::stderr_with_hz(4),
+    );
+    let template =
+        format!("{{msg}} [{{bar:40}}] {{pos}}/{{len}} {unit}, {{elapsed}} elapsed, ETA {{eta}}");
+    if let Ok(style) = indicatif::ProgressStyle::with_template(&template) {
+        bar.set_style(style.progress_chars("=> "));
+    }
+    bar.set_message(name.to_string());
+    bar
 }
 
 impl StepObserver for Progress {

@@ -53,6 +53,31 @@ fn run_writes_summary_and_mode_shapes() {
 }
 
 #[test]
+fn a_quiet_run_prints_nothing_and_writes_the_same_summary() {
+    // `vbi run -q` (issue 21, point 6): no tables on stdout, no progress bars, the same
+    // files; a sweep shows one bar for its cases (drawn on a terminal only)
+    let deck = format!(
+        "{}/examples/decks/ch2_case2.toml",
+        env!("CARGO_MANIFEST_DIR")
+    );
+    let dir = scratch("quiet");
+    let (loud, quiet) = (dir.join("loud"), dir.join("quiet"));
+    let (code, stdout, err) = vbi(&["run", &deck, "--out", loud.to_str().unwrap()]);
+    assert_eq!(code, 0, "{err}");
+    assert!(!stdout.is_empty());
+    let (code, stdout, err) = vbi(&["run", "-q", &deck, "--out", quiet.to_str().unwrap()]);
+    assert_eq!(code, 0, "{err}");
+    assert!(stdout.is_empty() && err.is_empty(), "{stdout}{err}");
+    let read = |d: &std::path::Path| std::fs::read_to_string(d.join("summary.json")).unwrap();
+    let strip = |s: String| {
+        let mut v: serde_json::Value = serde_json::from_str(&s).unwrap();
+        v.as_object_mut().unwrap().remove("run");
+        v
+    };
+    assert_eq!(strip(read(&loud)), strip(read(&quiet)));
+}
+
+#[test]
 fn every_example_deck_is_valid() {
     let dir = format!("{}/examples/decks", env!("CARGO_MANIFEST_DIR"));
     let mut n = 0;

@@ -202,7 +202,10 @@ impl Watchers {
             reactions: crate::reactions::SupportReactions::new(&run.built, &run.dofs, Some(loads))
                 .map_err(|e| run.fail(e))?
                 .into_nonempty(),
-            progress: crate::transient::Progress::new(&run.name, steps),
+            progress: match run.opts.quiet {
+                true => crate::transient::Progress::hidden(),
+                false => crate::transient::Progress::new(&run.name, steps),
+            },
             stop: crate::interrupt::Check,
             series: vtk_series(run, out, (every, steps))?,
             file,
