@@ -126,22 +126,26 @@ fn vbi_bench_prints_its_table_of_sizes_and_timings() {
     assert!(err.contains("--spans"), "{err}");
 }
 
+/// Every subcommand of `vbi`.
+const SUBCOMMANDS: [&str; 9] = [
+    "run",
+    "merge",
+    "verify",
+    "plot",
+    "check",
+    "bench",
+    "export",
+    "completions",
+    "man",
+];
+
 #[test]
 fn shell_completions_name_every_subcommand() {
     // `vbi completions SHELL` (clap_complete) prints a script that knows the
     // subcommands; bash parses it (`bash -n`); an unknown shell is a usage error
     let (code, script, err) = vbi(&["completions", "bash"]);
     assert_eq!(code, 0, "{err}");
-    for sub in [
-        "run",
-        "merge",
-        "verify",
-        "plot",
-        "check",
-        "bench",
-        "export",
-        "completions",
-    ] {
+    for sub in SUBCOMMANDS {
         assert!(script.contains(sub), "{sub} missing");
     }
     let dir = scratch("completions");
@@ -172,17 +176,7 @@ fn the_man_pages_cover_every_subcommand() {
     let dir = scratch("man");
     let (code, _, err) = vbi(&["man", "--out", dir.to_str().unwrap()]);
     assert_eq!(code, 0, "{err}");
-    for sub in [
-        "run",
-        "merge",
-        "verify",
-        "plot",
-        "check",
-        "bench",
-        "export",
-        "completions",
-        "man",
-    ] {
+    for sub in SUBCOMMANDS {
         assert!(
             page.contains(&format!("vbi\\-{sub}(1)")),
             "{sub} missing in vbi.1"
