@@ -77,7 +77,7 @@ pub enum LayerAction {
     Vertical,
     /// Lateral shear v₁ − v₂ (Hermite, [Uy, Rz]).
     Lateral,
-    /// Relative twist φ₁ − φ₂ (linear, [Rx]).
+    /// Relative twist φ₁ − φ₂ (linear, `[Rx]`).
     Rocking,
 }
 

@@ -3,7 +3,7 @@
 //!
 //! The spring's stretch is δ = Σ wᵢ uᵢ over its DOFs, its force f = k δ + c δ̇, so
 //! K = k w wᵀ and C = c w wᵀ (virtual work of f δ). Node–node: w = [1, −1],
-//! f = k (u_a − u_b) + c (u̇_a − u̇_b) on a, the opposite on b. Node–ground: w = [1].
+//! f = k (u_a − u_b) + c (u̇_a − u̇_b) on a, the opposite on b. Node–ground: `w = [1]`.
 //! On `Uz`/`Ux` k is in N/m and c in N·s/m; on `Ry` k is in N·m/rad and c in N·m·s/rad.
 //! An elastic support (the seed's spring-supported end, Eq. 2-5d) is a node–ground spring.
 //!

@@ -10,7 +10,7 @@ use faer::MatRef;
 /// The error of a part of a run that cannot be checkpointed.
 pub const NO_CHECKPOINT: &str = "a part of this analysis cannot be checkpointed";
 
-/// Where one contact acts on the structure: w = Σ_i w_i u[eq_i] over the first `len`
+/// Where one contact acts on the structure: `w = Σ_i w_i u[eq_i]` over the first `len`
 /// entries; `len` = 0 on rigid ground (off the modelled structure).
 #[derive(Copy, Clone, Debug, Default, PartialEq)]
 pub struct Site {

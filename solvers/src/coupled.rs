@@ -112,7 +112,7 @@ impl Influence {
         slot
     }
 
-    /// w₀_j = Σ_i w_ji (x[e_ji] + c·a[e_ji]) with a = A⁻¹ r the free solution (solved by
+    /// `w₀_j = Σ_i w_ji (x[e_ji] + c·a[e_ji])` with a = A⁻¹ r the free solution (solved by
     /// the caller: one substitution is cheaper than a dot product with every site's
     /// column), and S_jk = c Σ_i Σ_l w_ji w_kl (A⁻¹)[e_ji, e_kl] for the sites of the last
     /// [`Influence::ensure`] (symmetric: the upper triangle is computed and mirrored).

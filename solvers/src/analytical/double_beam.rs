@@ -4,7 +4,7 @@
 //! e₁W₁'''' + K(W₁ − W₂) − m₁ω²W₁ = 0 and e₂W₂'''' − K(W₁ − W₂) − m₂ω²W₂ = 0. With
 //! W = v X(x), X'''' = Q X, the 2×2 system (2-7) gives two real roots Q₁ > Q₂ of (2-8),
 //! Q = [−b ± √Δ]/(2e₁e₂) with Δ = [(m₁e₂ − m₂e₁)ω² + K(e₁ − e₂)]² + 4e₁e₂K² > 0 (2-10), and
-//! v_j = (K, e₁Q_j + K − m₁ω²) (the seed's β_j = v_j[1]/v_j[0], Eq. 2-14).
+//! v_j = (K, e₁Q_j + K − m₁ω²) (the seed's `β_j = v_j[1]/v_j[0]`, Eq. 2-14).
 //!
 //! **Numerically stable basis (not the seed's e^{Px}).** For each root the four solutions
 //! of X'''' = QX are taken as

@@ -10,7 +10,7 @@ const SUBDIVISIONS: usize = 8;
 /// o_k ≥ 0 (m) behind the first, for the influence line `eta` (the effect of a unit
 /// downward force at x) on the line of stations `stations` (m; a load off the line adds
 /// nothing), over the first load's positions s from the line's start to its end plus
-/// the train's length, stepping by the shortest element / [`SUBDIVISIONS`].
+/// the train's length, stepping by the shortest element / `SUBDIVISIONS` (8).
 pub fn axle_loads_extreme(eta: &dyn Fn(f64) -> f64, stations: &[f64], loads: &[(f64, f64)]) -> f64 {
     let (a, b) = (stations[0], stations[stations.len() - 1]);
     let h = stations

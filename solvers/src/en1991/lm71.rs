@@ -66,7 +66,7 @@ impl Cumulative {
 /// The largest |effect| of α × LM71 on a line of stations `stations` (m, the element
 /// boundaries of the loaded beam), for the influence line `eta` (the effect of a unit
 /// downward force at x): over both signs and every placement of the axles — each axle,
-/// and the group's centre, at every point of a grid of [`SUBDIVISIONS`] per element —
+/// and the group's centre, at every point of a grid of `SUBDIVISIONS` (8) per element —
 /// the axles on the line plus the distributed load wherever it adds to the effect
 /// outside the axles' zone.
 pub fn lm71_extreme(eta: &dyn Fn(f64) -> f64, stations: &[f64], alpha: f64) -> f64 {
