@@ -49,6 +49,7 @@ fuzz_target!(|data: &[u8]| {
         restart: false,
         deck_hash: vbi::checkpoint::deck_hash(text),
         strict: false,
+        quiet: true,
     };
     for restart in [false, true] {
         opts.restart = restart;
