@@ -8,7 +8,9 @@
 //! a dependency for one file format; docs/design deps.md).
 
 use crate::deck::{Analysis, Deck};
-use fe_core::{Coeffs, SpMat};
+use fe_core::Coeffs;
+/// The sparse matrix type of the exported matrices (faer, CSC).
+pub use fe_core::SpMat;
 use std::collections::BTreeMap;
 use std::fmt::Write as _;
 use std::path::Path;
@@ -24,9 +26,21 @@ pub struct Exported {
     pub nnz: usize,
 }
 
-/// Writes the matrices of deck `d` into `out`: the model as analysis `analysis` sees it
-/// (its layer overrides), or as defined.
-pub fn export(d: &Deck, analysis: Option<&str>, out: &Path) -> Result<Exported, String> {
+/// The model's matrices on its free DOFs and their numbering (dofs.csv's text).
+pub struct Matrices {
+    /// Stiffness K (N/m, N/rad, N·m/rad).
+    pub k: SpMat,
+    /// Mass M (kg, kg·m²).
+    pub m: SpMat,
+    /// Element damping C (N·s/m; without Rayleigh damping).
+    pub c: SpMat,
+    /// The numbering of the free DOFs as dofs.csv ([`dof_table`]).
+    pub dofs: String,
+}
+
+/// The matrices of deck `d`: the model as analysis `analysis` sees it (its layer
+/// overrides), or as defined.
+pub fn matrices(d: &Deck, analysis: Option<&str>) -> Result<Matrices, String> {
     let none = BTreeMap::new();
     let layers = match analysis {
         Some(name) => d
@@ -34,12 +48,26 @@ pub fn export(d: &Deck, analysis: Option<&str>, out: &Path) -> Result<Exported, 
             .iter()
             .find(|a| a.name() == name)
             .map(Analysis::layers)
-            .ok_or_else(|| format!("--analysis: the deck has no analysis \"{name}\""))?,
+            .ok_or_else(|| format!("the deck has no analysis \"{name}\""))?,
         None => &none,
     };
     let built = crate::deck::build(d, layers);
     let dofs = fe_core::DofMap::build(&built.model).map_err(|e| e.to_string())?;
     let asm = fe_core::Assembler::new(&built.model, &dofs).map_err(|e| e.to_string())?;
+    Ok(Matrices {
+        k: asm.assemble(&built.model, Coeffs::STIFFNESS),
+        m: asm.assemble(&built.model, Coeffs::MASS),
+        c: asm.assemble(&built.model, Coeffs::DAMPING),
+        dofs: dof_table(&built, &dofs),
+    })
+}
+
+/// Writes the matrices of deck `d` ([`matrices`]) into `out`.
+pub fn export(d: &Deck, analysis: Option<&str>, out: &Path) -> Result<Exported, String> {
+    let m = matrices(d, analysis).map_err(|e| match analysis {
+        Some(_) => format!("--analysis: {e}"),
+        None => e,
+    })?;
     crate::files::create_dir(out, false)
         .map_err(|e| format!("cannot create {}: {e}", out.display()))?;
     let mut files = Vec::new();
@@ -49,29 +77,22 @@ pub fn export(d: &Deck, analysis: Option<&str>, out: &Path) -> Result<Exported, 
         files.push(file.to_string());
         Ok::<(), String>(())
     };
-    let k = asm.assemble(&built.model, Coeffs::STIFFNESS);
-    let nnz = k.compute_nnz();
-    for (file, what, coeffs) in [
-        (
-            "K.mtx",
-            "stiffness K (N/m, N/rad, N·m/rad)",
-            Coeffs::STIFFNESS,
-        ),
-        ("M.mtx", "mass M (kg, kg·m²)", Coeffs::MASS),
+    for (file, what, a) in [
+        ("K.mtx", "stiffness K (N/m, N/rad, N·m/rad)", &m.k),
+        ("M.mtx", "mass M (kg, kg·m²)", &m.m),
         (
             "C.mtx",
             "element damping C (N·s/m; without Rayleigh damping)",
-            Coeffs::DAMPING,
+            &m.c,
         ),
     ] {
-        let a = asm.assemble(&built.model, coeffs);
-        write(file, matrix_market(&a, what))?;
+        write(file, matrix_market(a, what))?;
     }
-    write("dofs.csv", dof_table(&built, &dofs))?;
+    write("dofs.csv", m.dofs.clone())?;
     Ok(Exported {
         files,
-        dofs: dofs.n_eq(),
-        nnz,
+        dofs: m.k.nrows(),
+        nnz: m.k.compute_nnz(),
     })
 }
 
@@ -96,7 +117,7 @@ pub fn matrix_market(a: &SpMat, what: &str) -> String {
 
 /// The numbering of the free DOFs: equation (1-based, the matrices' rows), node, DOF
 /// name, and where a beam's node is, the beam and its coordinates (m).
-fn dof_table(built: &crate::deck::Built, dofs: &fe_core::DofMap) -> String {
+pub fn dof_table(built: &crate::deck::Built, dofs: &fe_core::DofMap) -> String {
     let mut place = std::collections::HashMap::new();
     for b in &built.beams {
         for (s, &n) in b.nodes.iter().enumerate() {

@@ -23,6 +23,17 @@ pub fn install() {
     });
 }
 
+/// Asks every running time loop to stop at the end of its step, as Ctrl-C does (the
+/// Python package, whose interpreter owns SIGINT, calls it on a KeyboardInterrupt).
+pub fn request() {
+    STOP.store(true, Ordering::SeqCst);
+}
+
+/// Forgets a stop asked for (before the next run in the same process).
+pub fn clear() {
+    STOP.store(false, Ordering::SeqCst);
+}
+
 /// Whether a stop was asked for.
 pub fn requested() -> bool {
     STOP.load(Ordering::Relaxed)

@@ -20,6 +20,7 @@ pub mod output;
 pub mod plot;
 pub mod reactions;
 pub mod report;
+pub mod run;
 pub mod spectrum;
 pub mod stream;
 pub mod study;

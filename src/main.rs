@@ -171,35 +171,60 @@ fn bench(spans: &[usize], steps: usize, modes: usize, out: Option<PathBuf>) -> E
     }
 }
 
-/// Writes OUT/summary.json (atomically); the I/O exit status after saying why.
-fn write_summary(out: &std::path::Path, summary: &serde_json::Value) -> Result<(), ExitCode> {
-    let text = serde_json::to_string_pretty(summary).expect("JSON of plain values");
-    output::write_atomic(&out.join("summary.json"), &text).map_err(|e| {
-        eprintln!(
-            "error: cannot write {}: {e}",
-            out.join("summary.json").display()
-        );
-        ExitCode::from(EXIT_IO)
-    })
+use vbi::run::exit::{DECK as EXIT_DECK, IO as EXIT_IO, VERIFY as EXIT_VERIFY};
+
+/// The command line's [`vbi::run::Listener`]: tables and notes on stdout (not with
+/// `--quiet`; a closed stdout, as in `vbi run ... | head`, does not abort the run),
+/// warnings and errors on stderr.
+struct Terminal {
+    quiet: bool,
 }
 
-const EXIT_DECK: u8 = 2;
-const EXIT_SOLVE: u8 = 3;
-const EXIT_IO: u8 = 4;
-const EXIT_VERIFY: u8 = 5;
-/// `vbi run --strict`: an analysis gave implausible results.
-const EXIT_IMPLAUSIBLE: u8 = 9;
-
-/// The exit status of a failed analysis, by class.
-fn exit_status(kind: analysis::Failure) -> u8 {
-    match kind {
-        analysis::Failure::Model => EXIT_SOLVE,
-        analysis::Failure::Output => EXIT_IO,
-        analysis::Failure::Diverged => 6,
-        analysis::Failure::NotConverged => 7,
-        analysis::Failure::Eigen => 8,
-        analysis::Failure::Interrupted => 130,
+impl vbi::run::Listener for Terminal {
+    fn table(&mut self, text: &str) {
+        if !self.quiet {
+            let _ = std::io::stdout().write_all(text.as_bytes());
+        }
     }
+
+    fn note(&mut self, text: &str) {
+        if !self.quiet {
+            let _ = writeln!(std::io::stdout(), "{text}");
+        }
+    }
+
+    fn warning(&mut self, text: &str) {
+        eprintln!("warning: {text}");
+    }
+
+    fn error(&mut self, text: &str) {
+        eprintln!("error: {text}");
+    }
+}
+
+/// `vbi run`: every analysis of the deck into `out` ([`vbi::run::run_deck`]).
+fn run(
+    deck_path: &std::path::Path,
+    out: &std::path::Path,
+    opts: analysis::RunOptions,
+    shard: Option<(usize, usize)>,
+) -> ExitCode {
+    vbi::interrupt::install();
+    let d = match load(deck_path) {
+        Ok(d) => d,
+        Err(code) => return code,
+    };
+    let deck_text = vbi::files::read_input(deck_path).unwrap_or_default();
+    let r = vbi::run::DeckRun {
+        deck: &d,
+        deck_path,
+        deck_text: &deck_text,
+        out,
+        shard,
+        opts: &opts,
+    };
+    let mut terminal = Terminal { quiet: opts.quiet };
+    ExitCode::from(vbi::run::run_deck(&r, &mut terminal).code)
 }
 
 fn main() -> ExitCode {
@@ -284,16 +309,13 @@ fn main() -> ExitCode {
     }
 }
 
-/// Creates the output folder `out` (and its parents) and takes its lock.
+/// Creates the output folder `out` (and its parents) and takes its lock
+/// ([`vbi::run::open_out`]).
 fn open_out(out: &std::path::Path) -> Result<vbi::files::FolderLock, ExitCode> {
-    if let Err(e) = std::fs::create_dir_all(out) {
-        eprintln!(
-            "error: cannot create the output folder {}: {e}",
-            out.display()
-        );
-        return Err(ExitCode::from(EXIT_IO));
-    }
-    lock(out)
+    vbi::run::open_out(out).map_err(|e| {
+        eprintln!("error: {e}");
+        ExitCode::from(EXIT_IO)
+    })
 }
 
 /// The lock of output folder `dir` (see [`vbi::files::FolderLock`]); exit status 4 when
@@ -438,263 +460,6 @@ fn verify(deck_path: &std::path::Path, out: &std::path::Path) -> ExitCode {
     }
 }
 
-fn run(
-    deck_path: &std::path::Path,
-    out: &std::path::Path,
-    mut opts: analysis::RunOptions,
-    shard: Option<(usize, usize)>,
-) -> ExitCode {
-    vbi::interrupt::install();
-    let d = match load(deck_path) {
-        Ok(d) => d,
-        Err(code) => return code,
-    };
-    let deck_text = vbi::files::read_input(deck_path).unwrap_or_default();
-    opts.deck_hash = vbi::checkpoint::deck_hash(&deck_text);
-    let _lock = match open_out(out) {
-        Ok(l) => l,
-        Err(code) => return code,
-    };
-    // an earlier run's summary: the files this run does not rewrite are named after it
-    // (not on a restart, which continues the earlier run and keeps its VTK frames)
-    let started = std::time::SystemTime::now();
-    let earlier = !opts.restart && out.join("summary.json").is_file();
-    let place = Place {
-        deck_path,
-        out,
-        shard,
-    };
-    let Analysed {
-        analyses,
-        ran,
-        records,
-        mut code,
-    } = run_analyses(&d, place, &opts);
-    let mut summary = serde_json::json!({
-        "vbi_version": env!("CARGO_PKG_VERSION"),
-        "deck": deck_path.display().to_string(),
-        "deck_sha256": opts.deck_hash,
-        "seeds": output::seeds(&d),
-        "title": d.title,
-        "units": "SI (N, m, kg, s); omega in rad/s, freq in Hz",
-        "analyses": analyses,
-    });
-    let study_text = run_study(&d, place, (&deck_text, &records), (&mut summary, &mut code));
-    if let Err(code) = write_summary(out, &summary) {
-        return code;
-    }
-    if let Err(code) = write_report(&d, place, (&deck_text, &summary, &ran), &study_text) {
-        return code;
-    }
-    if earlier {
-        if let Err(code) = name_stale_files(out, started, &mut summary) {
-            return code;
-        }
-    }
-    code
-}
-
-/// The files of an earlier run in `out` that this run (started at `started`) did not
-/// rewrite: left in place (they may be the user's), named in a warning and in
-/// summary.json's `stale_files` (docs/reliability.md).
-fn name_stale_files(
-    out: &std::path::Path,
-    started: std::time::SystemTime,
-    summary: &mut serde_json::Value,
-) -> Result<(), ExitCode> {
-    let stale = vbi::files::stale_files(out, started);
-    if stale.is_empty() {
-        return Ok(());
-    }
-    let names: Vec<String> = stale.iter().map(|p| p.display().to_string()).collect();
-    let shown = names
-        .iter()
-        .take(10)
-        .cloned()
-        .collect::<Vec<_>>()
-        .join(", ");
-    eprintln!(
-        "warning: {} file(s) in {} are from an earlier run and were not rewritten by this one: {shown}{}; they do not belong to these results (remove them, or run into a fresh folder)",
-        names.len(),
-        out.display(),
-        if names.len() > 10 { ", …" } else { "" }
-    );
-    summary["stale_files"] = serde_json::json!(names);
-    write_summary(out, summary)
-}
-
-/// Where a run reads and writes: the deck, the output folder, and the shard of its
-/// sweeps it runs.
-#[derive(Copy, Clone)]
-struct Place<'a> {
-    deck_path: &'a std::path::Path,
-    out: &'a std::path::Path,
-    shard: Option<(usize, usize)>,
-}
-
-/// What the analyses of a run left: the summary entries, what ran (for the report), the
-/// records the study reads and the exit status.
-struct Analysed {
-    analyses: serde_json::Map<String, serde_json::Value>,
-    ran: Vec<vbi::report::Ran>,
-    records: vbi::study::Records,
-    code: ExitCode,
-}
-
-/// Runs every analysis of the deck by its type, printing its table and warnings and
-/// recording its entry; a failed analysis is reported and recorded, Ctrl-C stops the
-/// loop.
-fn run_analyses(d: &deck::Deck, place: Place, opts: &analysis::RunOptions) -> Analysed {
-    let ctx = analysis::Context {
-        deck: d,
-        out: place.out,
-        opts,
-        shard: place.shard,
-    };
-    let mut done = Analysed {
-        analyses: serde_json::Map::new(),
-        ran: Vec::new(),
-        records: Default::default(),
-        code: ExitCode::SUCCESS,
-    };
-    for a in &d.analysis {
-        let kind = analysis::type_of(a);
-        // a shard other than the first runs its share of the sweeps only
-        if place.shard.is_some_and(|(i, _)| i != 1) && !kind.sharded() {
-            continue;
-        }
-        let clock = std::time::Instant::now();
-        let name = a.name().to_string();
-        match kind.run(&ctx, a) {
-            Ok(f) => {
-                // a closed stdout (vbi run ... | head) must not abort the run
-                if !opts.quiet {
-                    let _ = std::io::stdout().write_all(f.table.as_bytes());
-                }
-                let what = if opts.strict { "error" } else { "warning" };
-                for w in &f.warnings {
-                    let w = deck::compact_numbers(w);
-                    eprintln!("{what}: analysis \"{name}\": {w}");
-                }
-                let mut entry = f.entry;
-                if opts.strict && !f.warnings.is_empty() {
-                    // its results stay (files and entry): the warnings make it fail
-                    let listed = f.warnings.join("; ");
-                    entry["error"] = serde_json::json!(format!(
-                        "implausible results (--strict): {}",
-                        deck::compact_numbers(&listed)
-                    ));
-                    done.code = ExitCode::from(EXIT_IMPLAUSIBLE);
-                }
-                done.analyses.insert(name.clone(), entry);
-                done.records.insert(name.clone(), f.record);
-                done.ran.push(vbi::report::Ran {
-                    name,
-                    wall_s: clock.elapsed().as_secs_f64(),
-                    table: f.table,
-                });
-            }
-            Err(mut e) => {
-                e.message = deck::compact_numbers(&e.message);
-                eprintln!("error: {}: {e}", place.deck_path.display());
-                done.analyses
-                    .insert(e.analysis.clone(), serde_json::json!({"error": e.message}));
-                done.code = ExitCode::from(exit_status(e.kind));
-                done.ran.push(vbi::report::Ran {
-                    name,
-                    wall_s: clock.elapsed().as_secs_f64(),
-                    table: String::new(),
-                });
-                if e.kind == analysis::Failure::Interrupted {
-                    break;
-                }
-            }
-        }
-    }
-    done
-}
-
-/// The deck's study (not in a shard, nor after Ctrl-C) into the summary; returns its
-/// report text. A failed study is recorded and sets the exit status.
-fn run_study(
-    d: &deck::Deck,
-    place: Place,
-    (deck_text, records): (&str, &vbi::study::Records),
-    (summary, code): (&mut serde_json::Value, &mut ExitCode),
-) -> String {
-    let Place {
-        deck_path,
-        out,
-        shard,
-    } = place;
-    let mut study_text = String::new();
-    if let Some(spec) = d
-        .study
-        .as_ref()
-        .filter(|_| !vbi::interrupt::requested() && shard.is_none())
-    {
-        let clock = std::time::Instant::now();
-        let input = vbi::study::StudyInput {
-            deck: d,
-            deck_path,
-            deck_text,
-            records,
-            out,
-        };
-        match vbi::study::run(spec, &input) {
-            Ok(s) => {
-                summary["study"] = s.summary;
-                study_text = s.markdown;
-                let _ = writeln!(
-                    std::io::stdout(),
-                    "study: {:.2} s, findings in report.md and summary.json",
-                    clock.elapsed().as_secs_f64()
-                );
-            }
-            Err(e) => {
-                eprintln!("error: {}: study: {e}", deck_path.display());
-                summary["study"] = serde_json::json!({ "error": e });
-                // a Ctrl-C during the study's reruns is an interruption, not a model fault
-                *code = ExitCode::from(if vbi::interrupt::requested() {
-                    exit_status(analysis::Failure::Interrupted)
-                } else {
-                    EXIT_SOLVE
-                });
-            }
-        }
-    }
-    study_text
-}
-
-/// The plots (when the deck asks for them) and report.md.
-fn write_report(
-    d: &deck::Deck,
-    place: Place,
-    (deck_text, summary, ran): (&str, &serde_json::Value, &[vbi::report::Ran]),
-    study_text: &str,
-) -> Result<(), ExitCode> {
-    let (deck_path, out) = (place.deck_path, place.out);
-    let mut plots = Vec::new();
-    if d.output.as_ref().is_some_and(|o| o.plots) {
-        match vbi::plot::plot_folder(out) {
-            Ok(p) => plots = p,
-            Err(e) => {
-                eprintln!("error: plots: {e}");
-                return Err(ExitCode::from(EXIT_IO));
-            }
-        }
-    }
-    let report = vbi::report::text(deck_path, deck_text, summary, ran, &plots, out, study_text);
-    if let Err(e) = output::write_atomic(&out.join("report.md"), &report) {
-        eprintln!(
-            "error: cannot write {}: {e}",
-            out.join("report.md").display()
-        );
-        return Err(ExitCode::from(EXIT_IO));
-    }
-    Ok(())
-}
-
 /// "I/N" with 1 ≤ I ≤ N.
 fn parse_shard(s: &str) -> Result<(usize, usize), String> {
     let (i, n) = s
@@ -836,8 +601,9 @@ fn merge(deck_path: &std::path::Path, out: &std::path::Path, shards: &[PathBuf])
     }
     let mut summary = summaries[first].clone();
     summary["analyses"] = serde_json::Value::Object(analyses);
-    if let Err(code) = write_summary(out, &summary) {
-        return code;
+    if let Err(e) = vbi::run::write_summary(out, &summary) {
+        eprintln!("error: {e}");
+        return ExitCode::from(EXIT_IO);
     }
     let _ = writeln!(
         std::io::stdout(),
