@@ -108,6 +108,9 @@ enum Cmd {
         #[arg(long, short)]
         out: Option<PathBuf>,
     },
+    /// Print the deck's JSON Schema (draft 2020-12, generated from the deck types): for
+    /// completion and checking in editors (docs/deck.md).
+    Schema,
     /// Validate a deck without running it.
     Check {
         /// The model deck (TOML).
@@ -271,6 +274,11 @@ fn main() -> ExitCode {
             out,
         } => bench(&spans, steps as usize, modes as usize, out),
         Cmd::Verify { deck, out } => verify(&deck, &out),
+        Cmd::Schema => {
+            let text = serde_json::to_string_pretty(&deck::json_schema()).expect("JSON");
+            let _ = writeln!(std::io::stdout(), "{text}");
+            ExitCode::SUCCESS
+        }
         Cmd::Completions { shell } => {
             use clap::CommandFactory;
             clap_complete::generate(shell, &mut Cli::command(), "vbi", &mut std::io::stdout());

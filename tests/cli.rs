@@ -127,7 +127,7 @@ fn vbi_bench_prints_its_table_of_sizes_and_timings() {
 }
 
 /// Every subcommand of `vbi`.
-const SUBCOMMANDS: [&str; 9] = [
+const SUBCOMMANDS: [&str; 10] = [
     "run",
     "merge",
     "verify",
@@ -137,6 +137,7 @@ const SUBCOMMANDS: [&str; 9] = [
     "export",
     "completions",
     "man",
+    "schema",
 ];
 
 #[test]
@@ -195,4 +196,31 @@ fn the_man_pages_cover_every_subcommand() {
             }
         }
     }
+}
+
+/// The deck's JSON Schema in docs/ is `vbi schema`'s output (regenerate it with
+/// `cargo run --release -- schema > docs/vbi-deck.schema.json` after changing a deck
+/// type); python/tests/test_schema.py validates every example deck against it.
+#[test]
+fn the_schema_in_docs_is_the_one_vbi_schema_prints() {
+    let (code, stdout, err) = vbi(&["schema"]);
+    assert_eq!(code, 0, "{err}");
+    let printed: serde_json::Value = serde_json::from_str(&stdout).unwrap();
+    let path = format!("{}/docs/vbi-deck.schema.json", env!("CARGO_MANIFEST_DIR"));
+    let kept: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(&path).unwrap()).unwrap();
+    assert!(
+        printed == kept,
+        "{path} is not `vbi schema`'s output: regenerate it with `cargo run --release -- schema > docs/vbi-deck.schema.json`"
+    );
+    assert_eq!(
+        printed["$schema"],
+        "https://json-schema.org/draft/2020-12/schema"
+    );
+    for key in [
+        "beam", "section", "layer", "analysis", "train", "vehicle", "track",
+    ] {
+        assert!(printed["properties"][key].is_object(), "{key}");
+    }
+    assert_eq!(printed["additionalProperties"], false);
 }

@@ -78,3 +78,22 @@ pub fn parse(text: &str, file: &str) -> Result<Deck, DeckError> {
         })
     }
 }
+
+/// The deck's JSON Schema (draft 2020-12), generated from the deck types by schemars:
+/// every table and key with its doc comment (units, defaults), types, the names an enum
+/// takes and no unknown keys. `vbi schema` prints it; docs/vbi-deck.schema.json is a copy
+/// for editors (TOML language servers such as Taplo and Even Better TOML read it).
+pub fn json_schema() -> serde_json::Value {
+    let mut schema = schemars::schema_for!(Deck);
+    schema.insert(
+        "title".into(),
+        serde_json::json!(format!("vbi deck ({})", env!("CARGO_PKG_VERSION"))),
+    );
+    schema.insert(
+        "description".into(),
+        serde_json::json!(
+            "A vbi model deck (TOML): structure, vehicles, trains, controllers and analyses; SI units (N, m, kg, s), docs/deck.md."
+        ),
+    );
+    schema.to_value()
+}

@@ -3,12 +3,13 @@
 //! Every struct rejects unknown keys. Quantities are SI: N, m, kg, s, Pa; frequencies in
 //! Hz where the key says `_hz`. The reference with examples is `docs/deck.md`.
 
+use schemars::JsonSchema;
 use serde::de::{self, MapAccess, Visitor};
 use serde::{Deserialize, Deserializer};
 use std::collections::BTreeMap;
 
 /// A whole deck.
-#[derive(Debug, Deserialize)]
+#[derive(Debug, Deserialize, JsonSchema)]
 #[serde(deny_unknown_fields)]
 pub struct Deck {
     /// Free text shown in the summary.
@@ -79,7 +80,7 @@ pub struct Deck {
 }
 
 /// The structure's space.
-#[derive(Copy, Clone, Debug, Default, Deserialize, PartialEq, Eq)]
+#[derive(Copy, Clone, Debug, Default, Deserialize, JsonSchema, PartialEq, Eq)]
 #[serde(rename_all = "snake_case")]
 pub enum Space {
     /// Bending in the x–z plane (DOFs uz, ry).
@@ -90,7 +91,7 @@ pub enum Space {
 }
 
 /// Settings of `vbi verify` (FE against the exact solution).
-#[derive(Debug, Deserialize)]
+#[derive(Debug, Deserialize, JsonSchema)]
 #[serde(deny_unknown_fields)]
 pub struct VerifySpec {
     /// Largest accepted relative error |ω_FE − ω_exact|/ω_exact, default 1e-4.
@@ -98,7 +99,7 @@ pub struct VerifySpec {
 }
 
 /// A beam cross-section: either (E, I, rho, A) or (EI, m).
-#[derive(Debug, Deserialize)]
+#[derive(Debug, Deserialize, JsonSchema)]
 #[serde(deny_unknown_fields)]
 pub struct Section {
     /// Name referenced by `beam.section`.
@@ -151,7 +152,7 @@ pub struct Section {
 }
 
 /// The beam theory of a [[beam]].
-#[derive(Copy, Clone, Debug, Default, Deserialize, PartialEq, Eq)]
+#[derive(Copy, Clone, Debug, Default, Deserialize, JsonSchema, PartialEq, Eq)]
 #[serde(rename_all = "snake_case")]
 pub enum Theory {
     /// Plane sections stay normal to the axis; no rotary inertia.
@@ -162,7 +163,7 @@ pub enum Theory {
 }
 
 /// Mass matrix formulation of a beam.
-#[derive(Copy, Clone, Debug, Default, Deserialize, PartialEq, Eq)]
+#[derive(Copy, Clone, Debug, Default, Deserialize, JsonSchema, PartialEq, Eq)]
 #[serde(rename_all = "snake_case")]
 pub enum MassSpec {
     /// Consistent (Hermite) mass.
@@ -177,7 +178,7 @@ pub enum MassSpec {
 }
 
 /// A beam on one or several spans.
-#[derive(Debug, Deserialize)]
+#[derive(Debug, Deserialize, JsonSchema)]
 #[serde(deny_unknown_fields)]
 pub struct Beam {
     /// Unique name.
@@ -292,7 +293,7 @@ impl EndSpec {
     }
 }
 
-#[derive(Deserialize)]
+#[derive(Deserialize, JsonSchema)]
 #[serde(deny_unknown_fields, tag = "type", rename_all = "snake_case")]
 enum EndTable {
     SimplySupported,
@@ -311,6 +312,24 @@ enum EndTable {
     SeedSpring {
         layer: String,
     },
+}
+
+/// A beam end in the deck's JSON Schema: one of the three plain names, or a table
+/// tagged by `type` ([`EndTable`]), as [`EndSpec`]'s deserializer reads it.
+impl JsonSchema for EndSpec {
+    fn schema_name() -> std::borrow::Cow<'static, str> {
+        "EndSpec".into()
+    }
+
+    fn json_schema(g: &mut schemars::SchemaGenerator) -> schemars::Schema {
+        schemars::json_schema!({
+            "description": "A beam end: \"simply_supported\", \"clamped\", \"free\", or a table { type = \"elastic\", kz, kr, cz, cr } or { type = \"seed_spring\", layer }.",
+            "anyOf": [
+                { "type": "string", "enum": ["simply_supported", "clamped", "free"] },
+                g.subschema_for::<EndTable>(),
+            ]
+        })
+    }
 }
 
 impl<'de> Deserialize<'de> for EndSpec {
@@ -347,7 +366,7 @@ impl<'de> Deserialize<'de> for EndSpec {
 }
 
 /// A distributed layer between two beams of equal length and mesh.
-#[derive(Debug, Deserialize)]
+#[derive(Debug, Deserialize, JsonSchema)]
 #[serde(deny_unknown_fields)]
 pub struct Layer {
     /// Unique name.
@@ -382,7 +401,7 @@ pub struct Layer {
 }
 
 /// Which nodal DOF a spring acts on.
-#[derive(Copy, Clone, Debug, Default, Deserialize, PartialEq, Eq)]
+#[derive(Copy, Clone, Debug, Default, Deserialize, JsonSchema, PartialEq, Eq)]
 #[serde(rename_all = "snake_case")]
 pub enum DofSpec {
     /// Vertical displacement (k in N/m).
@@ -416,7 +435,7 @@ impl DofSpec {
 }
 
 /// A discrete spring–damper at a beam node, to ground or to the node of another beam.
-#[derive(Debug, Deserialize)]
+#[derive(Debug, Deserialize, JsonSchema)]
 #[serde(deny_unknown_fields)]
 pub struct Spring {
     /// Beam name.
@@ -469,7 +488,7 @@ impl Spring {
 }
 
 /// A point mass at a beam node.
-#[derive(Debug, Deserialize)]
+#[derive(Debug, Deserialize, JsonSchema)]
 #[serde(deny_unknown_fields)]
 pub struct Mass {
     /// Beam name.
@@ -487,7 +506,7 @@ pub struct Mass {
 }
 
 /// A static load on a beam.
-#[derive(Debug, Deserialize)]
+#[derive(Debug, Deserialize, JsonSchema)]
 #[serde(deny_unknown_fields, tag = "type", rename_all = "snake_case")]
 pub enum Load {
     /// A concentrated force and moment at x.
@@ -605,7 +624,7 @@ fn single_axle() -> Vec<f64> {
 }
 
 /// Time variation g(t) of a load: F(t) = F·g(t).
-#[derive(Clone, Debug, Default, Deserialize, PartialEq)]
+#[derive(Clone, Debug, Default, Deserialize, JsonSchema, PartialEq)]
 #[serde(deny_unknown_fields, tag = "type", rename_all = "snake_case")]
 pub enum TimeFunction {
     /// g = 1.
@@ -650,7 +669,7 @@ impl TimeFunction {
 }
 
 /// Time integrator of a transient analysis.
-#[derive(Copy, Clone, Debug, Default, Deserialize, PartialEq, Eq)]
+#[derive(Copy, Clone, Debug, Default, Deserialize, JsonSchema, PartialEq, Eq)]
 #[serde(rename_all = "snake_case")]
 pub enum IntegratorSpec {
     /// Newmark-β (β, γ; default average acceleration ¼, ½).
@@ -681,7 +700,7 @@ impl IntegratorSpec {
 /// the bridge type and span, plus Δζ of Eq. (6.13) when asked for, as Rayleigh damping
 /// with that ratio at f₁ and at the highest frequency the sweep reads (the acceleration
 /// cut-off, or f₃).
-#[derive(Copy, Clone, Debug, Deserialize, PartialEq)]
+#[derive(Copy, Clone, Debug, Deserialize, JsonSchema, PartialEq)]
 #[serde(deny_unknown_fields)]
 pub struct EnDampingSpec {
     /// The bridge type of Table 6.6.
@@ -694,7 +713,7 @@ pub struct EnDampingSpec {
 }
 
 /// The bridge types of EN 1991-2 Table 6.6.
-#[derive(Copy, Clone, Debug, Deserialize, PartialEq, Eq)]
+#[derive(Copy, Clone, Debug, Deserialize, JsonSchema, PartialEq, Eq)]
 #[serde(rename_all = "snake_case")]
 pub enum BridgeKind {
     /// Steel and composite.
@@ -706,7 +725,7 @@ pub enum BridgeKind {
 }
 
 /// Rayleigh damping C += a₀M + a₁K, given directly or by two frequencies and ratios.
-#[derive(Copy, Clone, Debug, Default, Deserialize, PartialEq)]
+#[derive(Copy, Clone, Debug, Default, Deserialize, JsonSchema, PartialEq)]
 #[serde(deny_unknown_fields)]
 pub struct RayleighSpec {
     /// a₀ (1/s).
@@ -744,7 +763,7 @@ impl RayleighSpec {
 /// A layer output point of a transient analysis: the layer force per length
 /// q = k(w₁ − w₂) + c(ẇ₁ − ẇ₂) (N/m) at x, positive when the layer is stretched (the
 /// upper beam above its rest position relative to the lower); the upper beam feels −q.
-#[derive(Clone, Debug, Deserialize)]
+#[derive(Clone, Debug, Deserialize, JsonSchema)]
 #[serde(deny_unknown_fields)]
 pub struct LayerPointSpec {
     /// Name used in the CSV header and summary.json.
@@ -759,7 +778,7 @@ pub struct LayerPointSpec {
 }
 
 /// An output point of a transient analysis.
-#[derive(Clone, Debug, Deserialize)]
+#[derive(Clone, Debug, Deserialize, JsonSchema)]
 #[serde(deny_unknown_fields)]
 pub struct PointSpec {
     /// Name used in the CSV header and summary.json.
@@ -774,7 +793,7 @@ pub struct PointSpec {
 }
 
 /// Per-analysis change of a layer's properties.
-#[derive(Clone, Debug, Default, Deserialize)]
+#[derive(Clone, Debug, Default, Deserialize, JsonSchema)]
 #[serde(deny_unknown_fields)]
 pub struct LayerOverride {
     /// Stiffness per unit length (N/m²).
@@ -784,7 +803,7 @@ pub struct LayerOverride {
 }
 
 /// Eigen solver choice.
-#[derive(Copy, Clone, Debug, Default, Deserialize, PartialEq, Eq)]
+#[derive(Copy, Clone, Debug, Default, Deserialize, JsonSchema, PartialEq, Eq)]
 #[serde(rename_all = "snake_case")]
 pub enum MethodSpec {
     /// Dense for small models, Lanczos for large.
@@ -803,7 +822,7 @@ fn one() -> i64 {
 /// An analysis.
 // a deck holds a handful of analyses: boxing the large transient variant buys nothing
 #[allow(clippy::large_enum_variant)]
-#[derive(Clone, Debug, Deserialize)]
+#[derive(Clone, Debug, Deserialize, JsonSchema)]
 #[serde(deny_unknown_fields, tag = "type", rename_all = "snake_case")]
 pub enum Analysis {
     /// Natural frequencies and mode shapes.
@@ -1037,7 +1056,7 @@ impl Analysis {
 
 /// A vehicle type: a preset, or bodies, suspensions and contacts (positions x along the
 /// vehicle, forward positive, from its reference point).
-#[derive(Debug, Deserialize)]
+#[derive(Debug, Deserialize, JsonSchema)]
 #[serde(deny_unknown_fields)]
 pub struct VehicleSpec {
     /// Name referenced by `train.vehicle`.
@@ -1090,7 +1109,7 @@ impl VehicleSpec {
 
 /// A rigid body of a spatial car: [x, y, z, φ, θ, ψ], or [y, z, φ, ψ] for a wheelset (it
 /// runs at the train's speed and carries a left and a right wheel at its x).
-#[derive(Debug, Deserialize)]
+#[derive(Debug, Deserialize, JsonSchema)]
 #[serde(deny_unknown_fields)]
 pub struct SpatialBodySpec {
     /// Name.
@@ -1115,7 +1134,7 @@ pub struct SpatialBodySpec {
 
 /// A three-axis spring–damper between two spatial bodies at one point, acting on the
 /// point's relative displacement along x, y, z.
-#[derive(Debug, Deserialize)]
+#[derive(Debug, Deserialize, JsonSchema)]
 #[serde(deny_unknown_fields)]
 pub struct SpatialSpringSpec {
     /// Name.
@@ -1134,7 +1153,7 @@ pub struct SpatialSpringSpec {
 }
 
 /// A rigid body of a vehicle.
-#[derive(Debug, Deserialize)]
+#[derive(Debug, Deserialize, JsonSchema)]
 #[serde(deny_unknown_fields)]
 pub struct BodySpec {
     /// Name.
@@ -1160,7 +1179,7 @@ impl BodySpec {
 }
 
 /// A vertical suspension between two bodies.
-#[derive(Debug, Deserialize)]
+#[derive(Debug, Deserialize, JsonSchema)]
 #[serde(deny_unknown_fields)]
 pub struct SuspensionSpec {
     /// Name.
@@ -1180,7 +1199,7 @@ pub struct SuspensionSpec {
 }
 
 /// Normal contact law of a wheel.
-#[derive(Copy, Clone, Debug, Default, Deserialize, PartialEq, Eq)]
+#[derive(Copy, Clone, Debug, Default, Deserialize, JsonSchema, PartialEq, Eq)]
 #[serde(rename_all = "snake_case")]
 pub enum LawSpec {
     /// Hertz, P = n (δ/G)^{3/2}, G = 3.86 R^−0.115 × 10⁻⁸ (seed Eq. 6-18).
@@ -1193,7 +1212,7 @@ pub enum LawSpec {
 }
 
 /// A wheel or axle on the rail.
-#[derive(Debug, Deserialize)]
+#[derive(Debug, Deserialize, JsonSchema)]
 #[serde(deny_unknown_fields)]
 pub struct ContactSpec {
     /// Name.
@@ -1216,7 +1235,7 @@ pub struct ContactSpec {
 }
 
 /// A train of cars at constant speed.
-#[derive(Debug, Deserialize)]
+#[derive(Debug, Deserialize, JsonSchema)]
 #[serde(deny_unknown_fields)]
 pub struct TrainSpec {
     /// Name (referenced by `analysis.trains`).
@@ -1239,7 +1258,7 @@ pub struct TrainSpec {
 }
 
 /// The track: the rail beam the wheels roll on, rigid ground beyond it, irregularity.
-#[derive(Debug, Deserialize)]
+#[derive(Debug, Deserialize, JsonSchema)]
 #[serde(deny_unknown_fields)]
 pub struct TrackSpec {
     /// The rail beam.
@@ -1279,7 +1298,7 @@ impl TrackSpec {
 }
 
 /// A vertical track irregularity.
-#[derive(Debug, Deserialize)]
+#[derive(Debug, Deserialize, JsonSchema)]
 #[serde(deny_unknown_fields, tag = "type", rename_all = "snake_case")]
 pub enum IrregularitySpec {
     /// A sample of the US FRA spectrum (seed Eqs. 6-30, 6-31, Table 6-3).
@@ -1325,7 +1344,7 @@ fn fra_k() -> f64 {
 }
 
 /// The disturbance level of the German high-speed spectra.
-#[derive(Copy, Clone, Debug, Deserialize, PartialEq, Eq)]
+#[derive(Copy, Clone, Debug, Deserialize, JsonSchema, PartialEq, Eq)]
 #[serde(rename_all = "snake_case")]
 pub enum DisturbanceSpec {
     /// Low disturbance.
@@ -1360,7 +1379,7 @@ fn fra_terms() -> i64 {
 }
 
 /// Contact law of every contact of a transient analysis.
-#[derive(Copy, Clone, Debug, Deserialize, PartialEq, Eq)]
+#[derive(Copy, Clone, Debug, Deserialize, JsonSchema, PartialEq, Eq)]
 #[serde(rename_all = "snake_case")]
 pub enum ContactOverride {
     /// As defined by each vehicle.
@@ -1376,7 +1395,7 @@ pub enum ContactOverride {
 }
 
 /// Optional outputs of `vbi run`.
-#[derive(Debug, Default, Deserialize)]
+#[derive(Debug, Default, Deserialize, JsonSchema)]
 #[serde(deny_unknown_fields)]
 pub struct OutputSpec {
     /// VTK for ParaView: a .vtu series with a .pvd per transient, the mode shapes of each
@@ -1391,7 +1410,7 @@ pub struct OutputSpec {
 }
 
 /// Control strategies of a layer.
-#[derive(Copy, Clone, Debug, Deserialize, PartialEq, Eq)]
+#[derive(Copy, Clone, Debug, Deserialize, JsonSchema, PartialEq, Eq)]
 #[serde(rename_all = "snake_case")]
 pub enum ControllerKind {
     /// Active independent modal space control with an LQR per mode (seed §§4.2–4.4, 5.3).
@@ -1405,7 +1424,7 @@ pub enum ControllerKind {
 }
 
 /// A controller acting on one layer.
-#[derive(Debug, Deserialize)]
+#[derive(Debug, Deserialize, JsonSchema)]
 #[serde(deny_unknown_fields)]
 pub struct ControllerSpec {
     /// Name referenced by `analysis.controller`.
@@ -1456,7 +1475,7 @@ pub struct ControllerSpec {
 }
 
 /// How a controller's layer change enters the time step.
-#[derive(Copy, Clone, Debug, Default, Deserialize, PartialEq, Eq)]
+#[derive(Copy, Clone, Debug, Default, Deserialize, JsonSchema, PartialEq, Eq)]
 #[serde(rename_all = "snake_case")]
 pub enum LayerChange {
     /// As a load at the predictors (predictor splitting).
@@ -1467,7 +1486,7 @@ pub enum LayerChange {
 }
 
 /// Track on the deck, for the EN 1990 A2 acceleration limit.
-#[derive(Copy, Clone, Debug, Deserialize, PartialEq, Eq)]
+#[derive(Copy, Clone, Debug, Deserialize, JsonSchema, PartialEq, Eq)]
 #[serde(rename_all = "snake_case")]
 pub enum TrackKind {
     /// Ballasted track: 3.5 m/s².
@@ -1487,7 +1506,7 @@ impl TrackKind {
 }
 
 /// Findings over a deck's analyses, written to report.md and to summary.json ("study").
-#[derive(Debug, Default, Deserialize)]
+#[derive(Debug, Default, Deserialize, JsonSchema)]
 #[serde(deny_unknown_fields)]
 pub struct StudySpec {
     /// Reductions of a case against a baseline.
@@ -1509,7 +1528,7 @@ pub struct StudySpec {
 /// Resonance speeds v_i = f_n d / i of mode n under loads repeating every d (EN 1991-2
 /// 6.4.6.3.2 with d the regular coach length; Frýba 1999, ch. 5), and where the speeds of
 /// the analyses' trains lie.
-#[derive(Debug, Deserialize)]
+#[derive(Debug, Deserialize, JsonSchema)]
 #[serde(deny_unknown_fields)]
 pub struct ResonanceSpec {
     /// A modal analysis of the same structure.
@@ -1530,7 +1549,7 @@ fn five_percent() -> f64 {
 }
 
 /// Which way a response is expected to change.
-#[derive(Copy, Clone, Debug, Deserialize, PartialEq, Eq)]
+#[derive(Copy, Clone, Debug, Deserialize, JsonSchema, PartialEq, Eq)]
 #[serde(rename_all = "snake_case")]
 pub enum Change {
     /// Smaller.
@@ -1543,7 +1562,7 @@ pub enum Change {
 /// result is physically implausible for a railway vehicle on a bridge: a warning names
 /// the quantity, where and when, the limit and what to do (`vbi run --strict` makes it
 /// an error). The defaults are generous, so that a sound model does not warn.
-#[derive(Clone, Debug, Deserialize, PartialEq)]
+#[derive(Clone, Debug, Deserialize, JsonSchema, PartialEq)]
 #[serde(deny_unknown_fields, default)]
 pub struct DiagnosticsSpec {
     /// A wheel's contact force above this multiple of its static force (–), default 3
@@ -1579,7 +1598,7 @@ impl Default for DiagnosticsSpec {
 
 /// The running-safety limits of a train run (`[running_safety]`), as the design code of
 /// the line states them; each check is made only when its limit is given.
-#[derive(Copy, Clone, Debug, Default, Deserialize, PartialEq)]
+#[derive(Copy, Clone, Debug, Default, Deserialize, JsonSchema, PartialEq)]
 #[serde(deny_unknown_fields)]
 pub struct RunningSafetySpec {
     /// The largest wheel unloading ΔQ/Q = (Q₀ − Q_min)/Q₀ allowed (–).
@@ -1592,7 +1611,7 @@ pub struct RunningSafetySpec {
 pub const GROUND: &str = "ground";
 
 /// A response quantity at an output point: its peak |·| over the run.
-#[derive(Copy, Clone, Debug, Deserialize, PartialEq, Eq)]
+#[derive(Copy, Clone, Debug, Deserialize, JsonSchema, PartialEq, Eq)]
 #[serde(rename_all = "snake_case")]
 pub enum Quantity {
     /// Displacement uz (m).
@@ -1604,7 +1623,7 @@ pub enum Quantity {
 }
 
 /// Peaks and RMS of a case against a baseline: reduction = 1 − case / baseline.
-#[derive(Debug, Deserialize)]
+#[derive(Debug, Deserialize, JsonSchema)]
 #[serde(deny_unknown_fields)]
 pub struct CompareSpec {
     /// The reference analysis.
@@ -1618,7 +1637,7 @@ pub struct CompareSpec {
 }
 
 /// One expected change of a peak response along a trend.
-#[derive(Debug, Deserialize)]
+#[derive(Debug, Deserialize, JsonSchema)]
 #[serde(deny_unknown_fields)]
 pub struct Expectation {
     /// Output point name.
@@ -1630,7 +1649,7 @@ pub struct Expectation {
 }
 
 /// Peak responses over analyses listed in increasing order of a parameter.
-#[derive(Debug, Deserialize)]
+#[derive(Debug, Deserialize, JsonSchema)]
 #[serde(deny_unknown_fields)]
 pub struct TrendSpec {
     /// The parameter that increases along `analyses`, with its unit (text).
@@ -1644,7 +1663,7 @@ pub struct TrendSpec {
 }
 
 /// Reruns with Δt halved and every beam's elements doubled.
-#[derive(Debug, Deserialize)]
+#[derive(Debug, Deserialize, JsonSchema)]
 #[serde(deny_unknown_fields)]
 pub struct ConvergenceSpec {
     /// Transient analyses to refine.
@@ -1667,7 +1686,7 @@ fn one_percent() -> f64 {
 /// A train analysis run twice more: with every contact force held at its static value
 /// (the coupled solution carrying moving constant loads) and with the trains replaced by
 /// `moving` loads of those forces on the rail; the two must agree.
-#[derive(Debug, Deserialize)]
+#[derive(Debug, Deserialize, JsonSchema)]
 #[serde(deny_unknown_fields)]
 pub struct MovingLoadCheckSpec {
     /// A transient analysis with trains.
@@ -1680,7 +1699,7 @@ pub struct MovingLoadCheckSpec {
 }
 
 /// A transverse profile: a built-in one by name, or measured points.
-#[derive(Clone, Debug, Deserialize, PartialEq)]
+#[derive(Clone, Debug, Deserialize, JsonSchema, PartialEq)]
 #[serde(untagged)]
 pub enum ProfileSpec {
     /// "lm" (the LM wheel tread, seed Eq. 6-14) or "seed_rail" (seed Eq. 6-15).
@@ -1701,7 +1720,7 @@ fn seed_rail() -> ProfileSpec {
 }
 
 /// Wheel–rail geometry (defaults: the seed's, vehicle::wheel_rail::TrackGeometry::seed).
-#[derive(Debug, Deserialize)]
+#[derive(Debug, Deserialize, JsonSchema)]
 #[serde(deny_unknown_fields)]
 pub struct WheelRailSpec {
     /// Wheel tread profile: s outward from the inner face (m), z the radius increment (m).
@@ -1731,7 +1750,7 @@ pub struct WheelRailSpec {
 /// A bogie for the hunting analysis: a frame carrying two wheelsets at ±`half_wheelbase`
 /// through the primary suspension, under a straight-running car body through the
 /// secondary one (`vehicle::lateral`: lateral y and yaw ψ of each wheelset and the frame).
-#[derive(Debug, Clone, Deserialize)]
+#[derive(Debug, Clone, Deserialize, JsonSchema)]
 #[serde(deny_unknown_fields)]
 pub struct BogieSpec {
     /// Unique name.
@@ -1756,7 +1775,7 @@ pub struct BogieSpec {
 
 /// One suspension stage of a bogie: per side (two sides at ±`d`), a longitudinal and a
 /// lateral spring–dashpot; lateral stiffness 2k_y, yaw stiffness 2k_x d².
-#[derive(Debug, Clone, Copy, Deserialize)]
+#[derive(Debug, Clone, Copy, Deserialize, JsonSchema)]
 #[serde(deny_unknown_fields)]
 pub struct SuspensionStageSpec {
     /// Longitudinal stiffness per side (N/m).
