@@ -465,6 +465,7 @@ fn moving_loads(
             fz: Some(-p),
             train: None,
             axles_csv: None,
+            axles_columns: None,
             measured: None,
             speed: motion.v0,
             x0: Some(motion.x0),

@@ -238,7 +238,7 @@ fn a_measured_axle_sequence_from_csv_is_the_same_moving_load() {
     ]);
     assert_eq!(code, 2);
     assert!(
-        err.contains("load[0].axles_csv") && err.contains("row 4: x must not decrease"),
+        err.contains("load[0].axles_csv") && err.contains("train.csv:4: x must not decrease"),
         "{err}"
     );
 }

@@ -3,6 +3,7 @@
 
 mod build;
 mod error;
+mod measured;
 pub(crate) mod parts;
 mod schema;
 mod validate;
@@ -11,7 +12,6 @@ pub use build::{build, BeamInfo, Built, LayerCell, ModelView, SpringCell};
 pub use error::{compact_numbers, DeckError, Issue, KeyPath, Locator, Seg};
 pub use parts::{planar_vehicle, Parts, WheelRail};
 pub use schema::*;
-pub(crate) use validate::read_profile;
 
 use std::path::Path;
 

@@ -5,8 +5,9 @@
 //! what cannot be resolved is an error of the deck.
 
 use super::error::KeyPath;
+use super::measured::read_axles;
 use super::schema::*;
-use super::validate::{read_axles, vehicle_length};
+use super::validate::vehicle_length;
 use std::collections::HashMap;
 use vehicle::profile::TransverseProfile;
 use vehicle::wheel_rail::{ContactTable, TrackGeometry};
@@ -105,11 +106,24 @@ fn resolve_ids(d: &mut Deck) -> Result<(), Unresolved> {
         let k = root.key("load").index(i);
         if let Load::Moving {
             axles_csv: Some(f),
+            axles_columns,
             measured,
             ..
         } = l
         {
-            *measured = Some(read_axles(&d.dir.join(&*f)).map_err(|e| (k.key("axles_csv"), e))?);
+            let axles = read_axles(&d.dir, f, axles_columns.as_ref());
+            *measured = Some(axles.map_err(|e| (k.key("axles_csv"), e))?);
+        }
+        if let Load::Point {
+            time: TimeFunction::Csv(m),
+            ..
+        }
+        | Load::Distributed {
+            time: TimeFunction::Csv(m),
+            ..
+        } = l
+        {
+            m.table = m.read(&d.dir).map_err(|e| (k.key("time").key("file"), e))?;
         }
         let (Load::Point {
             beam: b, beam_id, ..
@@ -419,31 +433,7 @@ pub(crate) fn profile(d: &Deck, p: &ProfileSpec) -> Result<TransverseProfile, St
         )),
         ProfileSpec::Csv { csv } => {
             let path = d.dir.join(csv);
-            let text = crate::files::read_input(&path)
-                .map_err(|e| format!("cannot read {}: {e}", path.display()))?;
-            let mut pts = Vec::new();
-            for (i, line) in text.lines().enumerate().skip(1) {
-                if line.trim().is_empty() {
-                    continue;
-                }
-                let v: Vec<f64> = line
-                    .split(',')
-                    .map(|x| x.trim().parse::<f64>())
-                    .collect::<Result<_, _>>()
-                    .map_err(|e| {
-                        format!("{}:{}: expected \"s_m, z_m\": {e}", path.display(), i + 1)
-                    })?;
-                if v.len() != 2 || !v.iter().all(|x| x.is_finite()) {
-                    return Err(format!(
-                        "{}:{}: expected two finite numbers \"s_m, z_m\", found {} cells{}",
-                        path.display(),
-                        i + 1,
-                        v.len(),
-                        if v.len() == 2 { " not both finite" } else { "" }
-                    ));
-                }
-                pts.push((v[0], v[1]));
-            }
+            let pts = super::measured::read_transverse(&path)?;
             TransverseProfile::from_points(&pts).map_err(|e| format!("{}: {e}", path.display()))
         }
     }

@@ -568,9 +568,13 @@ pub enum Load {
         /// 1991-2 Annex E, downward point forces P).
         train: Option<String>,
         /// A measured train instead of `fz` and `axles`: CSV (relative to the deck) with a
-        /// header line and rows "x_m, load_N": each axle's distance behind the first and
-        /// its load (N, downward positive).
+        /// header line and rows "x_m, load_N": each axle's distance behind the first
+        /// (from 0, non-decreasing) and its load (N, downward positive); other columns,
+        /// units and delimiters by `axles_columns`.
         axles_csv: Option<String>,
+        /// How `axles_csv` is written (columns by name, units, delimiter, comments),
+        /// default the first two columns in m and N, comma-separated.
+        axles_columns: Option<AxleColumns>,
         /// The rows (x_m, load_N) of `axles_csv`, read when the deck is valid
         /// (deck::parts).
         #[serde(skip)]
@@ -645,6 +649,9 @@ pub enum TimeFunction {
         /// Factors g_i.
         value: Vec<f64>,
     },
+    /// g piecewise linear through the rows (t_i, g_i) of a CSV file, held constant
+    /// outside them.
+    Csv(MeasuredSeries),
 }
 
 impl TimeFunction {
@@ -653,18 +660,22 @@ impl TimeFunction {
         match self {
             TimeFunction::Constant => 1.0,
             TimeFunction::Harmonic { omega, phase } => (omega * t + phase).sin(),
-            TimeFunction::Table { t: ts, value } => {
-                let i = ts.partition_point(|&x| x <= t);
-                if i == 0 {
-                    value[0]
-                } else if i == ts.len() {
-                    value[ts.len() - 1]
-                } else {
-                    let r = (t - ts[i - 1]) / (ts[i] - ts[i - 1]);
-                    value[i - 1] + r * (value[i] - value[i - 1])
-                }
-            }
+            TimeFunction::Table { t: ts, value } => piecewise_linear(ts, value, t),
+            TimeFunction::Csv(m) => piecewise_linear(&m.table.0, &m.table.1, t),
         }
+    }
+}
+
+/// g(t) linear between the points (ts_i, g_i), ts increasing, held constant outside them.
+fn piecewise_linear(ts: &[f64], value: &[f64], t: f64) -> f64 {
+    let i = ts.partition_point(|&x| x <= t);
+    if i == 0 {
+        value[0]
+    } else if i == ts.len() {
+        value[ts.len() - 1]
+    } else {
+        let r = (t - ts[i - 1]) / (ts[i] - ts[i - 1]);
+        value[i - 1] + r * (value[i] - value[i - 1])
     }
 }
 
@@ -1332,11 +1343,79 @@ pub enum IrregularitySpec {
         /// Seed of the random phases.
         seed: u64,
     },
-    /// A measured profile: CSV with columns x (m) and r (m, up), one header line.
-    Csv {
-        /// The file, relative to the deck.
-        file: String,
-    },
+    /// A measured profile in a CSV file: positions x along the track and the
+    /// irregularity r (up; for alignment to the left, for cross-level the left rail's
+    /// rise over the right's), by column name or the first two columns.
+    Csv(MeasuredProfile),
+}
+
+/// A measured irregularity profile in a CSV file (read with the `csv` crate): a header
+/// line, then one row per point, x strictly increasing; blank and comment lines skipped.
+/// One file may hold several components, each taken by its column name.
+#[derive(Clone, Debug, Deserialize, JsonSchema, PartialEq)]
+#[serde(deny_unknown_fields)]
+pub struct MeasuredProfile {
+    /// The file, relative to the deck.
+    pub file: String,
+    /// Header name of the column of positions x along the track; with `value`. Default
+    /// (neither named): the first column.
+    pub x: Option<String>,
+    /// Header name of the column of the irregularity; with `x`. Default: the second
+    /// column.
+    pub value: Option<String>,
+    /// Unit of x in the file: "m" (default), "mm" or "km".
+    pub x_unit: Option<String>,
+    /// Unit of the irregularity in the file: "m" (default), "mm" or "km".
+    pub unit: Option<String>,
+    /// Column delimiter: one ASCII character, default "," ("\t" for tabs).
+    pub delimiter: Option<String>,
+    /// Lines starting with this character are comments (skipped), default none.
+    pub comment: Option<String>,
+}
+
+/// How the axle list of a moving load (`axles_csv`) is written: its columns by header
+/// name, their units, the delimiter and the comment character.
+#[derive(Clone, Debug, Default, Deserialize, JsonSchema, PartialEq)]
+#[serde(deny_unknown_fields)]
+pub struct AxleColumns {
+    /// Header name of the column of each axle's distance behind the first; with `load`.
+    /// Default (neither named): the first column.
+    pub x: Option<String>,
+    /// Header name of the column of the axle loads (downward positive); with `x`.
+    /// Default: the second column.
+    pub load: Option<String>,
+    /// Unit of x in the file: "m" (default), "mm" or "km".
+    pub x_unit: Option<String>,
+    /// Unit of the loads in the file: "N" (default) or "kN".
+    pub load_unit: Option<String>,
+    /// Column delimiter: one ASCII character, default ",".
+    pub delimiter: Option<String>,
+    /// Lines starting with this character are comments (skipped), default none.
+    pub comment: Option<String>,
+}
+
+/// A measured time series g(t) of a load in a CSV file: a header line, then one row per
+/// time, t strictly increasing; linear between rows, held constant outside them.
+#[derive(Clone, Debug, Deserialize, JsonSchema, PartialEq)]
+#[serde(deny_unknown_fields)]
+pub struct MeasuredSeries {
+    /// The file, relative to the deck.
+    pub file: String,
+    /// Header name of the column of times; with `value`. Default (neither named): the
+    /// first column.
+    pub t: Option<String>,
+    /// Header name of the column of the factors g (F(t) = F·g(t): give the load's `fz`
+    /// as 1 for a series of forces in N); with `t`. Default: the second column.
+    pub value: Option<String>,
+    /// Unit of t in the file: "s" (default) or "ms".
+    pub t_unit: Option<String>,
+    /// Column delimiter: one ASCII character, default ",".
+    pub delimiter: Option<String>,
+    /// Lines starting with this character are comments (skipped), default none.
+    pub comment: Option<String>,
+    /// The times (s) and factors read from the file when the deck is valid (deck::parts).
+    #[serde(skip)]
+    pub table: (Vec<f64>, Vec<f64>),
 }
 
 fn fra_k() -> f64 {

@@ -16,7 +16,7 @@ mod study;
 mod theory;
 mod vehicles;
 mod wheelsets;
-pub(crate) use vehicles::{read_axles, read_profile, vehicle_length};
+pub(crate) use vehicles::vehicle_length;
 
 /// The diagnostics' limits: each positive.
 fn diagnostics(c: &mut Checker, l: &DiagnosticsSpec) {
@@ -84,7 +84,9 @@ impl Checker<'_> {
         }
     }
 
-    fn time_function(&mut self, key: KeyPath, t: &TimeFunction) {
+    /// Checks a load's time function; a measured one is read from its file (relative to
+    /// the deck's folder `dir`).
+    fn time_function(&mut self, key: KeyPath, t: &TimeFunction, dir: &std::path::Path) {
         match t {
             TimeFunction::Constant => {}
             TimeFunction::Harmonic { omega, phase } => {
@@ -98,6 +100,15 @@ impl Checker<'_> {
                     && t.windows(2).all(|w| w[1] > w[0]);
                 if !ok {
                     self.fail(key, "expected equally long lists `t` (s, increasing) and `value` of finite numbers".into());
+                }
+            }
+            TimeFunction::Csv(m) => {
+                let problems = m.source().problems();
+                for (k, e) in &problems {
+                    self.fail(key.key(k), e.clone());
+                }
+                if let (true, Err(e)) = (problems.is_empty(), m.read(dir)) {
+                    self.fail(key.key("file"), e);
                 }
             }
         }
@@ -317,6 +328,7 @@ fn crossing_distance(d: &Deck, meshes: &BTreeMap<&str, LineMesh>) -> f64 {
                 beam,
                 train,
                 axles_csv,
+                axles_columns,
                 x0,
                 axles,
                 ..
@@ -326,7 +338,7 @@ fn crossing_distance(d: &Deck, meshes: &BTreeMap<&str, LineMesh>) -> f64 {
                     (Some(t), _) => {
                         super::hslm(t).map_or(0.0, |h| h.axles().into_iter().fold(0.0, f64::max))
                     }
-                    (_, Some(f)) => read_axles(&d.dir.join(f))
+                    (_, Some(f)) => super::measured::read_axles(&d.dir, f, axles_columns.as_ref())
                         .map_or(0.0, |p| p.iter().map(|a| a.0).fold(0.0, f64::max)),
                     _ => axles.iter().copied().fold(0.0, f64::max),
                 };

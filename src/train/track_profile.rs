@@ -4,7 +4,7 @@
 //! `<name>_irregularity_psd.csv` (Welch's estimate of each component's PSD next to the
 //! spectrum it was sampled from).
 
-use crate::deck::{read_profile, Deck, DisturbanceSpec, IrregularitySpec, TrackSpec};
+use crate::deck::{Deck, DisturbanceSpec, IrregularitySpec, TrackSpec};
 use std::fmt::Write as _;
 use std::path::Path;
 use vehicle::irregularity::{
@@ -34,8 +34,9 @@ fn irregularity(
 ) -> Result<Option<Irregular>, String> {
     let (psd, lambda, terms, seed): (Box<dyn Psd>, _, _, _) = match spec {
         None => return Ok(None),
-        Some(IrregularitySpec::Csv { file }) => {
-            let p = read_profile(&d.dir.join(file))?;
+        Some(IrregularitySpec::Csv(m)) => {
+            let p = m.read(&d.dir)?;
+            let file = &m.file;
             let (a, b) = p.range();
             if a > from || b < to {
                 return Err(format!(

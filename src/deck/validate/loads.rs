@@ -3,7 +3,7 @@
 use super::super::error::KeyPath;
 use super::super::schema::*;
 use super::beams::Beams;
-use super::{vehicles, Checker};
+use super::Checker;
 
 /// Checks every `[[load]]`: its beam and position, its values and time function; moving
 /// loads' axles, trains and speeds.
@@ -23,7 +23,7 @@ pub(super) fn check(c: &mut Checker, d: &Deck, beams: &Beams) {
                 time,
                 ..
             } => {
-                c.time_function(k.key("time"), time);
+                c.time_function(k.key("time"), time, &d.dir);
                 c.finite(k.key("fz"), *fz, "N");
                 c.finite(k.key("my"), *my, "N·m");
                 for (key, v, unit) in [("fy", fy, "N"), ("mx", mx, "N·m"), ("mz", mz, "N·m")] {
@@ -53,7 +53,7 @@ pub(super) fn check(c: &mut Checker, d: &Deck, beams: &Beams) {
                 time,
                 ..
             } => {
-                c.time_function(k.key("time"), time);
+                c.time_function(k.key("time"), time, &d.dir);
                 c.finite(k.key("q"), *q, "N/m");
                 if let Some(m) = beams.get(c, k.key("beam"), beam) {
                     let (x0, x1) = (m.x[0], m.x[m.x.len() - 1]);
@@ -73,6 +73,7 @@ pub(super) fn check(c: &mut Checker, d: &Deck, beams: &Beams) {
             fz,
             train,
             axles_csv,
+            axles_columns,
             speed,
             x0,
             axles,
@@ -112,10 +113,23 @@ pub(super) fn check(c: &mut Checker, d: &Deck, beams: &Beams) {
                     c.fail(k.key("acceleration"), "a speed sweep runs each speed constant: a moving load with `acceleration` belongs to single transient analyses".into());
                 }
             }
-            if let Some(f) = axles_csv {
-                if let Err(e) = vehicles::read_axles(&d.dir.join(f)) {
-                    c.fail(k.key("axles_csv"), e);
+            let problems = axles_columns.as_ref().map(|a| a.source().problems());
+            for (key, e) in problems.iter().flatten() {
+                c.fail(k.key("axles_columns").key(key), e.clone());
+            }
+            match (axles_csv, problems.is_some_and(|p| !p.is_empty())) {
+                (Some(f), false) => {
+                    if let Err(e) =
+                        super::super::measured::read_axles(&d.dir, f, axles_columns.as_ref())
+                    {
+                        c.fail(k.key("axles_csv"), e);
+                    }
                 }
+                (None, _) if axles_columns.is_some() => c.fail(
+                    k.key("axles_columns"),
+                    "says how `axles_csv` is written, and there is no `axles_csv`".into(),
+                ),
+                _ => {}
             }
             if [fz.is_some(), train.is_some(), axles_csv.is_some()]
                 .iter()

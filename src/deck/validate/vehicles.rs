@@ -5,7 +5,6 @@ use super::super::schema::*;
 use super::Checker;
 use meshes::LineMesh;
 use std::collections::{BTreeMap, HashSet};
-use vehicle::irregularity::Profile;
 
 /// The most points of a tabulated irregularity (two numbers each).
 const MAX_TABLE_POINTS: f64 = 1e7;
@@ -35,72 +34,6 @@ pub(crate) fn contact_positions(v: &VehicleSpec) -> Vec<f64> {
 pub(crate) fn vehicle_length(v: &VehicleSpec) -> Option<f64> {
     v.length
         .or(v.preset.as_deref().and_then(preset).map(|p| p.length))
-}
-
-/// Reads a measured profile: CSV of x (m), r (m) with one header line.
-pub(crate) fn read_profile(path: &std::path::Path) -> Result<Profile, String> {
-    let rows = read_two_columns(path, "x_m, r_m")?;
-    Profile::new(
-        rows.iter().map(|r| r.0).collect(),
-        rows.iter().map(|r| r.1).collect(),
-    )
-    .map_err(|e| format!("{}: {e}", path.display()))
-}
-
-/// Reads a measured axle sequence: CSV of x (m, behind the first axle, from 0,
-/// non-decreasing) and the axle load (N, downward, ≥ 0), one header line.
-pub(crate) fn read_axles(path: &std::path::Path) -> Result<Vec<(f64, f64)>, String> {
-    let p = read_two_columns(path, "x_m, load_N")?;
-    if p.first().is_none_or(|a| a.0 != 0.0) {
-        return Err(format!(
-            "{}: the first axle must be at x = 0",
-            path.display()
-        ));
-    }
-    if let Some(i) = (1..p.len()).find(|&i| p[i].0 < p[i - 1].0) {
-        return Err(format!(
-            "{}: row {}: x must not decrease",
-            path.display(),
-            i + 2
-        ));
-    }
-    if let Some(i) = (0..p.len()).find(|&i| !(p[i].1.is_finite() && p[i].1 >= 0.0)) {
-        return Err(format!(
-            "{}: row {}: expected an axle load ≥ 0 (N)",
-            path.display(),
-            i + 2
-        ));
-    }
-    Ok(p)
-}
-
-/// Two-column CSV rows of finite numbers after a header line. A bad row is named by its
-/// line and what it holds, never echoed (the file may be anything the deck names).
-fn read_two_columns(path: &std::path::Path, columns: &str) -> Result<Vec<(f64, f64)>, String> {
-    let text = crate::files::read_input(path)
-        .map_err(|e| format!("cannot read {}: {e}", path.display()))?;
-    let mut rows = Vec::new();
-    for (i, line) in text.lines().enumerate().skip(1) {
-        if line.trim().is_empty() {
-            continue;
-        }
-        let f: Vec<Result<f64, _>> = line.split(',').map(|s| s.trim().parse::<f64>()).collect();
-        match f.as_slice() {
-            [Ok(a), Ok(b)] if a.is_finite() && b.is_finite() => rows.push((*a, *b)),
-            _ => {
-                let what = match f.len() {
-                    2 => "a cell that is not a finite number".to_string(),
-                    n => format!("{n} cells"),
-                };
-                return Err(format!(
-                    "{}:{}: expected two finite numbers \"{columns}\", found {what}",
-                    path.display(),
-                    i + 1
-                ));
-            }
-        }
-    }
-    Ok(rows)
 }
 
 /// The extent [rear, front] of a train's wheels at time t (m), for valid specs.
@@ -461,8 +394,12 @@ impl Checker<'_> {
             }) => {
                 self.sampled(&ki, (*lambda_min, *lambda_max), *terms, rail);
             }
-            Some(IrregularitySpec::Csv { file }) => {
-                if let Err(e) = read_profile(&d.dir.join(file)) {
+            Some(IrregularitySpec::Csv(m)) => {
+                let problems = m.source().problems();
+                for (key, e) in &problems {
+                    self.fail(ki.key(key), e.clone());
+                }
+                if let (true, Err(e)) = (problems.is_empty(), m.read(&d.dir)) {
                     self.fail(ki.key("file"), e);
                 }
             }
