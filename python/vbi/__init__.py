@@ -73,7 +73,9 @@ class Deck:
     def from_dict(cls, d: Dict[str, Any], path: Optional[PathLike] = None) -> "Deck":
         """A deck from Python data shaped as the TOML deck (``tomllib.load`` gives one):
         tables are dicts, arrays of tables lists of dicts. ``None`` is refused (leave
-        the key out for its default)."""
+        the key out for its default). ``path`` (optional) is where relative paths in it
+        are read from; the lines in error messages are those of the TOML made from the
+        dict (``deck.text``)."""
         try:
             text = _vbi.toml_from_json(json.dumps(d, allow_nan=True))
         except ValueError as e:
@@ -82,7 +84,8 @@ class Deck:
             raise DeckError(f"{path or '<dict>'}: key `{shown}`: {message}",
                             [{"key": shown, "line": None, "column": None,
                               "message": message}]) from None
-        return cls(text, path if path is not None else "<dict>")
+        # messages give lines of the TOML made from the dict (``deck.text``), not of a file
+        return cls(text, f"{path} (from a dict)" if path is not None else "<dict>")
 
     def check(self) -> None:
         """Validates the deck as ``vbi check`` does; raises :class:`DeckError` with
@@ -195,7 +198,7 @@ class Modes:
 class Results:
     """What a run left in its output folder: ``summary`` (summary.json as a dict),
     ``warnings`` and ``errors`` (the CLI's lines), ``tables`` (what ``vbi run`` prints),
-    :meth:`history` and :attr:`modes`."""
+    :meth:`history`, :meth:`sweep` and :attr:`modes`."""
 
     def __init__(self, folder: Path, summary: Dict[str, Any], warnings: List[str],
                  errors: List[str], tables: str) -> None:
@@ -224,6 +227,16 @@ class Results:
                 return read_csv(self.folder / file)
         found = sorted(p.name for p in self.folder.glob("*_history.csv"))
         raise KeyError(f"no history {name!r} in {self.folder}; histories: {found}")
+
+    def sweep(self, name: str) -> Table:
+        """The peaks of speed sweep ``name`` at every speed (its ``envelope_csv``: speed
+        in km/h and m/s, and per point the largest |uz|, |az|, filtered |az| and DAF)."""
+        entry = self.analyses.get(name)
+        if not isinstance(entry, dict) or "envelope_csv" not in entry:
+            sweeps = [n for n, e in self.analyses.items()
+                      if isinstance(e, dict) and "envelope_csv" in e]
+            raise KeyError(f"no speed sweep {name!r}; sweeps: {sweeps}")
+        return read_csv(self.folder / entry["envelope_csv"])
 
     @property
     def modes(self) -> Dict[str, Modes]:
