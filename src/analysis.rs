@@ -408,6 +408,8 @@ pub struct RunOptions {
     /// which has one bar for all of them, run quiet); warnings and errors still go to
     /// stderr.
     pub quiet: bool,
+    /// Tell the model size, steps and wall time of every analysis (`vbi run --verbose`).
+    pub verbose: bool,
 }
 
 /// Runs one analysis of a validated deck; transient histories are streamed into `out`.

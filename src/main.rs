@@ -30,6 +30,10 @@ struct Cli {
     /// stderr; the files are the same).
     #[arg(long, short, global = true)]
     quiet: bool,
+    /// Tell more on stderr: the deck, and every analysis' model size (DOFs, entries of
+    /// K), steps or modes or speeds, warnings and wall time.
+    #[arg(long, short, global = true, conflicts_with = "quiet")]
+    verbose: bool,
 }
 
 #[derive(Subcommand)]
@@ -181,6 +185,7 @@ use vbi::run::exit::{DECK as EXIT_DECK, IO as EXIT_IO, VERIFY as EXIT_VERIFY};
 /// warnings and errors on stderr.
 struct Terminal {
     quiet: bool,
+    verbose: bool,
 }
 
 impl vbi::run::Listener for Terminal {
@@ -202,6 +207,12 @@ impl vbi::run::Listener for Terminal {
 
     fn error(&mut self, text: &str) {
         eprintln!("error: {text}");
+    }
+
+    fn detail(&mut self, text: &str) {
+        if self.verbose {
+            eprintln!("vbi: {text}");
+        }
     }
 }
 
@@ -226,7 +237,10 @@ fn run(
         shard,
         opts: &opts,
     };
-    let mut terminal = Terminal { quiet: opts.quiet };
+    let mut terminal = Terminal {
+        quiet: opts.quiet,
+        verbose: opts.verbose,
+    };
     ExitCode::from(vbi::run::run_deck(&r, &mut terminal).code)
 }
 
@@ -263,6 +277,7 @@ fn main() -> ExitCode {
                 deck_hash: String::new(),
                 strict,
                 quiet: cli.quiet,
+                verbose: cli.verbose,
             },
             shard,
         ),

@@ -50,6 +50,8 @@ pub trait Listener {
     fn warning(&mut self, text: &str);
     /// An error: an analysis, the study or an output failed (`error: ` follows).
     fn error(&mut self, text: &str);
+    /// With `verbose`: the deck, and each analysis' model size, steps and wall time.
+    fn detail(&mut self, text: &str);
 }
 
 /// One run of a deck: the validated deck, its file and text, where it writes, the shard
@@ -100,6 +102,17 @@ pub fn run_deck(r: &DeckRun, listen: &mut dyn Listener) -> Outcome {
     let mut opts = r.opts.clone();
     opts.deck_hash = crate::checkpoint::deck_hash(r.deck_text);
     let r = DeckRun { opts: &opts, ..*r };
+    if opts.verbose {
+        listen.detail(&format!(
+            "{}: {} beams, {} layers, {} analyses; {} threads; into {}",
+            r.deck_path.display(),
+            r.deck.beam.len(),
+            r.deck.layer.len(),
+            r.deck.analysis.len(),
+            rayon::current_num_threads(),
+            r.out.display()
+        ));
+    }
     // an earlier run's summary: the files this run does not rewrite are named after it
     // (not on a restart, which continues the earlier run and keeps its VTK frames)
     let started = std::time::SystemTime::now();
@@ -231,6 +244,9 @@ fn run_analyses(r: &DeckRun, listen: &mut dyn Listener) -> Analysed {
                     ));
                     done.code = exit::IMPLAUSIBLE;
                 }
+                if r.opts.verbose {
+                    listen.detail(&described(&name, &entry, clock.elapsed().as_secs_f64()));
+                }
                 done.analyses.insert(name.clone(), entry);
                 done.records.insert(name.clone(), f.record);
                 f.table
@@ -251,6 +267,41 @@ fn run_analyses(r: &DeckRun, listen: &mut dyn Listener) -> Analysed {
         done.ran.push(ran(name, clock, table));
     }
     done
+}
+
+/// What `--verbose` tells of a finished analysis, from its summary entry: type, model
+/// size, steps or modes or speeds, wall time.
+fn described(name: &str, entry: &serde_json::Value, wall_s: f64) -> String {
+    let mut parts = Vec::new();
+    let m = &entry["model"];
+    if let (Some(dofs), Some(nnz)) = (m["dofs"].as_u64(), m["nnz"].as_u64()) {
+        parts.push(format!("{dofs} DOFs, {nnz} entries in K"));
+    }
+    if let Some(n) = entry["vehicle"]["dofs"].as_u64() {
+        let iterations = entry["vehicle"]["contact_iterations_max"]
+            .as_u64()
+            .unwrap_or(0);
+        parts.push(format!(
+            "{n} vehicle DOFs, at most {iterations} contact iterations a step"
+        ));
+    }
+    if let (Some(steps), Some(dt)) = (entry["steps"].as_u64(), entry["dt_s"].as_f64()) {
+        parts.push(format!("{steps} steps of {dt:e} s"));
+    }
+    if let Some(n) = entry["n_modes"].as_u64() {
+        let method = entry["method"].as_str().unwrap_or("");
+        parts.push(format!("{n} modes ({method})"));
+    }
+    if let Some(n) = entry["speeds"].as_u64() {
+        parts.push(format!("{n} speeds"));
+    }
+    let warned = entry["warnings"].as_array().map_or(0, Vec::len);
+    parts.push(format!("{warned} warnings"));
+    format!(
+        "analysis \"{name}\" ({}): {}; {wall_s:.3} s",
+        entry["type"].as_str().unwrap_or("?"),
+        parts.join("; ")
+    )
 }
 
 /// The report's line of an analysis that ran since `clock`.

@@ -224,3 +224,26 @@ fn the_schema_in_docs_is_the_one_vbi_schema_prints() {
     }
     assert_eq!(printed["additionalProperties"], false);
 }
+
+#[test]
+fn verbose_tells_each_analysis_model_size_and_time_and_conflicts_with_quiet() {
+    let dir = scratch("verbose");
+    let deck = format!(
+        "{}/examples/decks/ch2_case1.toml",
+        env!("CARGO_MANIFEST_DIR")
+    );
+    let out = dir.join("out");
+    let (code, _, err) = vbi(&["run", &deck, "--out", out.to_str().unwrap(), "-v"]);
+    assert_eq!(code, 0, "{err}");
+    assert!(
+        err.contains("vbi: ") && err.contains("2 beams, 1 layers, 5 analyses"),
+        "{err}"
+    );
+    for k in 1..=5 {
+        let line = format!("vbi: analysis \"K{k}e5\" (modal): 400 DOFs, 4760 entries in K; 6 modes (dense); 0 warnings; ");
+        assert!(err.contains(&line), "no {line:?} in {err}");
+    }
+    let (code, _, err) = vbi(&["run", &deck, "--out", out.to_str().unwrap(), "-v", "-q"]);
+    assert_eq!(code, 2, "{err}");
+    assert!(err.contains("cannot be used with"), "{err}");
+}

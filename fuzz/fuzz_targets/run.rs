@@ -48,8 +48,8 @@ fuzz_target!(|data: &[u8]| {
         checkpoint_every: Some(97),
         restart: false,
         deck_hash: vbi::checkpoint::deck_hash(text),
-        strict: false,
         quiet: true,
+        ..RunOptions::default()
     };
     for restart in [false, true] {
         opts.restart = restart;

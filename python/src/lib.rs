@@ -105,6 +105,9 @@ impl vbi::run::Listener for Collected {
     fn error(&mut self, text: &str) {
         self.errors.push(text.to_string());
     }
+    fn detail(&mut self, text: &str) {
+        self.notes.push(text.to_string());
+    }
 }
 
 /// A run's request, owned so that it can run on its own thread.
@@ -200,6 +203,7 @@ fn run(
             deck_hash: String::new(),
             strict,
             quiet: !progress,
+            verbose: true,
         },
     };
     vbi::interrupt::clear();

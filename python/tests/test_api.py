@@ -193,3 +193,49 @@ def test_ctrl_c_stops_a_running_study_cleanly(tmp_path, fryba):
     with warnings.catch_warnings():
         warnings.simplefilter("error")
         vbi.Deck.from_dict(fryba).run(out=tmp_path / "after")
+
+
+def test_a_divergent_run_raises_diverged_error_and_keeps_its_history(tmp_path, fryba):
+    # Newmark with β = 1e-6 at Δt = 1e-3 s on 100 elements (tests/transient.rs)
+    fryba["beam"][0]["elements"] = 100
+    fryba["analysis"][0].update(dt=1e-3, duration=1.0, beta=1e-6)
+    with pytest.raises(vbi.DivergedError) as e:
+        vbi.Deck.from_dict(fryba).run(out=tmp_path)
+    assert "at step" in str(e.value) and "t = " in str(e.value)
+    assert e.value.status == 6
+    history = e.value.results.history("v50")
+    assert len(history) > 1 and np.isfinite(history["mid_uz_m"]).all()
+
+
+def test_an_output_folder_that_cannot_be_made_raises_output_error(tmp_path, fryba):
+    blocker = tmp_path / "file"
+    blocker.write_text("not a folder")
+    with pytest.raises(vbi.OutputError) as e:
+        vbi.Deck.from_dict(fryba).run(out=blocker / "out")
+    assert "cannot create the output folder" in str(e.value)
+    assert isinstance(e.value, OSError)
+
+
+def test_every_exit_status_has_its_exception_class():
+    assert {s: c.__name__ for s, c in vbi.errors.BY_STATUS.items()} == {
+        2: "DeckError", 3: "ModelError", 4: "OutputError", 6: "DivergedError",
+        7: "NotConvergedError", 8: "EigenError", 9: "ImplausibleError"}
+    assert all(issubclass(c, vbi.VbiError) for c in vbi.errors.BY_STATUS.values())
+
+
+def test_progress_bars_change_nothing_in_the_results(fryba):
+    deck = vbi.Deck.from_dict(fryba)
+    assert numbers(deck.run(progress=True).summary) == numbers(deck.run().summary)
+
+
+def test_results_name_their_speed_sweeps(tmp_path):
+    d = deck_dict("hslm_32m.toml")
+    d["analysis"] = [a for a in d["analysis"] if a["name"] == "A1"]
+    d["analysis"][0]["speeds_kmh"] = [300, 320, 10]
+    d["analysis"][0].pop("line_speed_kmh")
+    d.pop("output")
+    r = vbi.Deck.from_dict(d, path=DECKS / "hslm_32m.toml").run(out=tmp_path)
+    table = r.sweep("A1")
+    assert list(table["speed_kmh"]) == [300, 310, 320]
+    with pytest.raises(KeyError, match="sweeps: \\['A1'\\]"):
+        r.sweep("A2")

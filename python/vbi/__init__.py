@@ -121,7 +121,7 @@ class Deck:
         code, summary, tables, notes, warned, errors = _vbi.run(
             self.text, self.path, str(folder), threads=threads, progress=bool(progress),
             strict=strict)
-        results = Results(folder, json.loads(summary), warned, errors, "".join(tables))
+        results = Results(folder, json.loads(summary), warned, errors, "".join(tables), notes)
         for w in warned:
             warnings.warn(w, VbiWarning, stacklevel=2)
         if code != 0:
@@ -201,7 +201,7 @@ class Results:
     :meth:`history`, :meth:`sweep` and :attr:`modes`."""
 
     def __init__(self, folder: Path, summary: Dict[str, Any], warnings: List[str],
-                 errors: List[str], tables: str) -> None:
+                 errors: List[str], tables: str, notes: Optional[List[str]] = None) -> None:
         #: The output folder.
         self.folder = Path(folder)
         #: summary.json.
@@ -212,6 +212,9 @@ class Results:
         self.errors = list(errors)
         #: The result tables ``vbi run`` prints.
         self.tables = tables
+        #: What ``vbi run --verbose`` tells: the deck, then per analysis its model size,
+        #: steps or modes or speeds, warnings and wall time.
+        self.notes = list(notes or [])
 
     @property
     def analyses(self) -> Dict[str, Any]:
