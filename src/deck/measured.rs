@@ -99,6 +99,16 @@ pub(crate) struct Column<'a> {
     pub unit: Unit,
 }
 
+impl<'a> CsvFormat<'a> {
+    /// The format of a deck's `delimiter` and `comment` keys.
+    fn of(delimiter: &'a Option<String>, comment: &'a Option<String>) -> Self {
+        CsvFormat {
+            delimiter: delimiter.as_deref(),
+            comment: comment.as_deref(),
+        }
+    }
+}
+
 /// The delimiter and comment bytes of a CSV format (validated: one ASCII character
 /// each, the comment optional).
 pub(crate) fn bytes_of(f: &CsvFormat) -> Result<(u8, Option<u8>), (&'static str, String)> {
@@ -331,10 +341,7 @@ impl MeasuredProfile {
     /// Its keys as a [`Source`].
     pub(crate) fn source(&self) -> Source<'_> {
         Source {
-            format: CsvFormat {
-                delimiter: self.delimiter.as_deref(),
-                comment: self.comment.as_deref(),
-            },
+            format: CsvFormat::of(&self.delimiter, &self.comment),
             units: vec![
                 ("x_unit", self.x_unit.as_deref(), Quantity::Length),
                 ("unit", self.unit.as_deref(), Quantity::Length),
@@ -373,10 +380,7 @@ impl AxleColumns {
     /// Its keys as a [`Source`].
     pub(crate) fn source(&self) -> Source<'_> {
         Source {
-            format: CsvFormat {
-                delimiter: self.delimiter.as_deref(),
-                comment: self.comment.as_deref(),
-            },
+            format: CsvFormat::of(&self.delimiter, &self.comment),
             units: vec![
                 ("x_unit", self.x_unit.as_deref(), Quantity::Length),
                 ("load_unit", self.load_unit.as_deref(), Quantity::Force),
@@ -422,10 +426,7 @@ impl MeasuredSeries {
     /// Its keys as a [`Source`].
     pub(crate) fn source(&self) -> Source<'_> {
         Source {
-            format: CsvFormat {
-                delimiter: self.delimiter.as_deref(),
-                comment: self.comment.as_deref(),
-            },
+            format: CsvFormat::of(&self.delimiter, &self.comment),
             units: vec![("t_unit", self.t_unit.as_deref(), Quantity::Time)],
             names: vec![("t", self.t.as_deref()), ("value", self.value.as_deref())],
         }
