@@ -172,12 +172,86 @@ pub(crate) fn read_columns(
         .trim(csv::Trim::All)
         .flexible(true)
         .from_reader(text.as_bytes());
-    let header = rdr
-        .headers()
-        .map_err(|e| format!("{}: {}", path.display(), csv_error(&e)))?
-        .clone();
-    let named = wanted.iter().any(|w| w.name.is_some());
-    let index: Vec<usize> = wanted
+    let at_file = |e: csv::Error| format!("{}: {}", path.display(), csv_error(&e));
+    let header = rdr.headers().map_err(at_file)?.clone();
+    let table = Wanted {
+        index: header_index(path, &header, wanted)?,
+        header,
+        wanted,
+        named: wanted.iter().any(|w| w.name.is_some()),
+    };
+    let mut read = Measured {
+        columns: vec![Vec::new(); wanted.len()],
+        lines: Vec::new(),
+    };
+    for record in rdr.records() {
+        let record = record.map_err(at_file)?;
+        if record.iter().all(str::is_empty) {
+            continue;
+        }
+        let line = record.position().map_or(0, |p| p.line());
+        let row = table
+            .row(&record)
+            .map_err(|what| format!("{}:{line}: {what}", path.display()))?;
+        for (column, v) in read.columns.iter_mut().zip(row) {
+            column.push(v);
+        }
+        read.lines.push(line);
+    }
+    Ok(read)
+}
+
+/// The wanted columns of a CSV file: where each stands in its header.
+struct Wanted<'a> {
+    header: csv::StringRecord,
+    index: Vec<usize>,
+    wanted: &'a [Column<'a>],
+    named: bool,
+}
+
+impl Wanted<'_> {
+    /// The wanted values of a record, in SI, or what is wrong with it.
+    fn row(&self, record: &csv::StringRecord) -> Result<Vec<f64>, String> {
+        let labels = || {
+            let l: Vec<&str> = self.wanted.iter().map(|w| w.label).collect();
+            format!("{} finite numbers \"{}\"", count(l.len()), l.join(", "))
+        };
+        if !self.named && record.len() != self.wanted.len() {
+            return Err(format!(
+                "expected {}, found {} cells",
+                labels(),
+                record.len()
+            ));
+        }
+        self.wanted
+            .iter()
+            .zip(&self.index)
+            .map(|(w, &i)| {
+                let v = record.get(i).and_then(|c| w.unit.si(c));
+                v.filter(|v| v.is_finite()).ok_or_else(|| match self.named {
+                    true => format!(
+                        "column \"{}\" ({}): expected a finite number",
+                        self.header.get(i).unwrap_or_default(),
+                        w.label
+                    ),
+                    false => format!(
+                        "expected {}, found a cell that is not a finite number",
+                        labels()
+                    ),
+                })
+            })
+            .collect()
+    }
+}
+
+/// Where each wanted column stands in `header`: by its name, or its position when it
+/// has none; a missing name is an error naming the header's columns.
+fn header_index(
+    path: &Path,
+    header: &csv::StringRecord,
+    wanted: &[Column],
+) -> Result<Vec<usize>, String> {
+    wanted
         .iter()
         .map(|w| match w.name {
             None => Ok(w.position),
@@ -190,49 +264,7 @@ pub(crate) fn read_columns(
                 )
             }),
         })
-        .collect::<Result<_, _>>()?;
-    let labels: Vec<&str> = wanted.iter().map(|w| w.label).collect();
-    let mut columns = vec![Vec::new(); wanted.len()];
-    let mut lines = Vec::new();
-    for record in rdr.records() {
-        let record = record.map_err(|e| format!("{}: {}", path.display(), csv_error(&e)))?;
-        let line = record.position().map_or(0, |p| p.line());
-        if record.iter().all(str::is_empty) {
-            continue;
-        }
-        let at = |what: String| format!("{}:{line}: {what}", path.display());
-        if !named && record.len() != wanted.len() {
-            return Err(at(format!(
-                "expected {} finite numbers \"{}\", found {} cells",
-                count(wanted.len()),
-                labels.join(", "),
-                record.len()
-            )));
-        }
-        for ((w, &i), column) in wanted.iter().zip(&index).zip(&mut columns) {
-            let v = record
-                .get(i)
-                .and_then(|c| w.unit.si(c))
-                .filter(|v| v.is_finite())
-                .ok_or_else(|| {
-                    at(match named {
-                        true => format!(
-                            "column \"{}\" ({}): expected a finite number",
-                            header.get(i).unwrap_or_default(),
-                            w.label
-                        ),
-                        false => format!(
-                            "expected {} finite numbers \"{}\", found a cell that is not a finite number",
-                            count(wanted.len()),
-                            labels.join(", ")
-                        ),
-                    })
-                })?;
-            column.push(v);
-        }
-        lines.push(line);
-    }
-    Ok(Measured { columns, lines })
+        .collect()
 }
 
 /// A small count in words, for messages.
