@@ -8,7 +8,10 @@ case per train printed, with the EN 1990 A2 deck-acceleration verdict of summary
 """
 
 import argparse
-import tomllib
+try:
+    import tomllib  # Python ≥ 3.11
+except ImportError:  # pragma: no cover
+    import tomli as tomllib
 from pathlib import Path
 
 import pandas as pd

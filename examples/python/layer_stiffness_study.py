@@ -11,7 +11,10 @@ pandas table (printed, and written as layer_study.csv) and a matplotlib figure
 """
 
 import argparse
-import tomllib
+try:
+    import tomllib  # Python ≥ 3.11
+except ImportError:  # pragma: no cover
+    import tomli as tomllib
 from pathlib import Path
 
 import matplotlib

@@ -5,7 +5,10 @@ first in README's test command; built here when missing)."""
 import os
 import subprocess
 import sys
-import tomllib
+try:
+    import tomllib  # Python ≥ 3.11
+except ImportError:  # pragma: no cover
+    import tomli as tomllib
 from pathlib import Path
 
 import pytest
