@@ -13,6 +13,7 @@ use std::path::Path;
 
 mod en_checks;
 mod en_damping;
+mod modal;
 mod running;
 
 pub use running::Running;
@@ -106,6 +107,7 @@ impl AnalysisType for SpeedSweep {
             rows: cases,
             warnings,
             model,
+            modal,
         } = run_cases(a, *range, ctx)?;
         let mut f = match ctx.shard {
             Some((i, n)) => Finished {
@@ -125,6 +127,9 @@ impl AnalysisType for SpeedSweep {
             None => envelope(d, a, *range, out, cases, model)?,
         };
         f.entry["warnings"] = json!(warnings);
+        if let Some(m) = modal {
+            f.entry["modal"] = m;
+        }
         f.warnings = warnings;
         Ok(f)
     }
@@ -168,6 +173,15 @@ pub fn merge(
     }
     let model = model_frequencies(d, a)?;
     let mut f = envelope(d, a, range, out, cases, model)?;
+    // a modal sweep: the shards' modes are the same, the estimate the largest of theirs
+    if let Some(m) = shards.iter().find_map(|e| e.get("modal")) {
+        let mut m = m.clone();
+        m["error_estimate"] = json!(shards
+            .iter()
+            .filter_map(|e| e["modal"]["error_estimate"].as_f64())
+            .fold(0.0, f64::max));
+        f.entry["modal"] = m;
+    }
     f.warnings = shards
         .iter()
         .flat_map(|e| e["warnings"].as_array().into_iter().flatten())
@@ -236,6 +250,8 @@ struct Cases {
     rows: Vec<Case>,
     warnings: Vec<String>,
     model: (f64, f64),
+    /// The modal path's account of its modes (`modal::Basis::json`), when it ran.
+    modal: Option<Value>,
 }
 
 /// Runs the cases of a sweep in parallel (those of the context's shard), one progress bar
@@ -285,12 +301,14 @@ fn run_cases(a: &Analysis, range: [f64; 3], ctx: &Context) -> Result<Cases, RunE
         Analysis::Transient { train_ids, .. } => train_ids,
         _ => &[],
     };
+    let basis =
+        modal_basis(a, (&built, &dofs), (cutoff, (f1, f3)), damping.as_ref()).map_err(&fail)?;
     let bar = crate::transient::Progress::cases(&name, kmh.len(), ctx.opts.quiet);
     let quiet = crate::analysis::RunOptions {
         quiet: true,
         ..Default::default()
     };
-    let results: Vec<Result<(Case, Vec<String>), RunError>> = kmh
+    let results: Vec<Result<CaseRun, RunError>> = kmh
         .par_iter()
         .map(|&v| {
             let mut case = a.clone();
@@ -314,16 +332,23 @@ fn run_cases(a: &Analysis, range: [f64; 3], ctx: &Context) -> Result<Cases, RunE
             *speed = Some(v / 3.6);
             *speeds_kmh = None;
             *c = cutoff;
-            let crossing = crate::transient::DeckLoads::with_train(
+            let loads = crate::transient::DeckLoads::with_train(
                 d,
                 &built,
                 &dofs,
                 Some(v / 3.6),
                 moving_train,
-            )
-            .crossing_time()
-            .max(crate::train::crossing_time(d, &built, trains, v / 3.6).map_err(&fail)?);
+            );
+            let crossing = loads
+                .crossing_time()
+                .max(crate::train::crossing_time(d, &built, trains, v / 3.6).map_err(&fail)?);
             *duration += crossing;
+            if let Some(b) = &basis {
+                let ran = modal_case(b, (&case, v), loads, cutoff)
+                    .map_err(|e| failed(Failure::Diverged, format!("at {v} km/h: {e}")));
+                bar.case_done();
+                return ran;
+            }
             let r = crate::analysis::run_one_with(d, &case, Some(&dir), &quiet)?;
             bar.case_done();
             let warnings = r.warnings.iter().map(|w| format!("at {v} km/h: {w}"));
@@ -334,23 +359,85 @@ fn run_cases(a: &Analysis, range: [f64; 3], ctx: &Context) -> Result<Cases, RunE
                         running: t.vehicle.as_ref().map(Running::of),
                         peaks: t.peaks,
                     };
-                    Ok((case, warnings.collect()))
+                    Ok((case, warnings.collect(), 0.0))
                 }
                 _ => unreachable!("a transient analysis"),
             }
         })
         .collect();
-    let (mut rows, mut warnings) = (Vec::new(), Vec::new());
+    let (mut rows, mut warnings, mut error) = (Vec::new(), Vec::new(), 0.0f64);
     for r in results {
-        let (case, w) = r?;
+        let (case, w, e) = r?;
         rows.push(case);
         warnings.extend(w);
+        error = error.max(e);
     }
     Ok(Cases {
         rows,
         warnings,
         model: (f1, f3),
+        modal: basis.map(|b| b.json(error)),
     })
+}
+
+/// What a case of a sweep leaves: the case, its warnings and the modal path's error
+/// estimate (0 for direct integration).
+type CaseRun = (Case, Vec<String>, f64);
+
+/// The case at `v` km/h of a modal sweep (`case`: the sweep's analysis at that speed,
+/// its duration the crossing plus the sweep's), under `loads`, the accelerations
+/// low-passed at `cutoff` (Hz).
+fn modal_case(
+    b: &modal::Basis,
+    (case, v): (&Analysis, f64),
+    loads: crate::transient::DeckLoads,
+    cutoff: Option<f64>,
+) -> Result<CaseRun, String> {
+    let Analysis::Transient {
+        dt, duration, daf, ..
+    } = case
+    else {
+        unreachable!("validated: sweeps are transient")
+    };
+    let steps = (duration / dt).round().max(1.0) as usize;
+    let filter = cutoff.and_then(|fc| solvers::filter::LowPass::new(fc, *dt));
+    let (peaks, error) = modal::run_case(b, loads, (*dt, steps), (filter, *daf))?;
+    let case = Case {
+        kmh: v,
+        running: None,
+        peaks,
+    };
+    Ok((case, vec![], error))
+}
+
+/// The modes of a modal sweep (`integrator = "modal"`): its `modes`, or every mode up
+/// to the acceleration cut-off (EN 1991-2 6.4.6.3.3, max(30 Hz, 1.5 f₁, f₃), when the
+/// sweep has none of its own); `None` for a direct sweep.
+fn modal_basis(
+    a: &Analysis,
+    model: (&crate::deck::Built, &fe_core::DofMap),
+    (cutoff, (f1, f3)): (Option<f64>, (f64, f64)),
+    damping: Option<&en_damping::EnDamping>,
+) -> Result<Option<modal::Basis>, String> {
+    let Analysis::Transient {
+        integrator: crate::deck::IntegratorSpec::Modal,
+        modes,
+        modal_damping,
+        rayleigh,
+        ..
+    } = a
+    else {
+        return Ok(None);
+    };
+    let cut = match modes {
+        Some(n) => modal::Cut::Count(*n as usize),
+        None => modal::Cut::Frequency(
+            cutoff.unwrap_or_else(|| solvers::en1991::acceleration_cutoff_hz(f1, f3)),
+        ),
+    };
+    let rayleigh = damping.map(|e| &e.rayleigh).or(rayleigh.as_ref());
+    let a01 = rayleigh.map_or((0.0, 0.0), |r| r.coefficients());
+    modal::Basis::new(a, model, cut, (modal_damping.unwrap_or(0.0), a01)).map(Some)
 }
 
 /// The envelope CSV: per speed, every point's peak |uz|, |az|, filtered |az| and DAF.

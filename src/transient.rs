@@ -195,24 +195,37 @@ impl DeckLoads {
     }
 }
 
-impl LoadHistory for DeckLoads {
-    fn load_into(&mut self, t: f64, f: &mut [f64]) {
-        f.fill(0.0);
+impl DeckLoads {
+    /// Every nonzero nodal force (equation, value) of the loads at t (s): the load
+    /// patterns' entries times their time factors, then the consistent nodal loads
+    /// Nᵀ(ξ)·F of each axle on its element; an equation may come more than once (the
+    /// forces add). A caller that needs only projections of f (modal loads) never forms
+    /// it.
+    pub fn each_nodal_force(&self, t: f64, mut force: impl FnMut(usize, f64)) {
         for (p, g) in &self.patterns {
             let s = g.at(t);
             if s != 0.0 {
-                f.iter_mut().zip(p).for_each(|(a, b)| *a += s * b);
+                p.iter()
+                    .enumerate()
+                    .filter(|(_, b)| **b != 0.0)
+                    .for_each(|(i, b)| force(i, s * b));
             }
         }
         self.each_axle(t, |m, e, xi, amp| {
-            // consistent nodal loads Nᵀ(ξ)·F of the element under the axle
             let (eqs, shape) = &m.elements[e];
             for (eq, ni) in eqs.iter().zip(shape.deflection(xi)) {
                 if let Some(eq) = eq {
-                    f[*eq] += ni * amp;
+                    force(*eq, ni * amp);
                 }
             }
         });
+    }
+}
+
+impl LoadHistory for DeckLoads {
+    fn load_into(&mut self, t: f64, f: &mut [f64]) {
+        f.fill(0.0);
+        self.each_nodal_force(t, |i, v| f[i] += v);
     }
 }
 
@@ -284,6 +297,17 @@ impl Probe {
         for (e, n) in self.eqs.iter().zip(self.n) {
             if let Some(e) = e {
                 f[*e] += n * fz;
+            }
+        }
+    }
+
+    /// Adds `scale` times the probe's moment row (the vector b with M = b·u) to `f`:
+    /// with K g = b, g·f is the moment at the probe under the static loads f
+    /// (reciprocity, K symmetric).
+    pub fn add_moment_row(&self, scale: f64, f: &mut [f64]) {
+        for (e, b) in self.eqs.iter().zip(self.moment) {
+            if let Some(e) = e {
+                f[*e] += b * scale;
             }
         }
     }

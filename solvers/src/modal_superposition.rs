@@ -74,6 +74,73 @@ impl Recurrence {
     }
 }
 
+/// Modal coordinates q_j of uncoupled modes q̈ + 2ζωq̇ + ω²q = p_j(t), stepped exactly
+/// for loads linear over each step ([`Recurrence`]), from rest. The loads are given in
+/// modal space (p_j = φ_jᵀ f): a caller that knows its loads' modal values (moving
+/// forces along mode shapes) never forms f.
+#[derive(Clone, Debug)]
+pub struct ModalStepper {
+    rec: Vec<Recurrence>,
+    omega: Vec<f64>,
+    zeta: Vec<f64>,
+    q: Vec<f64>,
+    qd: Vec<f64>,
+    qdd: Vec<f64>,
+    p: Vec<f64>,
+}
+
+impl ModalStepper {
+    /// Modes of circular frequencies `omega` (rad/s, ≥ 0) and damping ratios `zeta`
+    /// (each in [0, 1)) at rest, stepped by `dt` (s), under the modal loads `p0` at t = 0.
+    pub fn new(omega: &[f64], zeta: &[f64], dt: f64, p0: &[f64]) -> Result<Self, SolveError> {
+        let nm = omega.len();
+        if zeta.len() != nm || p0.len() != nm || zeta.iter().any(|z| !(0.0..1.0).contains(z)) {
+            return Err(SolveError::BadRequest(
+                "modal damping ratios must be given per mode, each in [0, 1)".into(),
+            ));
+        }
+        let rec = omega
+            .iter()
+            .zip(zeta)
+            .map(|(&w, &z)| Recurrence::new(w, z, dt))
+            .collect();
+        let mut s = Self {
+            rec,
+            omega: omega.to_vec(),
+            zeta: zeta.to_vec(),
+            q: vec![0.0; nm],
+            qd: vec![0.0; nm],
+            qdd: vec![0.0; nm],
+            p: p0.to_vec(),
+        };
+        // at rest (q = q̇ = 0) the load alone gives q̈
+        s.accelerations();
+        Ok(s)
+    }
+
+    /// One step to the modal loads `p_new` at its end.
+    pub fn step(&mut self, p_new: &[f64]) {
+        for (j, r) in self.rec.iter().enumerate() {
+            (self.q[j], self.qd[j]) = r.step(self.q[j], self.qd[j], self.p[j], p_new[j]);
+        }
+        self.p.copy_from_slice(p_new);
+        self.accelerations();
+    }
+
+    /// q̈ = p − 2ζωq̇ − ω²q at the current state.
+    fn accelerations(&mut self) {
+        for j in 0..self.q.len() {
+            let (w, z) = (self.omega[j], self.zeta[j]);
+            self.qdd[j] = self.p[j] - 2.0 * z * w * self.qd[j] - w * w * self.q[j];
+        }
+    }
+
+    /// The modal displacements q, velocities q̇, accelerations q̈ and loads p now.
+    pub fn state(&self) -> (&[f64], &[f64], &[f64], &[f64]) {
+        (&self.q, &self.qd, &self.qdd, &self.p)
+    }
+}
+
 /// Integrates from rest over `grid` with the given modes and modal damping ratios
 /// (one per mode, each in [0, 1)). With `static_correction = Some(K)`, u includes the
 /// mode-acceleration correction (one substitution with the factored K per step).
@@ -86,18 +153,7 @@ pub fn integrate_modal(
     obs: &mut dyn StepObserver,
 ) -> Result<usize, TransientError> {
     let (n, nm, h) = (modes.shapes.nrows(), modes.len(), grid.dt);
-    if zeta.len() != nm || zeta.iter().any(|z| !(0.0..1.0).contains(z)) {
-        return Err(SolveError::BadRequest(
-            "modal damping ratios must be given per mode, each in [0, 1)".into(),
-        )
-        .into());
-    }
     let w = modes.omega();
-    let rec: Vec<Recurrence> = w
-        .iter()
-        .zip(zeta)
-        .map(|(&w, &z)| Recurrence::new(w, z, h))
-        .collect();
     let mut kfac = match static_correction {
         Some(k) => {
             let mut f = SymmetricFactor::analyze(k.symbolic())?;
@@ -107,8 +163,7 @@ pub fn integrate_modal(
         None => None,
     };
     let phi = modes.shapes.as_ref();
-    let (mut q, mut qd, mut qdd) = (vec![0.0; nm], vec![0.0; nm], vec![0.0; nm]);
-    let (mut p_old, mut p_new) = (vec![0.0; nm], vec![0.0; nm]);
+    let mut p_new = vec![0.0; nm];
     let mut f = vec![0.0; n];
     let (mut u, mut v, mut a) = (vec![0.0; n], vec![0.0; n], vec![0.0; n]);
     let project = |f: &[f64], p: &mut [f64]| {
@@ -117,21 +172,16 @@ pub fn integrate_modal(
         }
     };
     loads.load_into(0.0, &mut f);
-    project(&f, &mut p_old);
+    project(&f, &mut p_new);
+    let mut modal = ModalStepper::new(&w, zeta, h, &p_new)?;
     for step in 0..=grid.steps {
         let t = step as f64 * h;
         if step > 0 {
             loads.load_into(t, &mut f);
             project(&f, &mut p_new);
-            for j in 0..nm {
-                (q[j], qd[j]) = rec[j].step(q[j], qd[j], p_old[j], p_new[j]);
-            }
-            std::mem::swap(&mut p_old, &mut p_new);
+            modal.step(&p_new);
         }
-        // at step 0 the system is at rest (q = q̇ = 0): the load alone gives q̈
-        for j in 0..nm {
-            qdd[j] = p_old[j] - 2.0 * zeta[j] * w[j] * qd[j] - w[j] * w[j] * q[j];
-        }
+        let (q, qd, qdd, p) = modal.state();
         for i in 0..n {
             let (mut ui, mut vi, mut ai) = (0.0, 0.0, 0.0);
             for j in 0..nm {
@@ -148,7 +198,7 @@ pub fn integrate_modal(
             for i in 0..n {
                 let quasi: f64 = (0..nm)
                     .filter(|&j| w[j] > 0.0)
-                    .map(|j| phi[(i, j)] * p_old[j] / (w[j] * w[j]))
+                    .map(|j| phi[(i, j)] * p[j] / (w[j] * w[j]))
                     .sum();
                 u[i] += f[i] - quasi;
             }

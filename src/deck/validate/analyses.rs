@@ -232,6 +232,25 @@ fn transient(c: &mut Checker, d: &Deck, beams: &Beams, k: &KeyPath, a: &Analysis
         };
         c.train_run(d, k.clone(), &run, &beams.meshes);
     }
+    if let Analysis::Transient {
+        integrator: IntegratorSpec::Modal,
+        modes,
+        speeds_kmh,
+        ..
+    } = a
+    {
+        match (modes, speeds_kmh) {
+            (Some(n), _) if *n < 1 => c.fail(
+                k.key("modes"),
+                format!("expected a number of modes ≥ 1, found {n}"),
+            ),
+            (None, None) => c.fail(
+                k.key("modes"),
+                "integrator = \"modal\" needs `modes` (the number of lowest modes superposed); a speed sweep without it takes every mode up to EN 1991-2 6.4.6.3.3's max(30 Hz, 1.5 f1, f3)".into(),
+            ),
+            _ => {}
+        }
+    }
     if let Analysis::Transient { output_every, .. } = a {
         if *output_every < 1 {
             c.fail(
