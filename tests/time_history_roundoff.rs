@@ -179,7 +179,7 @@ fn history_at_3000_elements_per_beam_is_within_1e_6_of_the_exact_discrete_one() 
 }
 
 #[test]
-#[ignore = "30 minutes on 2 cores: run by hand (issue 26's 30 000 elements per beam)"]
+#[ignore = "long: 7 minutes on 2 cores (issue 26's 30 000 elements per beam); README's longer checks, run by .ci/run"]
 fn history_at_30000_elements_per_beam_is_within_1e_6_of_the_exact_discrete_one() {
     // measured 3.8e-11 (4 refinements of each step's solve); the assembled K u gave
     // peaks of 0.25–0.31 m against 0.03 m without a warning
