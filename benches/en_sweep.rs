@@ -25,19 +25,6 @@ fn text(modal: bool) -> String {
     }
 }
 
-/// Says nothing.
-struct Silent;
-
-impl vbi::run::Listener for Silent {
-    fn table(&mut self, _: &str) {}
-    fn note(&mut self, _: &str) {}
-    fn warning(&mut self, _: &str) {}
-    fn error(&mut self, e: &str) {
-        panic!("{e}")
-    }
-    fn detail(&mut self, _: &str) {}
-}
-
 fn run(modal: bool, bencher: divan::Bencher) {
     let text = text(modal);
     let d = vbi::deck::parse(&text, DECK).expect("valid deck");
@@ -54,7 +41,15 @@ fn run(modal: bool, bencher: divan::Bencher) {
         shard: None,
         opts: &opts,
     };
-    bencher.bench_local(|| assert_eq!(vbi::run::run_deck(&r, &mut Silent).code, 0));
+    bencher.bench_local(|| {
+        let mut said = vbi::run::Collected::default();
+        assert_eq!(
+            vbi::run::run_deck(&r, &mut said).code,
+            0,
+            "{:?}",
+            said.errors
+        );
+    });
 }
 
 #[divan::bench(sample_count = 5, sample_size = 1)]

@@ -245,3 +245,64 @@ pub fn table(rows: &[Row], modes: usize, w: &mut impl Write) -> std::io::Result<
     }
     Ok(())
 }
+
+/// The deck of the EN sweep measured by [`en_sweep`]: examples/decks/hslm_32m.toml.
+const HSLM_DECK: &str = include_str!("../examples/decks/hslm_32m.toml");
+
+/// What [`en_sweep`] measured: the cases (trains × speeds), the modes used and the wall
+/// time (s).
+pub struct EnSweep {
+    /// Crossings run (10 HSLM-A trains × 55 speeds).
+    pub cases: usize,
+    /// Modes used.
+    pub modes: u64,
+    /// Wall time of the whole run (s).
+    pub seconds: f64,
+}
+
+/// Times the EN HSLM check of examples/decks/hslm_32m.toml (32 m girder, 10 HSLM-A
+/// trains at 150–420 km/h in 5 km/h steps, DAF and the EN checks) by the modal path
+/// (`integrator = "modal"` in every analysis), as `vbi run` does it without plots; the
+/// files go into `out`.
+pub fn en_sweep(out: &std::path::Path) -> Result<EnSweep, String> {
+    let text = HSLM_DECK.replace("[output]\nplots = true", "").replace(
+        "type = \"transient\"\n",
+        "type = \"transient\"\nintegrator = \"modal\"\n",
+    );
+    let d = deck::parse(&text, "hslm_32m.toml").map_err(|e| e.to_string())?;
+    let opts = crate::analysis::RunOptions {
+        quiet: true,
+        ..Default::default()
+    };
+    let r = crate::run::DeckRun {
+        deck: &d,
+        deck_path: std::path::Path::new("hslm_32m.toml"),
+        deck_text: &text,
+        out,
+        shard: None,
+        opts: &opts,
+    };
+    let mut said = crate::run::Collected::default();
+    let t = Instant::now();
+    let outcome = crate::run::run_deck(&r, &mut said);
+    let seconds = t.elapsed().as_secs_f64();
+    if outcome.code != 0 {
+        return Err(said.errors.join("; "));
+    }
+    let analyses = outcome.summary["analyses"]
+        .as_object()
+        .cloned()
+        .unwrap_or_default();
+    Ok(EnSweep {
+        cases: analyses
+            .values()
+            .filter_map(|a| a["speeds"].as_u64())
+            .sum::<u64>() as usize,
+        modes: analyses
+            .values()
+            .filter_map(|a| a["modal"]["modes"].as_u64())
+            .max()
+            .unwrap_or(0),
+        seconds,
+    })
+}

@@ -136,11 +136,21 @@ enum Cmd {
         /// Where the analyses write their files (default: a temporary folder).
         #[arg(long)]
         out: Option<PathBuf>,
+        /// Also time the EN HSLM check of examples/decks/hslm_32m.toml by the modal path
+        /// (10 HSLM-A trains × 55 speeds over a 32 m girder).
+        #[arg(long)]
+        en_sweep: bool,
     },
 }
 
-/// `vbi bench`: the table of [`vbi::bench`] on stdout.
-fn bench(spans: &[usize], steps: usize, modes: usize, out: Option<PathBuf>) -> ExitCode {
+/// `vbi bench`: the table of [`vbi::bench`] on stdout, and with `en_sweep` the time of
+/// the EN HSLM check by modes.
+fn bench(
+    spans: &[usize],
+    (steps, modes): (usize, usize),
+    out: Option<PathBuf>,
+    en_sweep: bool,
+) -> ExitCode {
     let out = out.unwrap_or_else(|| std::env::temp_dir().join("vbi-bench"));
     if let Err(e) = std::fs::create_dir_all(&out) {
         let _ = writeln!(
@@ -169,13 +179,26 @@ fn bench(spans: &[usize], steps: usize, modes: usize, out: Option<PathBuf>) -> E
         env!("CARGO_PKG_VERSION"),
         std::thread::available_parallelism().map_or(1, |n| n.get())
     );
-    match vbi::bench::table(&rows, modes, &mut stdout) {
-        Ok(()) => ExitCode::SUCCESS,
-        Err(e) => {
-            let _ = writeln!(std::io::stderr(), "error: {e}");
-            ExitCode::from(EXIT_IO)
+    if let Err(e) = vbi::bench::table(&rows, modes, &mut stdout) {
+        let _ = writeln!(std::io::stderr(), "error: {e}");
+        return ExitCode::from(EXIT_IO);
+    }
+    if en_sweep {
+        match vbi::bench::en_sweep(&out.join("en_sweep")) {
+            Ok(s) => {
+                let _ = writeln!(
+                    stdout,
+                    "\nEN HSLM check by modes (hslm_32m: 32 m girder, 10 HSLM-A trains, 150–420 km/h): {} cases, {} modes, {:.2} s",
+                    s.cases, s.modes, s.seconds
+                );
+            }
+            Err(e) => {
+                let _ = writeln!(std::io::stderr(), "error: the EN sweep: {e}");
+                return ExitCode::from(EXIT_IO);
+            }
         }
     }
+    ExitCode::SUCCESS
 }
 
 use vbi::run::exit::{DECK as EXIT_DECK, IO as EXIT_IO, VERIFY as EXIT_VERIFY};
@@ -287,7 +310,8 @@ fn main() -> ExitCode {
             steps,
             modes,
             out,
-        } => bench(&spans, steps as usize, modes as usize, out),
+            en_sweep,
+        } => bench(&spans, (steps as usize, modes as usize), out, en_sweep),
         Cmd::Verify { deck, out } => verify(&deck, &out),
         Cmd::Schema => {
             let text = serde_json::to_string_pretty(&deck::json_schema()).expect("JSON");

@@ -54,6 +54,37 @@ pub trait Listener {
     fn detail(&mut self, text: &str);
 }
 
+/// A [`Listener`] that keeps what it is told (the Python package, `vbi bench`).
+#[derive(Default, Debug)]
+pub struct Collected {
+    /// The result tables.
+    pub tables: Vec<String>,
+    /// Notes and (verbose) details.
+    pub notes: Vec<String>,
+    /// Warnings.
+    pub warnings: Vec<String>,
+    /// Errors.
+    pub errors: Vec<String>,
+}
+
+impl Listener for Collected {
+    fn table(&mut self, text: &str) {
+        self.tables.push(text.to_string());
+    }
+    fn note(&mut self, text: &str) {
+        self.notes.push(text.to_string());
+    }
+    fn warning(&mut self, text: &str) {
+        self.warnings.push(text.to_string());
+    }
+    fn error(&mut self, text: &str) {
+        self.errors.push(text.to_string());
+    }
+    fn detail(&mut self, text: &str) {
+        self.notes.push(text.to_string());
+    }
+}
+
 /// One run of a deck: the validated deck, its file and text, where it writes, the shard
 /// of its sweeps it takes and how it runs.
 #[derive(Copy, Clone)]

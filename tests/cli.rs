@@ -107,8 +107,13 @@ fn vbi_bench_prints_its_table_of_sizes_and_timings() {
         "4",
         "--out",
         dir.to_str().unwrap(),
+        "--en-sweep",
     ]);
     assert_eq!(code, 0, "{err}");
+    assert!(
+        out.contains("EN HSLM check by modes") && out.contains(": 550 cases, 7 modes, "),
+        "{out}"
+    );
     let row = out
         .lines()
         .find(|l| l.starts_with("| 1 |"))

@@ -83,33 +83,6 @@ fn to_toml(v: &serde_json::Value, key: &str) -> PyResult<toml::Value> {
     })
 }
 
-/// What a run told as it went, collected for Python.
-#[derive(Default)]
-struct Collected {
-    tables: Vec<String>,
-    notes: Vec<String>,
-    warnings: Vec<String>,
-    errors: Vec<String>,
-}
-
-impl vbi::run::Listener for Collected {
-    fn table(&mut self, text: &str) {
-        self.tables.push(text.to_string());
-    }
-    fn note(&mut self, text: &str) {
-        self.notes.push(text.to_string());
-    }
-    fn warning(&mut self, text: &str) {
-        self.warnings.push(text.to_string());
-    }
-    fn error(&mut self, text: &str) {
-        self.errors.push(text.to_string());
-    }
-    fn detail(&mut self, text: &str) {
-        self.notes.push(text.to_string());
-    }
-}
-
 /// A run's request, owned so that it can run on its own thread.
 struct Job {
     text: String,
@@ -132,7 +105,7 @@ type Ran = (
 impl Job {
     /// Runs the deck as `vbi run` does, on a pool of `threads` threads when given.
     fn run(self) -> Result<Ran, String> {
-        let mut said = Collected::default();
+        let mut said = vbi::run::Collected::default();
         let d = match vbi::deck::parse(&self.text, &self.name) {
             Ok(d) => d,
             Err(e) => {
@@ -164,7 +137,7 @@ impl Job {
             None => vbi::run::run_deck(&r, &mut said),
         };
         let summary = serde_json::to_string(&outcome.summary).expect("JSON of plain values");
-        let Collected {
+        let vbi::run::Collected {
             tables,
             notes,
             warnings,
