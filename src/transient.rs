@@ -382,6 +382,22 @@ pub struct Peaks {
 }
 
 impl Peaks {
+    /// The peaks of point `name` before any step: with a filtered |az| when `filtered`,
+    /// with the quasi-static |uz| when `statics`.
+    pub fn start(name: &str, (filtered, statics): (bool, bool)) -> Self {
+        Peaks {
+            name: name.to_string(),
+            uz_max: (f64::NEG_INFINITY, 0.0),
+            uz_min: (f64::INFINITY, 0.0),
+            vz_abs_max: 0.0,
+            az_abs_max: 0.0,
+            my_abs_max: 0.0,
+            static_abs_max: statics.then_some(0.0),
+            rms: (0.0, 0.0, 0.0),
+            az_filtered_abs_max: filtered.then_some(0.0),
+        }
+    }
+
     /// max |uz| (m).
     pub fn uz_abs_max(&self) -> f64 {
         self.uz_max.0.abs().max(self.uz_min.0.abs())
@@ -425,17 +441,7 @@ impl HistoryWriter {
         let out = CsvStream::create(path, &header)?;
         let peaks = probes
             .iter()
-            .map(|p| Peaks {
-                name: p.name.clone(),
-                uz_max: (f64::NEG_INFINITY, 0.0),
-                uz_min: (f64::INFINITY, 0.0),
-                vz_abs_max: 0.0,
-                az_abs_max: 0.0,
-                my_abs_max: 0.0,
-                static_abs_max: None,
-                rms: (0.0, 0.0, 0.0),
-                az_filtered_abs_max: filter.as_ref().map(|_| 0.0),
-            })
+            .map(|p| Peaks::start(&p.name, (filter.is_some(), false)))
             .collect();
         let layer_peaks = vec![0.0; layer_probes.len()];
         let squares = (vec![[0.0; 3]; probes.len()], 0);

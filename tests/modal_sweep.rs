@@ -69,24 +69,6 @@ fn the_hslm_sweep_by_modes_agrees_with_direct_integration_within_half_a_percent(
     assert!(estimate > 0.0 && estimate < 5e-3, "{m}");
 }
 
-/// Frýba's series (tests/transient.rs): the midspan deflection (m) under P = −10 kN
-/// at v on the example beam, 0 ≤ t ≤ L/v, 399 terms.
-fn fryba_midspan(v: f64, t: f64) -> f64 {
-    let (p, l, ei, m): (f64, f64, f64, f64) = (-1e4, 10.0, 4e6, 100.0);
-    let pi = std::f64::consts::PI;
-    let w1 = (pi / l).powi(2) * (ei / m).sqrt();
-    let (big, w0) = (pi * v / l, 2.0 * p * l.powi(3) / (pi.powi(4) * ei));
-    let alpha = big / w1;
-    (1..400)
-        .map(|j| {
-            let j = j as f64;
-            (((j * big * t).sin() - alpha / j * (j * j * w1 * t).sin()) * (j * pi / 2.0).sin())
-                / (j * j * (j * j - alpha * alpha))
-        })
-        .sum::<f64>()
-        * w0
-}
-
 #[test]
 fn a_moving_force_by_modes_converges_to_frybas_series_in_the_number_of_modes() {
     // moving_force_fryba.toml's beam (refined to 200 elements, so that the FE modes and
@@ -97,7 +79,7 @@ fn a_moving_force_by_modes_converges_to_frybas_series_in_the_number_of_modes() {
     let dt: f64 = 1e-4;
     let steps = (10.0 / v / dt).round() as usize;
     let exact = (0..=steps)
-        .map(|i| fryba_midspan(v, i as f64 * dt).abs())
+        .map(|i| fryba_series(v, i as f64 * dt).abs())
         .fold(0.0, f64::max);
     let base = example("moving_force_fryba.toml")
         .split("[[analysis]]")

@@ -5,26 +5,10 @@
 mod common;
 use common::*;
 
-/// The midspan deflection (m) of the example deck's beam (L = 10 m, EI = 4e6 N·m²,
-/// 100 kg/m) under P = −10 kN moving at v (m/s), by Frýba 1999, Eq. 1.29 (undamped):
-/// w(x,t) = w₀ Σ_j [sin jΩt − (α/j) sin ω_j t] sin(jπx/L) / (j²(j² − α²)),
-/// w₀ = 2PL³/(π⁴EI), Ω = πv/L, ω_j = j²ω₁, α = Ω/ω₁, 0 ≤ t ≤ L/v; 399 terms.
+/// The midspan deflection (m) of the example deck's beam under P = −10 kN moving at v
+/// (m/s): Frýba's series ([`fryba_series`]).
 fn fryba_midspan(v: f64) -> impl Fn(f64) -> f64 {
-    let (p, l, ei, m): (f64, f64, f64, f64) = (-1e4, 10.0, 4e6, 100.0);
-    let pi = std::f64::consts::PI;
-    let w1 = (pi / l).powi(2) * (ei / m).sqrt();
-    let (big, w0) = (pi * v / l, 2.0 * p * l.powi(3) / (pi.powi(4) * ei));
-    let alpha = big / w1;
-    move |t: f64| {
-        (1..400)
-            .map(|j| {
-                let j = j as f64;
-                (((j * big * t).sin() - alpha / j * (j * j * w1 * t).sin()) * (j * pi / 2.0).sin())
-                    / (j * j * (j * j - alpha * alpha))
-            })
-            .sum::<f64>()
-            * w0
-    }
+    move |t: f64| fryba_series(v, t)
 }
 
 /// The largest |w − series| of a history's midspan deflection over the crossing of the

@@ -231,17 +231,7 @@ pub(super) fn run_case(
         .points
         .iter()
         .map(|pt| Tracked {
-            peaks: Peaks {
-                name: pt.name.clone(),
-                uz_max: (f64::NEG_INFINITY, 0.0),
-                uz_min: (f64::INFINITY, 0.0),
-                vz_abs_max: 0.0,
-                az_abs_max: 0.0,
-                my_abs_max: 0.0,
-                static_abs_max: daf.then_some(0.0),
-                rms: (0.0, 0.0, 0.0),
-                az_filtered_abs_max: filter.as_ref().map(|_| 0.0),
-            },
+            peaks: Peaks::start(&pt.name, (filter.is_some(), daf)),
             squares: [0.0; 3],
             filter: filter.clone(),
             all: (0.0, filter.clone(), 0.0),
