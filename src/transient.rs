@@ -29,6 +29,9 @@ struct Moving {
     elements: Vec<PlaneEqs>,
     /// Force of each axle (N, up) and its distance behind the first axle (m).
     axles: Vec<(f64, f64)>,
+    /// Whether the distances never decrease: then the axles after one before the beam's
+    /// start are before it too.
+    in_order: bool,
     speed: f64,
     x0: f64,
     omega: Option<f64>,
@@ -126,12 +129,15 @@ impl DeckLoads {
                     let b = *b;
                     let mesh = built.beams[b].mesh.clone();
                     let name = train.as_deref().map(|t| replacement.unwrap_or(t));
-                    let axles = match (name.and_then(crate::deck::hslm), measured) {
+                    let axles: Vec<(f64, f64)> = match (name.and_then(crate::deck::hslm), measured)
+                    {
                         (Some(t), _) => t.axles().into_iter().map(|x| (-t.force, x)).collect(),
                         (None, Some(m)) => m.iter().map(|&(x, p)| (-p, x)).collect(),
                         (None, None) => axles.iter().map(|&x| (fz.unwrap_or(0.0), x)).collect(),
                     };
+                    let in_order = axles.windows(2).all(|w| w[1].1 >= w[0].1);
                     Some(Moving {
+                        in_order,
                         beam: b,
                         elements: (0..mesh.n_elements())
                             .map(|e| element_eqs(built, dofs, b, e))
@@ -180,9 +186,14 @@ impl DeckLoads {
     fn each_axle(&self, t: f64, mut each: impl FnMut(&Moving, usize, f64, f64)) {
         for m in &self.moving {
             let g = m.omega.map_or(1.0, |w| (w * t).sin()) * ramp_factor(m.ramp, t);
+            let (head, start) = (m.head(t), m.mesh.x[0]);
             for &(fz, off) in &m.axles {
-                if let Some((e, xi)) = m.mesh.locate(m.head(t) - off) {
+                let x = head - off;
+                if let Some((e, xi)) = m.mesh.locate(x) {
                     each(m, e, xi, fz * g);
+                } else if m.in_order && x < start {
+                    // the rest of the train has not reached the beam
+                    break;
                 }
             }
         }
