@@ -68,24 +68,20 @@ pub(super) enum Cut {
 }
 
 impl Basis {
-    /// The modes of sweep `a`'s structure (`built`, numbered by `dofs`) up to twice the
-    /// cut-off, their damping (modal ratio `zeta0` plus Rayleigh (a₀, a₁)), and the
-    /// output points of `a`.
+    /// The modes of sweep `a`'s structure (`built`, numbered by `dofs`) as `cut` chooses
+    /// them and as many again for the estimate, their damping (modal ratio `zeta0` plus
+    /// Rayleigh (a₀, a₁)), and the output points of `a`.
     pub(super) fn new(
         a: &Analysis,
         (built, dofs): (&Built, &DofMap),
         cut: Cut,
-        (zeta0, (a0, a1)): (f64, (f64, f64)),
+        damping: (f64, (f64, f64)),
     ) -> Result<Self, String> {
         let asm = fe_core::Assembler::new(&built.model, dofs).map_err(|e| e.to_string())?;
         let k = asm.assemble(&built.model, Coeffs::STIFFNESS);
         let m = asm.assemble(&built.model, Coeffs::MASS);
-        if asm
-            .assemble(&built.model, Coeffs::DAMPING)
-            .val()
-            .iter()
-            .any(|c| *c != 0.0)
-        {
+        let dashpots = asm.assemble(&built.model, Coeffs::DAMPING);
+        if dashpots.val().iter().any(|c| *c != 0.0) {
             return Err("the model has element dashpots (non-proportional damping): the modal path covers modal and Rayleigh damping only; use a direct integrator".into());
         }
         let n = dofs.n_eq();
@@ -98,20 +94,7 @@ impl Basis {
         };
         let modes = solvers::eigen::solve(&k, &m, request, &Default::default())
             .map_err(|e| format!("the modes of the modal path: {e}"))?;
-        let damping = |w: f64| {
-            zeta0
-                + if w > 0.0 {
-                    a0 / (2.0 * w) + a1 * w / 2.0
-                } else {
-                    0.0
-                }
-        };
-        // modes damped at or above critical: quasi-static, left to the static correction
-        let kept: Vec<usize> = (0..modes.len())
-            .filter(|&j| damping(modes.omega()[j]) < 1.0)
-            .collect();
-        let omega: Vec<f64> = kept.iter().map(|&j| modes.omega()[j]).collect();
-        let zeta: Vec<f64> = omega.iter().map(|&w| damping(w)).collect();
+        let (kept, omega, zeta) = below_critical(&modes, damping);
         let used = match cut {
             Cut::Count(c) => c.min(omega.len()),
             Cut::Frequency(fc) => {
@@ -124,15 +107,15 @@ impl Basis {
                 "no mode below the cut-off of the modal path (below critical damping)".into(),
             );
         }
-        let nm = omega.len();
-        let shapes: Vec<f64> = kept
+        // the kept modes column by column, and row by row (one equation's modal values)
+        let phi = &modes.shapes;
+        let shapes: Vec<Vec<f64>> = kept
             .iter()
-            .flat_map(|&j| (0..n).map(move |i| (i, j)))
-            .map(|(i, j)| modes.shapes[(i, j)])
+            .map(|&j| (0..n).map(|i| phi[(i, j)]).collect())
             .collect();
         let by_dof = (0..n)
             .flat_map(|i| kept.iter().map(move |&j| (i, j)))
-            .map(|(i, j)| modes.shapes[(i, j)])
+            .map(|(i, j)| phi[(i, j)])
             .collect();
         let mut fac = solvers::SymmetricFactor::analyze(k.symbolic()).map_err(|e| e.to_string())?;
         fac.factor(k.as_ref()).map_err(|e| e.to_string())?;
@@ -141,33 +124,7 @@ impl Basis {
         };
         let points = points
             .iter()
-            .map(|p| {
-                let probe = Probe::new(built, dofs, p);
-                let mode = |j: usize| &shapes[j * n..(j + 1) * n];
-                let mut influence = |add: &dyn Fn(&mut [f64])| {
-                    let mut g = vec![0.0; n];
-                    add(&mut g);
-                    fac.solve_in_place(faer::MatMut::from_column_major_slice_mut(&mut g, n, 1));
-                    g
-                };
-                let uz: Vec<f64> = (0..nm).map(|j| probe.value(mode(j))).collect();
-                let my: Vec<f64> = (0..nm).map(|j| probe.bending_moment(mode(j))).collect();
-                let statics = |row: &[f64]| -> Vec<f64> {
-                    row.iter()
-                        .zip(&omega)
-                        .map(|(r, &w)| if w > 0.0 { r / (w * w) } else { 0.0 })
-                        .collect()
-                };
-                PointBasis {
-                    name: p.name.clone(),
-                    uz_static: statics(&uz),
-                    my_static: statics(&my),
-                    uz,
-                    my,
-                    g_uz: influence(&|g| probe.add_force(1.0, g)),
-                    g_my: influence(&|g| probe.add_moment_row(1.0, g)),
-                }
-            })
+            .map(|p| PointBasis::new(&Probe::new(built, dofs, p), (&shapes, &omega), &mut fac))
             .collect();
         Ok(Basis {
             omega,
@@ -201,6 +158,63 @@ impl Basis {
             "estimate_freq_hz": hz[self.used..],
             "error_estimate": error,
         })
+    }
+}
+
+/// The modes damped below critical by ζ(ω) = ζ₀ + a₀/(2ω) + a₁ω/2 (Chopra 2012, Eq.
+/// 11.4.6; the others are quasi-static, left to the static correction): their indices,
+/// ω (rad/s) and ζ.
+fn below_critical(
+    modes: &solvers::eigen::Modes,
+    (zeta0, (a0, a1)): (f64, (f64, f64)),
+) -> (Vec<usize>, Vec<f64>, Vec<f64>) {
+    let zeta = |w: f64| {
+        zeta0
+            + if w > 0.0 {
+                a0 / (2.0 * w) + a1 * w / 2.0
+            } else {
+                0.0
+            }
+    };
+    let all = modes.omega();
+    let kept: Vec<usize> = (0..all.len()).filter(|&j| zeta(all[j]) < 1.0).collect();
+    let omega: Vec<f64> = kept.iter().map(|&j| all[j]).collect();
+    let damping = omega.iter().map(|&w| zeta(w)).collect();
+    (kept, omega, damping)
+}
+
+impl PointBasis {
+    /// The point of `probe` in the modal space of `shapes` (ω = `omega`), its influence
+    /// vectors solved with the factored K.
+    fn new(
+        probe: &Probe,
+        (shapes, omega): (&[Vec<f64>], &[f64]),
+        fac: &mut solvers::SymmetricFactor,
+    ) -> Self {
+        let n = shapes.first().map_or(0, Vec::len);
+        let mut influence = |add: &dyn Fn(&mut [f64])| {
+            let mut g = vec![0.0; n];
+            add(&mut g);
+            fac.solve_in_place(faer::MatMut::from_column_major_slice_mut(&mut g, n, 1));
+            g
+        };
+        let uz: Vec<f64> = shapes.iter().map(|s| probe.value(s)).collect();
+        let my: Vec<f64> = shapes.iter().map(|s| probe.bending_moment(s)).collect();
+        let statics = |row: &[f64]| -> Vec<f64> {
+            row.iter()
+                .zip(omega)
+                .map(|(r, &w)| if w > 0.0 { r / (w * w) } else { 0.0 })
+                .collect()
+        };
+        PointBasis {
+            name: probe.name.clone(),
+            uz_static: statics(&uz),
+            my_static: statics(&my),
+            uz,
+            my,
+            g_uz: influence(&|g| probe.add_force(1.0, g)),
+            g_my: influence(&|g| probe.add_moment_row(1.0, g)),
+        }
     }
 }
 
