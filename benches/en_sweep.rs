@@ -12,21 +12,8 @@ fn main() {
     divan::main();
 }
 
-/// The deck's text with its plots off and, for `modal`, every analysis by modes.
-fn text(modal: bool) -> String {
-    let text = std::fs::read_to_string(DECK).expect("example deck");
-    let text = text.replace("[output]\nplots = true", "");
-    match modal {
-        true => text.replace(
-            "type = \"transient\"\n",
-            "type = \"transient\"\nintegrator = \"modal\"\n",
-        ),
-        false => text,
-    }
-}
-
 fn run(modal: bool, bencher: divan::Bencher) {
-    let text = text(modal);
+    let text = vbi::bench::hslm_text(modal);
     let d = vbi::deck::parse(&text, DECK).expect("valid deck");
     let out = std::env::temp_dir().join(format!("vbi-bench-en-sweep-{modal}"));
     let opts = vbi::analysis::RunOptions {

@@ -249,6 +249,19 @@ pub fn table(rows: &[Row], modes: usize, w: &mut impl Write) -> std::io::Result<
 /// The deck of the EN sweep measured by [`en_sweep`]: examples/decks/hslm_32m.toml.
 const HSLM_DECK: &str = include_str!("../examples/decks/hslm_32m.toml");
 
+/// The text of examples/decks/hslm_32m.toml without its plots and, for `modal`, with
+/// every analysis by the modal path (`integrator = "modal"`).
+pub fn hslm_text(modal: bool) -> String {
+    let text = HSLM_DECK.replace("[output]\nplots = true", "");
+    match modal {
+        true => text.replace(
+            "type = \"transient\"\n",
+            "type = \"transient\"\nintegrator = \"modal\"\n",
+        ),
+        false => text,
+    }
+}
+
 /// What [`en_sweep`] measured: the cases (trains × speeds), the modes used and the wall
 /// time (s).
 pub struct EnSweep {
@@ -265,10 +278,7 @@ pub struct EnSweep {
 /// (`integrator = "modal"` in every analysis), as `vbi run` does it without plots; the
 /// files go into `out`.
 pub fn en_sweep(out: &std::path::Path) -> Result<EnSweep, String> {
-    let text = HSLM_DECK.replace("[output]\nplots = true", "").replace(
-        "type = \"transient\"\n",
-        "type = \"transient\"\nintegrator = \"modal\"\n",
-    );
+    let text = hslm_text(true);
     let d = deck::parse(&text, "hslm_32m.toml").map_err(|e| e.to_string())?;
     let opts = crate::analysis::RunOptions {
         quiet: true,

@@ -208,7 +208,6 @@ use vbi::run::exit::{DECK as EXIT_DECK, IO as EXIT_IO, VERIFY as EXIT_VERIFY};
 /// warnings and errors on stderr.
 struct Terminal {
     quiet: bool,
-    verbose: bool,
 }
 
 impl vbi::run::Listener for Terminal {
@@ -233,9 +232,7 @@ impl vbi::run::Listener for Terminal {
     }
 
     fn detail(&mut self, text: &str) {
-        if self.verbose {
-            eprintln!("vbi: {text}");
-        }
+        eprintln!("vbi: {text}");
     }
 }
 
@@ -260,10 +257,7 @@ fn run(
         shard,
         opts: &opts,
     };
-    let mut terminal = Terminal {
-        quiet: opts.quiet,
-        verbose: opts.verbose,
-    };
+    let mut terminal = Terminal { quiet: opts.quiet };
     ExitCode::from(vbi::run::run_deck(&r, &mut terminal).code)
 }
 

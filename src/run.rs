@@ -50,7 +50,8 @@ pub trait Listener {
     fn warning(&mut self, text: &str);
     /// An error: an analysis, the study or an output failed (`error: ` follows).
     fn error(&mut self, text: &str);
-    /// With `verbose`: the deck, and each analysis' model size, steps and wall time.
+    /// The deck, and each analysis' model size, steps and wall time: told only when the
+    /// run is `verbose`.
     fn detail(&mut self, text: &str);
 }
 
