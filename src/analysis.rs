@@ -87,6 +87,35 @@ pub struct TransientResult {
     /// N·m, the support's force on the beam along the DOF), and their CSV, when the
     /// beams have supports.
     pub reactions: Option<(Vec<crate::reactions::Extremes>, String)>,
+    /// The modes of a run by modal superposition (`integrator = "modal"`).
+    pub modal: Option<ModalUse>,
+    /// The round-off of a direct integration's products and solves.
+    pub roundoff: Option<Roundoff>,
+}
+
+/// How a direct integration answered round-off (issue 26; docs/time-integration.md):
+/// the assembled products' estimate (the members' forces from their deformations where
+/// it exceeds `solvers::transient::ASSEMBLED_UP_TO`) and the solve's.
+#[derive(Copy, Clone, Debug, PartialEq)]
+pub struct Roundoff {
+    /// The products K u, C v.
+    pub products: solvers::transient::ProductRoundoff,
+    /// The step's solve and its refinements.
+    pub solve: solvers::transient::SolveRoundoff,
+}
+
+/// The modes a transient by modal superposition used: their frequencies (Hz), whether
+/// the static correction was added, and with trains the truncation's estimate from as
+/// many modes again (`solvers::modal_superposition::TruncationEstimate`) with the count
+/// of all the modes run.
+#[derive(Clone, Debug, PartialEq)]
+pub struct ModalUse {
+    /// f_j (Hz) of the modes used.
+    pub freq_hz: Vec<f64>,
+    /// Whether the mode-acceleration static correction was added.
+    pub static_correction: bool,
+    /// The estimate and the number of modes run (used and estimating).
+    pub estimate: Option<(solvers::modal_superposition::TruncationEstimate, usize)>,
 }
 
 /// The force extremes of the pads (per deck `[[spring]]`, compression positive, N) and

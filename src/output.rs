@@ -199,6 +199,25 @@ fn frf_entry(fr: &FrequencyResult, e: &mut Map<String, Value>) {
 }
 
 /// A transient: steps, Newton, the points' peaks, layer points, vehicles, control.
+/// The modes a transient by modal superposition used, and with trains the truncation's
+/// estimate: the share of as many modes again, stepped under the same loads and contact
+/// forces without acting back.
+fn modal_use(m: &crate::analysis::ModalUse) -> Value {
+    let mut v = json!({
+        "modes": m.freq_hz.len(),
+        "freq_hz": m.freq_hz,
+        "static_correction": m.static_correction,
+    });
+    if let Some((e, all)) = &m.estimate {
+        v["method"] = json!("modal superposition coupled to the vehicles, generalized-α");
+        v["estimate_modes"] = json!(all);
+        v["error_estimate"] = num(e.displacement.max(e.acceleration));
+        v["error_estimate_displacement"] = num(e.displacement);
+        v["error_estimate_acceleration"] = num(e.acceleration);
+    }
+    v
+}
+
 fn transient_entry(tr: &TransientResult, e: &mut Map<String, Value>) {
     e.insert("type".into(), json!("transient"));
     e.insert("steps".into(), json!(tr.steps));
@@ -212,6 +231,21 @@ fn transient_entry(tr: &TransientResult, e: &mut Map<String, Value>) {
                 "iterations_max": n.iterations_max,
                 "iterations_total": n.iterations_total,
                 "converged_residual_max": num(n.residual_max),
+            }),
+        );
+    }
+    if let Some(m) = &tr.modal {
+        e.insert("modal".into(), modal_use(m));
+    }
+    if let Some(r) = &tr.roundoff {
+        let elementwise = r.products.needs_elementwise();
+        e.insert(
+            "round_off".into(),
+            json!({
+                "products": if elementwise { "members from their deformations" } else { "assembled" },
+                "products_loss_estimate": num(r.products.loss()),
+                "solve_loss_estimate": num(f64::EPSILON * r.solve.ratio),
+                "solve_refinements": r.solve.refinements,
             }),
         );
     }

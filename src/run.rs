@@ -320,6 +320,16 @@ fn described(name: &str, entry: &serde_json::Value, wall_s: f64) -> String {
     if let (Some(steps), Some(dt)) = (entry["steps"].as_u64(), entry["dt_s"].as_f64()) {
         parts.push(format!("{steps} steps of {dt:e} s"));
     }
+    let round_off = &entry["round_off"];
+    if let (Some(form), Some(loss)) = (
+        round_off["products"].as_str(),
+        round_off["products_loss_estimate"].as_f64(),
+    ) {
+        parts.push(format!("K u, C v: {form} (ε κ = {loss:.1e})"));
+    }
+    if let Some(n) = entry["modal"]["modes"].as_u64() {
+        parts.push(format!("{n} modes superposed"));
+    }
     if let Some(n) = entry["n_modes"].as_u64() {
         let method = entry["method"].as_str().unwrap_or("");
         parts.push(format!("{n} modes ({method})"));

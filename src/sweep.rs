@@ -343,23 +343,35 @@ fn run_cases(a: &Analysis, range: [f64; 3], ctx: &Context) -> Result<Cases, RunE
                 .crossing_time()
                 .max(crate::train::crossing_time(d, &built, trains, v / 3.6).map_err(&fail)?);
             *duration += crossing;
-            if let Some(b) = &basis {
-                let ran = modal_case(b, (&case, v), loads, cutoff)
-                    .map_err(|e| failed(Failure::Diverged, format!("at {v} km/h: {e}")));
-                bar.case_done();
-                return ran;
+            match (&basis, &mut case) {
+                (Some(b), Analysis::Transient { modes, .. }) if !trains.is_empty() => {
+                    // trains: each case the coupled run over the basis' modes
+                    *modes = Some(b.used() as i64);
+                }
+                (Some(b), _) => {
+                    let ran = modal_case(b, (&case, v), loads, cutoff)
+                        .map_err(|e| failed(Failure::Diverged, format!("at {v} km/h: {e}")));
+                    bar.case_done();
+                    return ran;
+                }
+                _ => {}
             }
             let r = crate::analysis::run_one_with(d, &case, Some(&dir), &quiet)?;
             bar.case_done();
             let warnings = r.warnings.iter().map(|w| format!("at {v} km/h: {w}"));
             match r.outcome {
                 Outcome::Transient(t) => {
+                    let error = t
+                        .modal
+                        .as_ref()
+                        .and_then(|m| m.estimate)
+                        .map_or(0.0, |(e, _)| e.displacement.max(e.acceleration));
                     let case = Case {
                         kmh: v,
                         running: t.vehicle.as_ref().map(Running::of),
                         peaks: t.peaks,
                     };
-                    Ok((case, warnings.collect(), 0.0))
+                    Ok((case, warnings.collect(), error))
                 }
                 _ => unreachable!("a transient analysis"),
             }
@@ -376,7 +388,7 @@ fn run_cases(a: &Analysis, range: [f64; 3], ctx: &Context) -> Result<Cases, RunE
         rows,
         warnings,
         model: (f1, f3),
-        modal: basis.map(|b| b.json(error)),
+        modal: basis.map(|b| b.json(error, !trains.is_empty())),
     })
 }
 

@@ -227,3 +227,26 @@ fn a_step_whose_solve_cannot_keep_six_digits_warns_and_fails_under_strict() {
     let (code, _, err) = vbi(&["run", p, "--out", out.to_str().unwrap(), "--strict"]);
     assert_ne!(code, 0, "--strict passed: {err}");
 }
+
+#[test]
+fn the_loop_keeps_assembled_products_only_where_they_keep_seven_digits() {
+    // ε κ, κ = max K_ii/M_ii over ω₁² (solvers::transient::ProductRoundoff): about 1.5e-10
+    // at 20 elements per beam and 9.5e-8 at 100 by hand (docs/time-integration.md), both
+    // within ASSEMBLED_UP_TO = 1e-7, so the assembled products run (measured misfit
+    // 7.7e-11 and 6.5e-8 of the peak); at 300, 7.7e-6: the forces from deformations
+    let round_off = |n: usize| {
+        let short = double_beam_deck(n).replace("duration = 2.0", "duration = 0.01");
+        let (s, _) = run(&format!("round_off_{n}"), &short);
+        s["analyses"]["forced"]["round_off"].clone()
+    };
+    for (n, form, lo, hi) in [
+        (20, "assembled", 1e-11, 1e-9),
+        (100, "assembled", 1e-8, 1e-7),
+        (300, "members from their deformations", 1e-6, 1e-4),
+    ] {
+        let r = round_off(n);
+        assert_eq!(r["products"], form, "{n} elements: {r}");
+        let loss = r["products_loss_estimate"].as_f64().unwrap();
+        assert!(lo < loss && loss < hi, "{n} elements: {r}");
+    }
+}

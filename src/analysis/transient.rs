@@ -78,6 +78,9 @@ pub(super) fn run(run: &Run, warnings: &mut Vec<String>) -> Result<Outcome, RunE
     let mut loads = DeckLoads::with_train(d, built, dofs, *speed, moving_train.as_deref());
     warnings.extend(load_warnings(d, (*dt, *duration), &loads, *daf));
     warnings.extend(unused_keys(run.a));
+    if *static_correction && *integrator == IntegratorSpec::Modal && !train_ids.is_empty() {
+        warnings.push("`static_correction` does not apply with trains: the modes carry the contacts and the next as many estimate what is left out (summary `modal.error_estimate`); it is ignored — raise `modes` instead".into());
+    }
     if !train_ids.is_empty() {
         warnings.extend(crate::diagnostics::rail_resolution(d, built));
     }
@@ -89,9 +92,14 @@ pub(super) fn run(run: &Run, warnings: &mut Vec<String>) -> Result<Outcome, RunE
     };
     let mut watch = Watchers::create(run, out, outputs, (steps, *dt), loads.clone())?;
     warnings.extend(watch.reaction_warnings(run));
-    let members = super::MemberForces::new(asm, built, (a0, a1));
+    // the members' forces from their deformations only where the assembled products
+    // would lose digits (issue 26)
+    let products = direct.then(|| product_roundoff(run, &m));
+    let members = products
+        .filter(|p| p.needs_elementwise())
+        .map(|_| super::MemberForces::new(asm, built, (a0, a1)));
     let sys = System {
-        elementwise: Some(members.elementwise()),
+        elementwise: members.as_ref().map(|f| f.elementwise()),
         nonlinear: Some(solvers::transient::Nonlinear {
             model: &built.model,
             asm,
@@ -102,16 +110,33 @@ pub(super) fn run(run: &Run, warnings: &mut Vec<String>) -> Result<Outcome, RunE
         m: &m,
         c: &c,
     };
-    if direct {
-        let roundoff = solvers::transient::SolveRoundoff::of(&sys, params, *dt);
-        warnings.extend(crate::diagnostics::solve_roundoff(
-            built, dofs, &roundoff, *dt,
-        ));
+    let mut roundoff = None;
+    if let Some(products) = products {
+        let solve = solvers::transient::SolveRoundoff::of(&sys, params, *dt);
+        warnings.extend(crate::diagnostics::solve_roundoff(built, dofs, &solve, *dt));
+        roundoff = Some(super::Roundoff { products, solve });
     }
     let grid = TimeGrid { dt: *dt, steps };
     let frames = watch.series.as_ref().and_then(|s| vehicle_frames(run, s));
     let wheels = watch.reactions.as_ref().map(|r| r.wheels());
     let mut obs = watch.observers();
+    let parts = DirectParts {
+        model,
+        trains: crate::train::TrainRun {
+            trains: train_ids,
+            speed: *speed,
+            duration: *duration,
+            mode: *contact,
+        },
+        controller: *controller_id,
+        layer_change: *layer_change,
+        frames,
+        checkpoint: &ckpt,
+        resume: resume.as_ref().map(|r| r.1.as_slice()),
+        out,
+        every: *output_every as usize,
+        wheels,
+    };
     let integrated = match (integrator, modes) {
         (IntegratorSpec::Modal, Some(nm)) => {
             let spec = ModalSpec {
@@ -120,34 +145,9 @@ pub(super) fn run(run: &Run, warnings: &mut Vec<String>) -> Result<Outcome, RunE
                 rayleigh: (a0, a1),
                 static_correction: *static_correction,
             };
-            let result = modal_superposition(run, &m, spec, grid, &mut loads, &mut obs)?;
-            DirectOutcome {
-                result,
-                vehicle: None,
-                control: None,
-                newton: None,
-            }
+            modal_superposition(run, &m, (spec, params, grid), (&mut loads, &mut obs), parts)?
         }
-        _ => {
-            let parts = DirectParts {
-                model,
-                trains: crate::train::TrainRun {
-                    trains: train_ids,
-                    speed: *speed,
-                    duration: *duration,
-                    mode: *contact,
-                },
-                controller: *controller_id,
-                layer_change: *layer_change,
-                frames,
-                checkpoint: &ckpt,
-                resume: resume.as_ref().map(|r| r.1.as_slice()),
-                out,
-                every: *output_every as usize,
-                wheels,
-            };
-            direct_integration(run, (sys, params, grid), &mut loads, &mut obs, parts)?
-        }
+        _ => direct_integration(run, (sys, params, grid), &mut loads, &mut obs, parts)?,
     };
     drop(obs);
     let ended = Ended {
@@ -156,7 +156,8 @@ pub(super) fn run(run: &Run, warnings: &mut Vec<String>) -> Result<Outcome, RunE
         spectra: *spectra,
         daf: daf.then_some(points.as_slice()),
     };
-    let result = complete(run, watch, integrated, ended, &mut loads)?;
+    let mut result = complete(run, watch, integrated, ended, &mut loads)?;
+    result.roundoff = roundoff;
     if let Some(v) = &result.vehicle {
         warnings.extend(contact_warning(v, steps));
         let ends = rail_ends(run);
@@ -334,6 +335,8 @@ fn complete(
         control: integrated.control,
         spectra,
         newton: integrated.newton,
+        modal: integrated.modal,
+        roundoff: None,
     })
 }
 
@@ -552,16 +555,28 @@ struct ModalSpec {
 }
 
 /// The response by modal superposition over the lowest modes of (K, M), with
-/// ζ_j = ζ_modal + a₀/(2ω_j) + a₁ω_j/2 (Rayleigh, Chopra 2012, Eq. 11.4.6).
+/// ζ_j = ζ_modal + a₀/(2ω_j) + a₁ω_j/2 (Rayleigh, Chopra 2012, Eq. 11.4.6); with trains,
+/// the modes and the vehicles stepped together by the generalized-α rule `params`
+/// (`solvers::modal_superposition::integrate_modal_coupled`).
 fn modal_superposition(
     run: &Run,
     m: &fe_core::SpMat,
-    spec: ModalSpec,
-    grid: solvers::transient::TimeGrid,
-    loads: &mut crate::transient::DeckLoads,
-    obs: &mut crate::transient::Observers,
-) -> Result<Result<usize, solvers::transient::TransientError>, RunError> {
-    let req = eigen::ModeRequest::Lowest(spec.modes.min(run.dofs.n_eq()));
+    (spec, params, grid): (
+        ModalSpec,
+        solvers::transient::AlphaParams,
+        solvers::transient::TimeGrid,
+    ),
+    (loads, obs): (
+        &mut crate::transient::DeckLoads,
+        &mut crate::transient::Observers,
+    ),
+    mut parts: DirectParts,
+) -> Result<DirectOutcome, RunError> {
+    let n = run.dofs.n_eq();
+    let trains = !parts.trains.trains.is_empty();
+    // with trains, as many modes again estimate the truncation
+    let wanted = if trains { 2 * spec.modes } else { spec.modes };
+    let req = eigen::ModeRequest::Lowest(wanted.min(n));
     let md =
         eigen::solve(&run.k, m, req, &EigenOptions::default()).map_err(|e| run.solve_failed(e))?;
     let (a0, a1) = spec.rayleigh;
@@ -577,10 +592,40 @@ fn modal_superposition(
                 }
         })
         .collect();
-    let corr = spec.static_correction.then_some(&run.k);
-    Ok(solvers::modal_superposition::integrate_modal(
-        &md, &zeta, grid, loads, corr, obs,
-    ))
+    let used = spec.modes.min(md.len());
+    let mut account = super::ModalUse {
+        freq_hz: md.freq_hz()[..used].to_vec(),
+        static_correction: spec.static_correction && !trains,
+        estimate: None,
+    };
+    use solvers::modal_superposition::{integrate_modal, integrate_modal_coupled, ModalStructure};
+    let Some(mut tc) = train_coupling(run, &mut parts)? else {
+        let corr = spec.static_correction.then_some(&run.k);
+        return Ok(DirectOutcome {
+            result: integrate_modal(&md, &zeta, grid, loads, corr, obs),
+            vehicle: None,
+            control: None,
+            newton: None,
+            modal: Some(account),
+        });
+    };
+    let structure = ModalStructure {
+        modes: &md,
+        zeta: &zeta,
+        coupled: used,
+    };
+    let result = integrate_modal_coupled(structure, (params, grid), loads, &mut tc, obs);
+    let result = result.map(|e| {
+        account.estimate = Some((e, md.len()));
+        grid.steps
+    });
+    Ok(DirectOutcome {
+        result,
+        vehicle: Some(tc.finish().map_err(|e| output_failed(run, parts.out, e))?),
+        control: None,
+        newton: None,
+        modal: Some(account),
+    })
 }
 
 /// What a direct integration runs besides the structure: the trains on their track, the
@@ -608,6 +653,7 @@ struct DirectOutcome {
     vehicle: Option<crate::train::VehicleResult>,
     control: Option<crate::control::ControlResult>,
     newton: Option<solvers::transient::NewtonStats>,
+    modal: Option<super::ModalUse>,
 }
 
 /// Direct integration by the generalized-α family, with the deck's trains, controller
@@ -621,30 +667,10 @@ fn direct_integration(
     ),
     loads: &mut crate::transient::DeckLoads,
     obs: &mut crate::transient::Observers,
-    parts: DirectParts,
+    mut parts: DirectParts,
 ) -> Result<DirectOutcome, RunError> {
     let (out, name, every) = (parts.out, &run.name, parts.every);
-    let mut tc = match parts.trains.trains.is_empty() {
-        true => None,
-        false => {
-            let vfile = format!("{name}_vehicle.csv");
-            let coupling = crate::train::TrackCoupling::new(
-                parts.model,
-                &parts.trains,
-                StreamSpec {
-                    path: &out.join(&vfile),
-                    file: vfile.clone(),
-                    every,
-                },
-                parts.frames,
-            );
-            let coupling = coupling.map_err(|e| run.fail(e))?;
-            Some(match (parts.wheels, run.d.track.as_ref()) {
-                (Some(w), Some(t)) => coupling.with_wheel_shares(w, t.rail_ids.clone()),
-                _ => coupling,
-            })
-        }
-    };
+    let mut tc = train_coupling(run, &mut parts)?;
     let mut ctl = match parts.controller {
         None => None,
         Some(c) => {
@@ -697,12 +723,7 @@ fn direct_integration(
         obs,
         hooks,
     );
-    let io = |e: std::io::Error| {
-        run.failed((
-            Failure::Output,
-            format!("cannot write in {}: {e}", out.display()),
-        ))
-    };
+    let io = |e: std::io::Error| output_failed(run, out, e);
     let vehicle = tc.map(|t| t.finish()).transpose().map_err(io)?;
     let control = ctl.map(|c| c.finish()).transpose().map_err(io)?;
     Ok(DirectOutcome {
@@ -710,7 +731,59 @@ fn direct_integration(
         vehicle,
         control,
         newton,
+        modal: None,
     })
+}
+
+/// The round-off of the assembled products of the run's structure with mass `m`
+/// (`solvers::transient::ProductRoundoff`), its lowest eigenvalue by the eigen solver (one
+/// mode; Lanczos above 200 equations). A structure whose lowest mode cannot be found
+/// (a mechanism) is taken as ill-conditioned: its members' forces come from their
+/// deformations.
+fn product_roundoff(run: &Run, m: &fe_core::SpMat) -> solvers::transient::ProductRoundoff {
+    let opts = EigenOptions {
+        dense_limit: 200,
+        ..Default::default()
+    };
+    let lowest = eigen::solve(&run.k, m, eigen::ModeRequest::Lowest(1), &opts)
+        .ok()
+        .and_then(|md| md.omega2.first().copied());
+    solvers::transient::ProductRoundoff::of(&run.k, m, lowest)
+}
+
+/// The deck's trains on their track as the coupling of a run (`None` without trains),
+/// writing `<name>_vehicle.csv` and the wheels' shares of the support reactions.
+fn train_coupling(
+    run: &Run,
+    parts: &mut DirectParts,
+) -> Result<Option<crate::train::TrackCoupling>, RunError> {
+    if parts.trains.trains.is_empty() {
+        return Ok(None);
+    }
+    let vfile = format!("{}_vehicle.csv", run.name);
+    let coupling = crate::train::TrackCoupling::new(
+        parts.model,
+        &parts.trains,
+        StreamSpec {
+            path: &parts.out.join(&vfile),
+            file: vfile.clone(),
+            every: parts.every,
+        },
+        parts.frames.take(),
+    );
+    let coupling = coupling.map_err(|e| run.fail(e))?;
+    Ok(Some(match (parts.wheels.take(), run.d.track.as_ref()) {
+        (Some(w), Some(t)) => coupling.with_wheel_shares(w, t.rail_ids.clone()),
+        _ => coupling,
+    }))
+}
+
+/// The failure of writing into the output folder `out`.
+fn output_failed(run: &Run, out: &std::path::Path, e: std::io::Error) -> RunError {
+    run.failed((
+        Failure::Output,
+        format!("cannot write in {}: {e}", out.display()),
+    ))
 }
 
 /// The checkpoint file of an analysis, the state to resume from (when restarting) and
@@ -832,7 +905,8 @@ fn quasi_static_peaks(
     let (mut f, mut u, mut r) = (vec![0.0; n], vec![0.0; n], vec![0.0; n]);
     let mut max = vec![0.0f64; probes.len()];
     // refined against K u formed element by element while the first correction shows
-    // round-off above 1e-14 (issue 26): the conditioning is K's, the same at every step
+    // round-off above the digits the time loop keeps with assembled products
+    // (ASSEMBLED_UP_TO, issue 26): the conditioning is K's, the same at every step
     let members = super::MemberForces::new(&run.asm, built, (0.0, 0.0));
     let internal = members.elementwise().internal();
     let mut refine = true;
@@ -841,7 +915,8 @@ fn quasi_static_peaks(
         u.copy_from_slice(&f);
         fac.solve_in_place(faer::MatMut::from_column_major_slice_mut(&mut u, n, 1));
         if refine && u.iter().any(|x| *x != 0.0) {
-            refine = internal.refine_static(&mut fac, &f, &mut u, &mut r) > 1e-14;
+            let first = internal.refine_static(&mut fac, &f, &mut u, &mut r);
+            refine = first > solvers::transient::ASSEMBLED_UP_TO;
         }
         envelopes.record(&u);
         for (mx, p) in max.iter_mut().zip(&probes) {

@@ -139,17 +139,26 @@ impl Basis {
         })
     }
 
+    /// The modes used (the response's; the rest estimate its error).
+    pub(super) fn used(&self) -> usize {
+        self.used
+    }
+
     /// The summary's account of the modes: how many and which were used, the cut-off,
     /// how many the estimate added and the estimate (`error`: the largest relative change
-    /// of a point's peak |uz| or filtered |az| over the cases).
-    pub(super) fn json(&self, error: f64) -> serde_json::Value {
+    /// of a point's peak |uz| or filtered |az| over the cases; with `trains`, the largest
+    /// share of the estimating modes, `solvers::modal_superposition::TruncationEstimate`).
+    pub(super) fn json(&self, error: f64, trains: bool) -> serde_json::Value {
         let hz: Vec<f64> = self
             .omega
             .iter()
             .map(|w| w / std::f64::consts::TAU)
             .collect();
         serde_json::json!({
-            "method": "modal superposition, exact per step, static correction",
+            "method": match trains {
+                false => "modal superposition, exact per step, static correction",
+                true => "modal superposition coupled to the vehicles, generalized-α",
+            },
             "modes": self.used,
             "freq_hz": hz[..self.used],
             "acceleration_cutoff_hz": self.cutoff_hz,

@@ -116,6 +116,54 @@ impl<'a> InternalForces<'a> {
     }
 }
 
+/// The round-off of the assembled products K u and C v on the modes that carry the
+/// response: ε κ, κ = ω²_max/ω²_1 the pencil's spectral condition, with ω²_max estimated
+/// by max_i K_ii/M_ii over the DOFs with mass (a Rayleigh quotient: a lower bound, within
+/// a small factor on beams) and ω²_1 its lowest eigenvalue. (K u)_i = Σ_j K_ij u_j rounds
+/// at ε Σ_j |K_ij||u_j|, a load error of relative size about ε κ on the low modes;
+/// measured on the seed's double beam (docs/time-integration.md) the history's error with
+/// the assembled products was 0.2–0.7 ε κ from 20 to 300 elements per beam. Up to
+/// [`ASSEMBLED_UP_TO`] the loop forms the products with the assembled K and C (the
+/// fastest form); beyond it, the members' forces from their deformations ([`Elementwise`]).
+#[derive(Copy, Clone, Debug, PartialEq)]
+pub struct ProductRoundoff {
+    /// κ (infinite when ω²_1 is not known positive).
+    pub condition: f64,
+}
+
+/// ε κ up to which K u and C v are formed with the assembled matrices: the history keeps
+/// about 7 significant digits there (realistic meshes: 0.5 m elements on 32 m spans give
+/// ε κ ≈ 2e-8); beyond it the forces from deformations keep 11 or more.
+pub const ASSEMBLED_UP_TO: f64 = 1e-7;
+
+impl ProductRoundoff {
+    /// The estimate for stiffness `k` and mass `m` with the pencil's lowest eigenvalue
+    /// `omega2_min` (rad²/s²; `None`: not known).
+    pub fn of(k: &SpMat, m: &SpMat, omega2_min: Option<f64>) -> Self {
+        let top = diagonal(k)
+            .iter()
+            .zip(diagonal(m))
+            .filter(|(_, mi)| *mi > 0.0)
+            .map(|(ki, mi)| ki / mi)
+            .fold(0.0, f64::max);
+        let condition = match omega2_min {
+            Some(w2) if w2 > 0.0 => (top / w2).max(1.0),
+            _ => f64::INFINITY,
+        };
+        Self { condition }
+    }
+
+    /// ε κ: the relative error the assembled products would carry.
+    pub fn loss(&self) -> f64 {
+        f64::EPSILON * self.condition
+    }
+
+    /// Whether the members' forces must come from their deformations.
+    pub fn needs_elementwise(&self) -> bool {
+        self.loss() > ASSEMBLED_UP_TO
+    }
+}
+
 /// The round-off of a step's solve with the effective matrix H and how the loop
 /// answers it. The factor's backward error δH ~ ε|H| perturbs the accelerations by
 /// H⁻¹δH a; on an element whose stiffness βΔt²K_e dwarfs its mass that is a relative

@@ -27,8 +27,8 @@ use stepper::{Parts, Stepper};
 
 pub use fe_core::AlphaParams;
 pub use internal::{
-    Elementwise, InternalForces, SolveRoundoff, MAX_REFINEMENTS, MAX_STATIC_REFINEMENTS,
-    REFINED_TO, REFINE_ABOVE,
+    Elementwise, InternalForces, ProductRoundoff, SolveRoundoff, ASSEMBLED_UP_TO, MAX_REFINEMENTS,
+    MAX_STATIC_REFINEMENTS, REFINED_TO, REFINE_ABOVE,
 };
 
 /// The load vector over the equations at a time.

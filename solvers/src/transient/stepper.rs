@@ -512,12 +512,10 @@ fn subtract_mck(
         let pat = f.k.symbolic();
         let (cp, ri) = (pat.col_ptr(), pat.row_idx());
         let (mv, cv, kv) = (m.val(), f.c.val(), f.k.val());
-        let columns = cp.windows(2).zip(x.iter().zip(v).zip(u));
-        for (range, ((xj, vj), uj)) in columns {
-            let (xj, at) = (s * xj, range[0]..range[1]);
-            let entries = ri[at.clone()].iter().zip(&mv[at.clone()]);
-            for ((&r, mp), (cp, kp)) in entries.zip(cv[at.clone()].iter().zip(&kv[at])) {
-                y[r] -= mp * xj + cp * vj + kp * uj;
+        for j in 0..pat.ncols() {
+            let (xj, vj, uj) = (s * x[j], v[j], u[j]);
+            for p in cp[j]..cp[j + 1] {
+                y[ri[p]] -= mv[p] * xj + cv[p] * vj + kv[p] * uj;
             }
         }
     } else {

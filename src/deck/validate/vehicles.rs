@@ -476,9 +476,6 @@ impl Checker<'_> {
         {
             self.fail(k.key("integrator"), "rigid contacts (the moving-mass simplification) need a dissipative integrator: \"hht\" or \"generalized_alpha\" (Newmark's trapezoidal rule does not damp the constraint forces, which then grow without bound)".into());
         }
-        if integrator == IntegratorSpec::Modal {
-            self.fail(k.key("integrator"), "trains need a direct integrator (newmark, hht or generalized_alpha), not modal superposition".into());
-        }
         let rail = meshes.get(track.rail.as_str());
         let mut placed: Vec<(&str, [(f64, f64); 2])> = Vec::new();
         let mut seen = HashSet::new();

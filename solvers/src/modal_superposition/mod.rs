@@ -8,6 +8,10 @@
 //! Chopra 2012, §12.12) adds K⁻¹f − Σ φ_j p_j/ω_j², the quasi-static part of the
 //! omitted modes.
 
+mod coupled;
+
+pub use coupled::{integrate_modal_coupled, ModalStructure, TruncationEstimate};
+
 use crate::eigen::Modes;
 use crate::transient::{LoadHistory, StepObserver, TimeGrid, TransientError};
 use crate::{SolveError, SymmetricFactor};
