@@ -94,12 +94,15 @@ pub struct TransientResult {
 }
 
 /// How a direct integration answered round-off (issue 26; docs/time-integration.md):
-/// the assembled products' estimate (the members' forces from their deformations where
-/// it exceeds `solvers::transient::ASSEMBLED_UP_TO`) and the solve's.
+/// the assembled products' estimate (the forces from their deformations of the members
+/// whose share exceeds `solvers::transient::ASSEMBLED_UP_TO`, with their count) and the
+/// solve's.
 #[derive(Copy, Clone, Debug, PartialEq)]
 pub struct Roundoff {
     /// The products K u, C v.
     pub products: solvers::transient::ProductRoundoff,
+    /// The members whose forces came from their deformations.
+    pub members: usize,
     /// The step's solve and its refinements.
     pub solve: solvers::transient::SolveRoundoff,
 }
@@ -390,8 +393,22 @@ pub(crate) struct MemberForces {
 
 impl MemberForces {
     /// The model's members with the Rayleigh coefficients (a₀, a₁).
-    pub(crate) fn new(asm: &Assembler, built: &Built, (a0, a1): (f64, f64)) -> Self {
-        let forces = fe_core::DeformationForces::new(&built.model, asm);
+    pub(crate) fn new(asm: &Assembler, built: &Built, a01: (f64, f64)) -> Self {
+        Self::of(
+            fe_core::DeformationForces::new(&built.model, asm),
+            asm,
+            built,
+            a01,
+        )
+    }
+
+    /// The members `forces` holds, with the Rayleigh coefficients (a₀, a₁).
+    pub(crate) fn of(
+        forces: fe_core::DeformationForces,
+        asm: &Assembler,
+        built: &Built,
+        (a0, a1): (f64, f64),
+    ) -> Self {
         let without =
             |coeffs| asm.assemble_without_stiffness_of(&built.model, coeffs, forces.members());
         let (k_rest, c_rest) = (
@@ -408,6 +425,11 @@ impl MemberForces {
             c_rest,
             a1,
         }
+    }
+
+    /// How many members form their forces from their deformations.
+    pub(crate) fn count(&self) -> usize {
+        self.forces.members().len()
     }
 
     /// The time loop's view of them.

@@ -238,11 +238,11 @@ fn transient_entry(tr: &TransientResult, e: &mut Map<String, Value>) {
         e.insert("modal".into(), modal_use(m));
     }
     if let Some(r) = &tr.roundoff {
-        let elementwise = r.products.needs_elementwise();
         e.insert(
             "round_off".into(),
             json!({
-                "products": if elementwise { "members from their deformations" } else { "assembled" },
+                "products": if r.members > 0 { "members from their deformations" } else { "assembled" },
+                "members_from_deformations": r.members,
                 "products_loss_estimate": num(r.products.loss()),
                 "solve_loss_estimate": num(f64::EPSILON * r.solve.ratio),
                 "solve_refinements": r.solve.refinements,

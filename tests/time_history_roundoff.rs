@@ -239,13 +239,16 @@ fn the_loop_keeps_assembled_products_only_where_they_keep_seven_digits() {
         let (s, _) = run(&format!("round_off_{n}"), &short);
         s["analyses"]["forced"]["round_off"].clone()
     };
-    for (n, form, lo, hi) in [
-        (20, "assembled", 1e-11, 1e-9),
-        (100, "assembled", 1e-8, 1e-7),
-        (300, "members from their deformations", 1e-6, 1e-4),
+    // (every one of the 2 × 300 members: an interior element's share, ε (K_e)_ii/M_ii/ω₁²,
+    // is about half the end element's, still above the limit)
+    for (n, form, members, lo, hi) in [
+        (20, "assembled", 0, 1e-11, 1e-9),
+        (100, "assembled", 0, 1e-8, 1e-7),
+        (300, "members from their deformations", 600, 1e-6, 1e-4),
     ] {
         let r = round_off(n);
         assert_eq!(r["products"], form, "{n} elements: {r}");
+        assert_eq!(r["members_from_deformations"], members, "{n} elements: {r}");
         let loss = r["products_loss_estimate"].as_f64().unwrap();
         assert!(lo < loss && loss < hi, "{n} elements: {r}");
     }

@@ -54,6 +54,16 @@ impl DeformationForces {
     /// The model's elements with rigid modes, their equations (from `asm`), their
     /// deformations and K_e.
     pub fn new(model: &Model, asm: &Assembler) -> Self {
+        Self::selected(model, asm, |_, _| true)
+    }
+
+    /// [`DeformationForces::new`] of the elements with rigid modes that `select` takes,
+    /// given each one's equations (`usize::MAX` where eliminated) and K_e (n × n).
+    pub fn selected(
+        model: &Model,
+        asm: &Assembler,
+        mut select: impl FnMut(&[usize], faer::MatRef<'_, f64>) -> bool,
+    ) -> Self {
         let mut f = Self::default();
         let mut ke = [0.0; MAX_LOCAL_DOFS * MAX_LOCAL_DOFS];
         for (ie, e) in model.elements.iter().enumerate() {
@@ -62,6 +72,15 @@ impl DeformationForces {
             else {
                 continue;
             };
+            let k = &mut ke[..n * n];
+            k.fill(0.0);
+            e.stiffness(MatMut::from_column_major_slice_mut(k, n, n));
+            if !select(
+                asm.element_eqs(ie),
+                faer::MatRef::from_column_major_slice(k, n, n),
+            ) {
+                continue;
+            }
             f.members.push(ie);
             let l = relative.len();
             let g = match f.groups.iter().position(|g| (g.n, g.l) == (n, l)) {
@@ -78,9 +97,6 @@ impl DeformationForces {
                 }
             };
             g.eqs.extend_from_slice(asm.element_eqs(ie));
-            let k = &mut ke[..n * n];
-            k.fill(0.0);
-            e.stiffness(MatMut::from_column_major_slice_mut(k, n, n));
             for d in relative {
                 let (rho, arm) = d.arm.unwrap_or((d.reference, 0.0));
                 g.ops.push(Op {

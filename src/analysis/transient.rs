@@ -95,9 +95,10 @@ pub(super) fn run(run: &Run, warnings: &mut Vec<String>) -> Result<Outcome, RunE
     // the members' forces from their deformations only where the assembled products
     // would lose digits (issue 26)
     let products = direct.then(|| product_roundoff(run, &m));
-    let members = products
-        .filter(|p| p.needs_elementwise())
-        .map(|_| super::MemberForces::new(asm, built, (a0, a1)));
+    let members = products.filter(|p| p.needs_elementwise()).map(|p| {
+        let forces = fe_core::DeformationForces::selected(&built.model, asm, p.members_needing(&m));
+        super::MemberForces::of(forces, asm, built, (a0, a1))
+    });
     let sys = System {
         elementwise: members.as_ref().map(|f| f.elementwise()),
         nonlinear: Some(solvers::transient::Nonlinear {
@@ -114,7 +115,11 @@ pub(super) fn run(run: &Run, warnings: &mut Vec<String>) -> Result<Outcome, RunE
     if let Some(products) = products {
         let solve = solvers::transient::SolveRoundoff::of(&sys, params, *dt);
         warnings.extend(crate::diagnostics::solve_roundoff(built, dofs, &solve, *dt));
-        roundoff = Some(super::Roundoff { products, solve });
+        roundoff = Some(super::Roundoff {
+            products,
+            members: members.as_ref().map_or(0, |f| f.count()),
+            solve,
+        });
     }
     let grid = TimeGrid { dt: *dt, steps };
     let frames = watch.series.as_ref().and_then(|s| vehicle_frames(run, s));

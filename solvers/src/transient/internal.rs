@@ -125,10 +125,17 @@ impl<'a> InternalForces<'a> {
 /// the assembled products was 0.2–0.7 ε κ from 20 to 300 elements per beam. Up to
 /// [`ASSEMBLED_UP_TO`] the loop forms the products with the assembled K and C (the
 /// fastest form); beyond it, the members' forces from their deformations ([`Elementwise`]).
+///
+/// The same holds element by element: an element's share of the products rounds at
+/// ε (K_e)_ii/M_ii / ω²_1 on the low modes ([`ProductRoundoff::element_loss`]), so only
+/// the members above the limit (a stiff rail over a slab and a girder, say) need their
+/// forces from deformations, and the rest stay in the assembled products.
 #[derive(Copy, Clone, Debug, PartialEq)]
 pub struct ProductRoundoff {
     /// κ (infinite when ω²_1 is not known positive).
     pub condition: f64,
+    /// ω²_1 (rad²/s²), when known positive.
+    pub omega2_min: Option<f64>,
 }
 
 /// ε κ up to which K u and C v are formed with the assembled matrices: the history keeps
@@ -146,11 +153,36 @@ impl ProductRoundoff {
             .filter(|(_, mi)| *mi > 0.0)
             .map(|(ki, mi)| ki / mi)
             .fold(0.0, f64::max);
-        let condition = match omega2_min {
-            Some(w2) if w2 > 0.0 => (top / w2).max(1.0),
-            _ => f64::INFINITY,
-        };
-        Self { condition }
+        let omega2_min = omega2_min.filter(|w2| *w2 > 0.0);
+        let condition = omega2_min.map_or(f64::INFINITY, |w2| (top / w2).max(1.0));
+        Self {
+            condition,
+            omega2_min,
+        }
+    }
+
+    /// ε r/ω²_1 for an element whose largest (K_e)_ii/M_ii is `ratio` (infinite when ω²_1
+    /// is not known).
+    pub fn element_loss(&self, ratio: f64) -> f64 {
+        self.omega2_min
+            .map_or(f64::INFINITY, |w2| f64::EPSILON * ratio / w2)
+    }
+
+    /// The members whose forces must come from their deformations, as a selection for
+    /// `fe_core::DeformationForces::selected` (an element's equations and K_e): those
+    /// whose largest (K_e)_ii/M_ii over their DOFs with mass (M the assembled mass) has an
+    /// [`ProductRoundoff::element_loss`] above [`ASSEMBLED_UP_TO`].
+    pub fn members_needing(self, m: &SpMat) -> impl FnMut(&[usize], faer::MatRef<'_, f64>) -> bool {
+        let md = diagonal(m);
+        move |eqs, ke| {
+            let ratio = eqs
+                .iter()
+                .enumerate()
+                .filter(|(_, &eq)| eq != usize::MAX && md[eq] > 0.0)
+                .map(|(i, &eq)| ke[(i, i)] / md[eq])
+                .fold(0.0, f64::max);
+            self.element_loss(ratio) > ASSEMBLED_UP_TO
+        }
     }
 
     /// ε κ: the relative error the assembled products would carry.
