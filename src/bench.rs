@@ -316,3 +316,72 @@ pub fn en_sweep(out: &std::path::Path) -> Result<EnSweep, String> {
         seconds,
     })
 }
+
+/// The template of [`batch`]: examples/batch/hslm_template.toml.
+const BATCH_TEMPLATE: &str = include_str!("../examples/batch/hslm_template.toml");
+
+/// `n` single-span simply supported bridges as a `vbi batch` table: spans 10, 11, …,
+/// 50 m in turn, mass 8 t/m + 0.7 t/m per metre of span, f₁ the geometric mean of the
+/// limits of EN 1991-2 Fig. 6.10 (upper 94.76 L^−0.748; lower 80/L to 20 m, 23.58
+/// L^−0.592 beyond) and ζ of Table 6.6 for prestressed concrete (1 % + 0.07 %/m below
+/// 20 m).
+pub fn bridges_csv(n: usize) -> String {
+    let mut text = String::from("name,span_m,mass_kg_m,f1_hz,zeta\n");
+    for k in 0..n {
+        let l = 10.0 + (k % 41) as f64;
+        let upper = 94.76 * l.powf(-0.748);
+        let lower = if l <= 20.0 {
+            80.0 / l
+        } else {
+            23.58 * l.powf(-0.592)
+        };
+        let zeta = 0.01 + 0.0007 * (20.0 - l).max(0.0);
+        text.push_str(&format!(
+            "B{k:04},{l},{},{:.4},{zeta:.5}\n",
+            8000.0 + 700.0 * l,
+            (upper * lower).sqrt()
+        ));
+    }
+    text
+}
+
+/// What [`batch`] measured: the bridges, the table's rows and the wall time (s).
+pub struct BatchTiming {
+    /// Bridges run.
+    pub bridges: usize,
+    /// Rows of the table (bridges × trains × points).
+    pub rows: usize,
+    /// Wall time of the batch (s).
+    pub seconds: f64,
+}
+
+/// Times `vbi batch` of [`bridges_csv`]`(n)` through examples/batch/hslm_template.toml
+/// (10 HSLM-A trains × 55 speeds each by the modal path), the files in `out`.
+pub fn batch(out: &std::path::Path, n: usize) -> Result<BatchTiming, String> {
+    std::fs::create_dir_all(out).map_err(|e| format!("{}: {e}", out.display()))?;
+    let (template, bridges) = (out.join("hslm_template.toml"), out.join("bridges.csv"));
+    let write = |p: &std::path::Path, t: &str| {
+        std::fs::write(p, t).map_err(|e| format!("{}: {e}", p.display()))
+    };
+    write(&template, BATCH_TEMPLATE)?;
+    write(&bridges, &bridges_csv(n))?;
+    let opts = crate::analysis::RunOptions::default();
+    let r = crate::batch::BatchRun {
+        template: &template,
+        bridges: &bridges,
+        out: &out.join("out"),
+        shard: None,
+        opts: &opts,
+    };
+    let t = Instant::now();
+    let o = crate::batch::run(&r)?;
+    let seconds = t.elapsed().as_secs_f64();
+    if o.code != 0 {
+        return Err(format!("the batch failed (exit status {})", o.code));
+    }
+    Ok(BatchTiming {
+        bridges: o.bridges,
+        rows: o.rows.len(),
+        seconds,
+    })
+}

@@ -6,6 +6,7 @@
 //! (`src/main.rs`) is the command-line front end.
 
 pub mod analysis;
+pub mod batch;
 pub mod bench;
 pub mod checkpoint;
 pub mod control;

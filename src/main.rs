@@ -74,6 +74,31 @@ enum Cmd {
         #[arg(required = true)]
         shards: Vec<PathBuf>,
     },
+    /// Run many single-span bridges through one template deck: each row of BRIDGES (CSV:
+    /// name, span_m, mass_kg_m, EI_Nm2 or f1_hz, and optionally zeta and support) sets the
+    /// template's first beam and its section; every bridge runs into OUT/bridges/<name>/
+    /// and one table of their speed sweeps goes to OUT/batch.csv (docs/deck.md, "Batches
+    /// of bridges").
+    Batch {
+        /// The template deck (TOML).
+        template: PathBuf,
+        /// The bridges (CSV, a header naming the columns).
+        bridges: PathBuf,
+        /// Output folder (created if missing).
+        #[arg(long, short)]
+        out: PathBuf,
+        /// Run shard I of N (1-based): every N-th bridge from the I-th; `--merge` joins
+        /// the shards' tables.
+        #[arg(long, value_name = "I/N", value_parser = parse_shard)]
+        shard: Option<(usize, usize)>,
+        /// Instead of running, join the tables of these shards' output folders into
+        /// OUT/batch.csv (the unsharded table, byte for byte).
+        #[arg(long, num_args = 1.., value_name = "DIR")]
+        merge: Vec<PathBuf>,
+        /// Treat the plausibility warnings as errors (as `vbi run --strict`).
+        #[arg(long)]
+        strict: bool,
+    },
     /// Solve a double-beam deck by FE and exactly and compare the frequencies.
     Verify {
         /// The model deck (TOML).
@@ -140,7 +165,19 @@ enum Cmd {
         /// (10 HSLM-A trains × 55 speeds over a 32 m girder).
         #[arg(long)]
         en_sweep: bool,
+        /// Also time a batch of N single-span bridges (`vbi batch`: spans 10–50 m, f1 and
+        /// damping by EN 1991-2) through examples/batch/hslm_template.toml.
+        #[arg(long, value_name = "N", value_parser = clap::value_parser!(u64).range(1..=100_000))]
+        batch: Option<u64>,
     },
+}
+
+/// What `vbi bench` times besides the viaducts.
+struct BenchExtras {
+    /// The EN HSLM check of hslm_32m by modes.
+    en_sweep: bool,
+    /// A batch of this many bridges.
+    batch: Option<usize>,
 }
 
 /// `vbi bench`: the table of [`vbi::bench`] on stdout, and with `en_sweep` the time of
@@ -149,7 +186,7 @@ fn bench(
     spans: &[usize],
     (steps, modes): (usize, usize),
     out: Option<PathBuf>,
-    en_sweep: bool,
+    extras: BenchExtras,
 ) -> ExitCode {
     let out = out.unwrap_or_else(|| std::env::temp_dir().join("vbi-bench"));
     if let Err(e) = std::fs::create_dir_all(&out) {
@@ -183,22 +220,42 @@ fn bench(
         let _ = writeln!(std::io::stderr(), "error: {e}");
         return ExitCode::from(EXIT_IO);
     }
-    if en_sweep {
-        match vbi::bench::en_sweep(&out.join("en_sweep")) {
-            Ok(s) => {
-                let _ = writeln!(
-                    stdout,
-                    "\nEN HSLM check by modes (hslm_32m: 32 m girder, 10 HSLM-A trains, 150–420 km/h): {} cases, {} modes, {:.2} s",
-                    s.cases, s.modes, s.seconds
-                );
-            }
-            Err(e) => {
-                let _ = writeln!(std::io::stderr(), "error: the EN sweep: {e}");
-                return ExitCode::from(EXIT_IO);
-            }
+    match bench_extras(&out, &extras, &mut stdout) {
+        Ok(()) => ExitCode::SUCCESS,
+        Err(e) => {
+            let _ = writeln!(std::io::stderr(), "error: {e}");
+            ExitCode::from(EXIT_IO)
         }
     }
-    ExitCode::SUCCESS
+}
+
+/// The EN sweep and the batch of `vbi bench`, their lines on `stdout`.
+fn bench_extras(
+    out: &std::path::Path,
+    extras: &BenchExtras,
+    stdout: &mut impl Write,
+) -> Result<(), String> {
+    if extras.en_sweep {
+        let s = vbi::bench::en_sweep(&out.join("en_sweep"))
+            .map_err(|e| format!("the EN sweep: {e}"))?;
+        let _ = writeln!(
+            stdout,
+            "\nEN HSLM check by modes (hslm_32m: 32 m girder, 10 HSLM-A trains, 150–420 km/h): {} cases, {} modes, {:.2} s",
+            s.cases, s.modes, s.seconds
+        );
+    }
+    if let Some(n) = extras.batch {
+        let b = vbi::bench::batch(&out.join("batch"), n).map_err(|e| format!("the batch: {e}"))?;
+        let _ = writeln!(
+            stdout,
+            "\nbatch of {} single-span bridges × 10 HSLM-A trains × 55 speeds by modes: {} rows, {:.1} s ({:.3} s a bridge)",
+            b.bridges,
+            b.rows,
+            b.seconds,
+            b.seconds / b.bridges as f64
+        );
+    }
+    Ok(())
 }
 
 use vbi::run::exit::{DECK as EXIT_DECK, IO as EXIT_IO, VERIFY as EXIT_VERIFY};
@@ -299,13 +356,41 @@ fn main() -> ExitCode {
             shard,
         ),
         Cmd::Merge { deck, out, shards } => merge(&deck, &out, &shards),
+        Cmd::Batch {
+            template,
+            bridges,
+            out,
+            shard,
+            merge,
+            strict,
+        } => {
+            let opts = analysis::RunOptions {
+                strict,
+                ..Default::default()
+            };
+            let r = vbi::batch::BatchRun {
+                template: &template,
+                bridges: &bridges,
+                out: &out,
+                shard,
+                opts: &opts,
+            };
+            batch(&r, &merge, cli.quiet)
+        }
         Cmd::Bench {
             spans,
             steps,
             modes,
             out,
             en_sweep,
-        } => bench(&spans, (steps as usize, modes as usize), out, en_sweep),
+            batch,
+        } => {
+            let extras = BenchExtras {
+                en_sweep,
+                batch: batch.map(|n| n as usize),
+            };
+            bench(&spans, (steps as usize, modes as usize), out, extras)
+        }
         Cmd::Verify { deck, out } => verify(&deck, &out),
         Cmd::Schema => {
             let text = serde_json::to_string_pretty(&deck::json_schema()).expect("JSON");
@@ -548,6 +633,51 @@ fn copy_outputs(
         }
     }
     Ok(())
+}
+
+/// `vbi batch`: the bridges through the template ([`vbi::batch::run`]), or the shards'
+/// tables joined ([`vbi::batch::merge`]); a line on what was done, and the exit status
+/// of the last failure.
+fn batch(r: &vbi::batch::BatchRun, shards: &[PathBuf], quiet: bool) -> ExitCode {
+    vbi::interrupt::install();
+    let _lock = match open_out(r.out) {
+        Ok(l) => l,
+        Err(code) => return code,
+    };
+    if !shards.is_empty() {
+        return match vbi::batch::merge(r.bridges, r.out, shards) {
+            Ok(n) => {
+                if !quiet {
+                    println!(
+                        "batch: {n} bridges from {} shards into {}",
+                        shards.len(),
+                        r.out.join("batch.csv").display()
+                    );
+                }
+                ExitCode::SUCCESS
+            }
+            Err(e) => {
+                eprintln!("error: {e}");
+                ExitCode::from(EXIT_IO)
+            }
+        };
+    }
+    match vbi::batch::run(r) {
+        Ok(o) => {
+            let failed = o.rows.iter().filter(|row| !row[row.len() - 1].is_empty());
+            for row in failed.clone() {
+                eprintln!("error: bridge \"{}\": {}", row[0], row[row.len() - 1]);
+            }
+            if !quiet {
+                println!("{}", vbi::batch::described(&o));
+            }
+            ExitCode::from(o.code)
+        }
+        Err(e) => {
+            eprintln!("error: {e}");
+            ExitCode::from(EXIT_DECK)
+        }
+    }
 }
 
 fn merge(deck_path: &std::path::Path, out: &std::path::Path, shards: &[PathBuf]) -> ExitCode {

@@ -132,9 +132,10 @@ fn vbi_bench_prints_its_table_of_sizes_and_timings() {
 }
 
 /// Every subcommand of `vbi`.
-const SUBCOMMANDS: [&str; 10] = [
+const SUBCOMMANDS: [&str; 11] = [
     "run",
     "merge",
+    "batch",
     "verify",
     "plot",
     "check",

@@ -23,4 +23,18 @@ pub mod statics;
 pub mod transient;
 
 pub use error::SolveError;
+
+/// The parallelism of the sparse factorisations ([`SymmetricFactor`]): faer's global
+/// setting as vbi first finds it (rayon on every thread by default). From then on faer's
+/// global setting is `Par::Seq`, so that faer's implicit operations — the dense
+/// decompositions of small models — give the same bits on any thread count and whatever
+/// runs beside them.
+pub fn factor_parallelism() -> faer::Par {
+    static PAR: std::sync::OnceLock<faer::Par> = std::sync::OnceLock::new();
+    *PAR.get_or_init(|| {
+        let configured = faer::get_global_parallelism();
+        faer::set_global_parallelism(faer::Par::Seq);
+        configured
+    })
+}
 pub use linear::{Inertia, SymmetricFactor};

@@ -76,7 +76,7 @@ impl SymmetricFactor {
         let symbolic =
             factorize_symbolic_cholesky(pattern, Side::Lower, Default::default(), params)
                 .map_err(|e| SolveError::LinAlg(format!("{e:?}")))?;
-        let par = faer::get_global_parallelism();
+        let par = crate::factor_parallelism();
         let mem = scratch(&symbolic, par, 1)?;
         Ok(Self {
             values: vec![0.0; symbolic.len_val()],

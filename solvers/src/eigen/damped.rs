@@ -56,7 +56,7 @@ pub fn damped_modes(k: &SpMat, m: &SpMat, c: &SpMat) -> Result<Vec<DampedMode>, 
         )));
     }
     // one thread: the same bits on any thread count (issue 25, D15)
-    let _seq = super::Sequential::hold();
+    super::sequential();
     // Inverted form T = S⁻¹ = [[−K⁻¹C, −K⁻¹M], [I, 0]], eigenvalues μ = 1/λ: the lowest
     // modes dominate, so their absolute error is ε‖T‖ ≈ ε/ω_min instead of ε·ω²_max
     // (the direct S carries M⁻¹K, whose norm ω²_max swamps the low modes: 2e-5 relative

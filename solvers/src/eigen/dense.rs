@@ -18,7 +18,7 @@ use fe_core::SpMat;
 /// Every eigenpair of the dense pencil, then the requested subset.
 pub fn solve(k: &SpMat, m: &SpMat, req: ModeRequest, sigma: f64) -> Result<Modes, SolveError> {
     let n = k.nrows();
-    let _seq = super::Sequential::hold();
+    super::sequential();
     let kd = k.to_dense();
     let md = m.to_dense();
     let Ok(m_llt) = md.llt(Side::Lower) else {

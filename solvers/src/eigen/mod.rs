@@ -246,23 +246,13 @@ fn scaled(a: &SpMat, s: f64) -> SpMat {
     b
 }
 
-/// Holds faer's global parallelism at `Par::Seq` while it lives: the dense decompositions
-/// (small models) then give the same bits on any number of threads (issue 25, D15: the
-/// dense modes changed in their last digits between 1 and 2 threads).
-pub(crate) struct Sequential(faer::Par);
-
-impl Sequential {
-    pub(crate) fn hold() -> Self {
-        let was = faer::get_global_parallelism();
-        faer::set_global_parallelism(faer::Par::Seq);
-        Self(was)
-    }
-}
-
-impl Drop for Sequential {
-    fn drop(&mut self) {
-        faer::set_global_parallelism(self.0);
-    }
+/// Makes sure faer's global parallelism is `Par::Seq` ([`crate::factor_parallelism`]):
+/// the dense decompositions (small models) then give the same bits on any number of
+/// threads (issue 25, D15: the dense modes changed in their last digits between 1 and 2
+/// threads) and beside any other run (a batch's bridges run side by side; a hold that
+/// restored the setting when it ended raced with the others).
+pub(crate) fn sequential() {
+    let _ = crate::factor_parallelism();
 }
 
 /// 1-norm (largest absolute column sum) of a sparse matrix.
