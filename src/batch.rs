@@ -100,7 +100,7 @@ impl Bridge {
 /// `mass_kg_m`, one of `EI_Nm2` and `f1_hz`, optionally `zeta` and `support`; others
 /// are refused), one bridge a row. Errors name the file, line and column.
 pub fn read_bridges(path: &Path) -> Result<Vec<Bridge>, String> {
-    let file = path.display();
+    let file = path.display().to_string();
     let text = crate::files::read_input(path).map_err(|e| format!("{file}: {e}"))?;
     let mut rd = csv::ReaderBuilder::new()
         .trim(csv::Trim::All)
@@ -111,88 +111,16 @@ pub fn read_bridges(path: &Path) -> Result<Vec<Bridge>, String> {
         .iter()
         .map(String::from)
         .collect();
-    let known = [
-        "name",
-        "span_m",
-        "mass_kg_m",
-        "EI_Nm2",
-        "f1_hz",
-        "zeta",
-        "support",
-    ];
-    if let Some(c) = header.iter().find(|c| !known.contains(&c.as_str())) {
-        return Err(format!(
-            "{file}:1: unknown column \"{c}\" (expected {})",
-            known.join(", ")
-        ));
-    }
-    let col = |name: &str| header.iter().position(|c| c == name);
-    for need in ["name", "span_m", "mass_kg_m"] {
-        if col(need).is_none() {
-            return Err(format!("{file}:1: the column \"{need}\" is missing"));
-        }
-    }
-    let stiffness = match (col("EI_Nm2"), col("f1_hz")) {
-        (Some(c), None) => (c, false),
-        (None, Some(c)) => (c, true),
-        _ => {
-            return Err(format!(
-                "{file}:1: expected exactly one of the columns \"EI_Nm2\" and \"f1_hz\""
-            ))
-        }
-    };
+    let columns = Columns::of(&header).map_err(|e| format!("{file}:1: {e}"))?;
     let mut bridges: Vec<Bridge> = Vec::new();
     for (k, rec) in rd.records().enumerate() {
         let line = k + 2;
-        let rec = rec.map_err(|e| format!("{file}:{line}: {e}"))?;
-        let field = |c: usize| rec.get(c).unwrap_or("");
-        let number = |name: &str| -> Result<f64, String> {
-            let text = field(col(name).expect("checked"));
-            match text.parse::<f64>() {
-                Ok(x) if x.is_finite() && x > 0.0 => Ok(x),
-                _ => Err(format!(
-                    "{file}:{line}: column \"{name}\": expected a positive number, found \"{text}\""
-                )),
-            }
-        };
-        let name = field(col("name").expect("checked")).to_string();
-        if let Some(why) = crate::files::plain_name_problem(&name) {
-            return Err(format!("{file}:{line}: column \"name\": {why}"));
+        let at = |e: String| format!("{file}:{line}: {e}");
+        let rec = rec.map_err(|e| at(e.to_string()))?;
+        let b = columns.bridge(&rec, line).map_err(at)?;
+        if bridges.iter().any(|o| o.name == b.name) {
+            return Err(at(format!("bridge \"{}\" is listed twice", b.name)));
         }
-        if bridges.iter().any(|b| b.name == name) {
-            return Err(format!("{file}:{line}: bridge \"{name}\" is listed twice"));
-        }
-        let support = match col("support").map(field).unwrap_or("") {
-            "" | "simply_supported" => Support::SimplySupported,
-            "clamped" => Support::Clamped,
-            other => return Err(format!("{file}:{line}: column \"support\": expected \"simply_supported\" or \"clamped\", found \"{other}\"")),
-        };
-        let zeta = match col("zeta").map(field).unwrap_or("") {
-            "" => None,
-            text => match text.parse::<f64>() {
-                Ok(z) if (0.0..1.0).contains(&z) => Some(z),
-                _ => return Err(format!("{file}:{line}: column \"zeta\": expected a damping ratio in [0, 1), found \"{text}\"")),
-            },
-        };
-        let (span_m, mass_kg_m) = (number("span_m")?, number("mass_kg_m")?);
-        let mut b = Bridge {
-            name,
-            line,
-            span_m,
-            mass_kg_m,
-            ei_nm2: 1.0,
-            zeta,
-            support,
-        };
-        let given = number(&header[stiffness.0])?;
-        b.ei_nm2 = match stiffness.1 {
-            false => given,
-            // f₁ = λ₁²/(2πL²) √(EI/m): EI = m (2π f₁ L²/λ₁²)²
-            true => {
-                let l1 = support.lambdas().0;
-                mass_kg_m * (std::f64::consts::TAU * given * span_m * span_m / (l1 * l1)).powi(2)
-            }
-        };
         bridges.push(b);
     }
     if bridges.is_empty() {
@@ -203,10 +131,154 @@ pub fn read_bridges(path: &Path) -> Result<Vec<Bridge>, String> {
     Ok(bridges)
 }
 
+/// Where the bridges' table holds each quantity: the column of each, and whether the
+/// stiffness column is f₁ (else EI).
+struct Columns<'a> {
+    header: &'a [String],
+    stiffness: usize,
+    by_frequency: bool,
+}
+
+impl<'a> Columns<'a> {
+    /// The columns of `header`, checked.
+    fn of(header: &'a [String]) -> Result<Self, String> {
+        let known = [
+            "name",
+            "span_m",
+            "mass_kg_m",
+            "EI_Nm2",
+            "f1_hz",
+            "zeta",
+            "support",
+        ];
+        if let Some(c) = header.iter().find(|c| !known.contains(&c.as_str())) {
+            return Err(format!(
+                "unknown column \"{c}\" (expected {})",
+                known.join(", ")
+            ));
+        }
+        let col = |name: &str| header.iter().position(|c| c == name);
+        if let Some(need) = ["name", "span_m", "mass_kg_m"]
+            .iter()
+            .find(|n| col(n).is_none())
+        {
+            return Err(format!("the column \"{need}\" is missing"));
+        }
+        let (stiffness, by_frequency) = match (col("EI_Nm2"), col("f1_hz")) {
+            (Some(c), None) => (c, false),
+            (None, Some(c)) => (c, true),
+            _ => return Err("expected exactly one of the columns \"EI_Nm2\" and \"f1_hz\"".into()),
+        };
+        Ok(Self {
+            header,
+            stiffness,
+            by_frequency,
+        })
+    }
+
+    /// The text of column `name` in `rec` ("" where the row has no such column).
+    fn text<'r>(&self, rec: &'r csv::StringRecord, name: &str) -> &'r str {
+        self.header
+            .iter()
+            .position(|c| c == name)
+            .and_then(|c| rec.get(c))
+            .unwrap_or("")
+    }
+
+    /// The positive number of column `name`.
+    fn positive(&self, rec: &csv::StringRecord, name: &str) -> Result<f64, String> {
+        let text = self.text(rec, name);
+        match text.parse::<f64>() {
+            Ok(x) if x.is_finite() && x > 0.0 => Ok(x),
+            _ => Err(format!(
+                "column \"{name}\": expected a positive number, found \"{text}\""
+            )),
+        }
+    }
+
+    /// The bridge of row `rec` (at `line`).
+    fn bridge(&self, rec: &csv::StringRecord, line: usize) -> Result<Bridge, String> {
+        let name = self.text(rec, "name").to_string();
+        if let Some(why) = crate::files::plain_name_problem(&name) {
+            return Err(format!("column \"name\": {why}"));
+        }
+        let support = match self.text(rec, "support") {
+            "" | "simply_supported" => Support::SimplySupported,
+            "clamped" => Support::Clamped,
+            other => return Err(format!("column \"support\": expected \"simply_supported\" or \"clamped\", found \"{other}\"")),
+        };
+        let zeta = match self.text(rec, "zeta") {
+            "" => None,
+            text => match text.parse::<f64>() {
+                Ok(z) if (0.0..1.0).contains(&z) => Some(z),
+                _ => {
+                    return Err(format!(
+                        "column \"zeta\": expected a damping ratio in [0, 1), found \"{text}\""
+                    ))
+                }
+            },
+        };
+        let (span_m, mass_kg_m) = (
+            self.positive(rec, "span_m")?,
+            self.positive(rec, "mass_kg_m")?,
+        );
+        let given = self.positive(rec, &self.header[self.stiffness])?;
+        // f₁ = λ₁²/(2πL²) √(EI/m): EI = m (2π f₁ L²/λ₁²)²
+        let l1 = support.lambdas().0;
+        let ei_nm2 = match self.by_frequency {
+            false => given,
+            true => {
+                mass_kg_m * (std::f64::consts::TAU * given * span_m * span_m / (l1 * l1)).powi(2)
+            }
+        };
+        Ok(Bridge {
+            name,
+            line,
+            span_m,
+            mass_kg_m,
+            ei_nm2,
+            zeta,
+            support,
+        })
+    }
+}
+
 /// The template's text with the bridge's row applied (see the module docs).
 pub fn deck_text(template: &toml::Table, b: &Bridge) -> Result<String, String> {
     use toml::Value;
     let mut t = template.clone();
+    let (beam, length, section) = set_beam(&mut t, b)?;
+    set_section(&mut t, &section, b)?;
+    let analyses = t.get_mut("analysis").and_then(Value::as_array_mut);
+    for a in analyses
+        .into_iter()
+        .flatten()
+        .filter_map(Value::as_table_mut)
+    {
+        scale_points(a, &beam, b.span_m / length);
+        if let Some(zeta) = b.zeta {
+            set_damping(a, zeta, b.frequencies_hz())?;
+        }
+    }
+    let output = t
+        .entry("output")
+        .or_insert_with(|| Value::Table(toml::Table::new()));
+    if let Some(o) = output.as_table_mut() {
+        o.insert("plots".into(), Value::Boolean(false));
+    }
+    Ok(toml::to_string(&t).expect("TOML of a parsed table"))
+}
+
+/// A number of a TOML table (a float, or an integer taken as one).
+fn number(t: &toml::Table, key: &str) -> Option<f64> {
+    t.get(key)
+        .and_then(|v| v.as_float().or(v.as_integer().map(|i| i as f64)))
+}
+
+/// The template's first beam given the bridge's span and supports; returns its name,
+/// the template's length (m) and its section's name.
+fn set_beam(t: &mut toml::Table, b: &Bridge) -> Result<(String, f64, String), String> {
+    use toml::Value;
     let beam = t
         .get_mut("beam")
         .and_then(Value::as_array_mut)
@@ -218,75 +290,55 @@ pub fn deck_text(template: &toml::Table, b: &Bridge) -> Result<String, String> {
             "the template's first beam has `spans`: a batch sets one span (`length`)".into(),
         );
     }
-    let length = beam
-        .get("length")
-        .and_then(|v| v.as_float().or(v.as_integer().map(|i| i as f64)))
-        .ok_or("the template's first beam needs a `length` (m)")?;
-    let beam_name = beam
-        .get("name")
-        .and_then(Value::as_str)
-        .unwrap_or("")
-        .to_string();
+    let length = number(beam, "length").ok_or("the template's first beam needs a `length` (m)")?;
+    let text = |key: &str| beam.get(key).and_then(Value::as_str).map(String::from);
+    let name = text("name").unwrap_or_default();
+    let section = text("section").ok_or("the template's first beam names no section")?;
     beam.insert("length".into(), Value::Float(b.span_m));
     for end in ["start", "end"] {
         beam.insert(end.into(), Value::String(b.support.deck_name().into()));
     }
-    let section = beam
-        .get("section")
-        .and_then(Value::as_str)
-        .ok_or("the template's first beam names no section")?
-        .to_string();
+    Ok((name, length, section))
+}
+
+/// The template's section `section` given the bridge's I = EI/E and A = m/ρ.
+fn set_section(t: &mut toml::Table, section: &str, b: &Bridge) -> Result<(), String> {
+    use toml::Value;
     let s = t
         .get_mut("section")
         .and_then(Value::as_array_mut)
         .and_then(|a| {
             a.iter_mut()
                 .filter_map(Value::as_table_mut)
-                .find(|s| s.get("name").and_then(Value::as_str) == Some(section.as_str()))
+                .find(|s| s.get("name").and_then(Value::as_str) == Some(section))
         })
         .ok_or_else(|| format!("the template has no [[section]] \"{section}\""))?;
-    let get = |s: &toml::Table, key: &str| {
-        s.get(key)
-            .and_then(|v| v.as_float().or(v.as_integer().map(|i| i as f64)))
+    let get = |key: &str| {
+        number(s, key)
             .ok_or_else(|| format!("the template's section \"{section}\" needs a number `{key}`"))
     };
-    let (e, rho) = (get(s, "E")?, get(s, "rho")?);
+    let (e, rho) = (get("E")?, get("rho")?);
     s.insert("I".into(), Value::Float(b.ei_nm2 / e));
     s.insert("A".into(), Value::Float(b.mass_kg_m / rho));
-    let analyses = t.get_mut("analysis").and_then(Value::as_array_mut);
-    for a in analyses
-        .into_iter()
-        .flatten()
-        .filter_map(Value::as_table_mut)
-    {
-        scale_points(a, &beam_name, b.span_m / length);
+    Ok(())
+}
+
+/// Analysis `a`'s Rayleigh damping: ζ at f₁ and f₃ (Hz).
+fn set_damping(a: &mut toml::Table, zeta: f64, (f1, f3): (f64, f64)) -> Result<(), String> {
+    use toml::Value;
+    if a.contains_key("en_damping") {
+        return Err(
+            "the template's analyses take `en_damping`, and the row gives `zeta`: remove one"
+                .into(),
+        );
     }
-    if let Some(zeta) = b.zeta {
-        let (f1, f3) = b.frequencies_hz();
-        let analyses = t.get_mut("analysis").and_then(Value::as_array_mut);
-        for a in analyses
-            .into_iter()
-            .flatten()
-            .filter_map(Value::as_table_mut)
-        {
-            if a.contains_key("en_damping") {
-                return Err("the template's analyses take `en_damping`, and the row gives `zeta`: remove one".into());
-            }
-            let mut r = toml::Table::new();
-            r.insert("f1_hz".into(), Value::Float(f1));
-            r.insert("zeta1".into(), Value::Float(zeta));
-            r.insert("f2_hz".into(), Value::Float(f3));
-            r.insert("zeta2".into(), Value::Float(zeta));
-            a.insert("rayleigh".into(), Value::Table(r));
-        }
-    }
-    let output = t
-        .entry("output")
-        .or_insert_with(|| Value::Table(toml::Table::new()));
-    if let Some(o) = output.as_table_mut() {
-        o.insert("plots".into(), Value::Boolean(false));
-    }
-    Ok(toml::to_string(&t).expect("TOML of a parsed table"))
+    let mut r = toml::Table::new();
+    r.insert("f1_hz".into(), Value::Float(f1));
+    r.insert("zeta1".into(), Value::Float(zeta));
+    r.insert("f2_hz".into(), Value::Float(f3));
+    r.insert("zeta2".into(), Value::Float(zeta));
+    a.insert("rayleigh".into(), Value::Table(r));
+    Ok(())
 }
 
 /// The output points of analysis `a` on the beam `beam` moved with its span: x times
@@ -301,10 +353,7 @@ fn scale_points(a: &mut toml::Table, beam: &str, ratio: f64) {
         if p.get("beam").and_then(toml::Value::as_str) != Some(beam) {
             continue;
         }
-        let x = p
-            .get("x")
-            .and_then(|v| v.as_float().or(v.as_integer().map(|i| i as f64)));
-        if let Some(x) = x {
+        if let Some(x) = number(p, "x") {
             p.insert("x".into(), toml::Value::Float(x * ratio));
         }
     }
