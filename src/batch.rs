@@ -1,5 +1,5 @@
 //! Many bridges through one template deck (`vbi batch`, issue 24, point 3): a table of
-//! single-span bridges (span, mass per metre, EI or f₁, damping, supports) read from a
+//! bridges (span or spans, mass per metre, EI or f₁, damping, supports) read from a
 //! CSV file; each bridge is the template with its first beam and that beam's section
 //! set from its row, run as `vbi run` runs a deck into `OUT/bridges/<name>/`, and the
 //! results of every bridge's speed sweeps gathered into one table, `OUT/batch.csv`: per
@@ -8,15 +8,16 @@
 //! parallel (rayon), each sweep's speeds too; `--shard I/N` runs every N-th bridge and
 //! [`merge`] joins the shards' tables into the unsharded one, byte for byte.
 //!
-//! What a row sets (docs/deck.md, "Batches of bridges"): `span_m` the beam's `length`;
+//! What a row sets (docs/deck.md, "Batches of bridges"): `span_m` the beam's `length`
+//! (or `spans_m`, its `spans`: a girder continuous over simply supported piers);
 //! `mass_kg_m` the section's `A = m/ρ` (ρ the template's); `EI_Nm2` the section's
 //! `I = EI/E`, or `f1_hz` EI from the first bending frequency of the supports,
 //! f₁ = λ₁²/(2πL²) √(EI/m) (λ₁ = π simply supported, 4.730 clamped at both ends; Blevins
 //! 1979, Table 8-1); `support` both ends (`simply_supported`, the default, or `clamped`);
 //! `zeta` every analysis' Rayleigh damping, ζ at f₁ and at f₃ = (λ₃/λ₁)² f₁ (the
 //! template's own damping otherwise: `en_damping` follows the span by itself). Output
-//! points on the bridge keep their place relative to the span (x scaled by L over the
-//! template's length). Plots are left out per bridge.
+//! points on the bridge keep their place relative to its first span (x scaled by that
+//! span over the template's length). Plots are left out per bridge.
 
 use crate::run::{Collected, DeckRun, Outcome};
 use rayon::prelude::*;
@@ -74,8 +75,9 @@ pub struct Bridge {
     pub name: String,
     /// The row's line in the file (1-based, the header is line 1).
     pub line: usize,
-    /// Span L (m).
-    pub span_m: f64,
+    /// The span lengths (m): one for a single span, several for a girder continuous
+    /// over simply supported piers.
+    pub spans_m: Vec<f64>,
     /// Mass per metre m (kg/m).
     pub mass_kg_m: f64,
     /// Bending stiffness EI (N·m²).
@@ -87,18 +89,24 @@ pub struct Bridge {
 }
 
 impl Bridge {
-    /// f₁ and f₃ (Hz) of the beam: λ²/(2πL²) √(EI/m).
+    /// The length of the bridge (m): the sum of its spans.
+    pub fn length_m(&self) -> f64 {
+        self.spans_m.iter().sum()
+    }
+
+    /// f₁ and f₃ (Hz) of a single-span beam: λ²/(2πL²) √(EI/m).
     pub fn frequencies_hz(&self) -> (f64, f64) {
         let (l1, l3) = self.support.lambdas();
-        let scale = (self.ei_nm2 / self.mass_kg_m).sqrt()
-            / (std::f64::consts::TAU * self.span_m * self.span_m);
+        let l = self.length_m();
+        let scale = (self.ei_nm2 / self.mass_kg_m).sqrt() / (std::f64::consts::TAU * l * l);
         (l1 * l1 * scale, l3 * l3 * scale)
     }
 }
 
-/// Reads the bridges' CSV file: a header naming the columns (`name`, `span_m`,
-/// `mass_kg_m`, one of `EI_Nm2` and `f1_hz`, optionally `zeta` and `support`; others
-/// are refused), one bridge a row. Errors name the file, line and column.
+/// Reads the bridges' CSV file: a header naming the columns (`name`, one of `span_m` and
+/// `spans_m`, `mass_kg_m`, one of `EI_Nm2` and `f1_hz`, optionally `zeta` and
+/// `support`; others are refused), one bridge a row. Errors name the file, line and
+/// column.
 pub fn read_bridges(path: &Path) -> Result<Vec<Bridge>, String> {
     let file = path.display().to_string();
     let text = crate::files::read_input(path).map_err(|e| format!("{file}: {e}"))?;
@@ -145,6 +153,7 @@ impl<'a> Columns<'a> {
         let known = [
             "name",
             "span_m",
+            "spans_m",
             "mass_kg_m",
             "EI_Nm2",
             "f1_hz",
@@ -158,11 +167,11 @@ impl<'a> Columns<'a> {
             ));
         }
         let col = |name: &str| header.iter().position(|c| c == name);
-        if let Some(need) = ["name", "span_m", "mass_kg_m"]
-            .iter()
-            .find(|n| col(n).is_none())
-        {
+        if let Some(need) = ["name", "mass_kg_m"].iter().find(|n| col(n).is_none()) {
             return Err(format!("the column \"{need}\" is missing"));
+        }
+        if col("span_m").is_some() == col("spans_m").is_some() {
+            return Err("expected exactly one of the columns \"span_m\" and \"spans_m\"".into());
         }
         let (stiffness, by_frequency) = match (col("EI_Nm2"), col("f1_hz")) {
             (Some(c), None) => (c, false),
@@ -196,6 +205,26 @@ impl<'a> Columns<'a> {
         }
     }
 
+    /// The spans of row `rec`: `span_m`, or `spans_m` as lengths separated by `;` or
+    /// spaces (each positive).
+    fn spans(&self, rec: &csv::StringRecord) -> Result<Vec<f64>, String> {
+        if self.header.iter().any(|c| c == "span_m") {
+            return Ok(vec![self.positive(rec, "span_m")?]);
+        }
+        let text = self.text(rec, "spans_m");
+        let spans: Option<Vec<f64>> = text
+            .split([';', ' '])
+            .filter(|p| !p.is_empty())
+            .map(|p| p.parse::<f64>().ok().filter(|x| x.is_finite() && *x > 0.0))
+            .collect();
+        match spans {
+            Some(s) if !s.is_empty() => Ok(s),
+            _ => Err(format!(
+                "column \"spans_m\": expected span lengths (m) separated by ';', found \"{text}\""
+            )),
+        }
+    }
+
     /// The bridge of row `rec` (at `line`).
     fn bridge(&self, rec: &csv::StringRecord, line: usize) -> Result<Bridge, String> {
         let name = self.text(rec, "name").to_string();
@@ -218,23 +247,28 @@ impl<'a> Columns<'a> {
                 }
             },
         };
-        let (span_m, mass_kg_m) = (
-            self.positive(rec, "span_m")?,
-            self.positive(rec, "mass_kg_m")?,
-        );
+        let spans_m = self.spans(rec)?;
+        if spans_m.len() > 1 && (self.by_frequency || zeta.is_some()) {
+            return Err("a continuous bridge (several spans) needs `EI_Nm2`, and its damping from the template (`en_damping` follows the model's f1 and f3): f1_hz and zeta assume one span".into());
+        }
+        if spans_m.len() > 1 && support == Support::Clamped {
+            return Err(
+                "column \"support\": a continuous bridge is simply supported at its ends and piers"
+                    .into(),
+            );
+        }
+        let mass_kg_m = self.positive(rec, "mass_kg_m")?;
         let given = self.positive(rec, &self.header[self.stiffness])?;
         // f₁ = λ₁²/(2πL²) √(EI/m): EI = m (2π f₁ L²/λ₁²)²
-        let l1 = support.lambdas().0;
+        let (l1, l) = (support.lambdas().0, spans_m[0]);
         let ei_nm2 = match self.by_frequency {
             false => given,
-            true => {
-                mass_kg_m * (std::f64::consts::TAU * given * span_m * span_m / (l1 * l1)).powi(2)
-            }
+            true => mass_kg_m * (std::f64::consts::TAU * given * l * l / (l1 * l1)).powi(2),
         };
         Ok(Bridge {
             name,
             line,
-            span_m,
+            spans_m,
             mass_kg_m,
             ei_nm2,
             zeta,
@@ -255,7 +289,7 @@ pub fn deck_text(template: &toml::Table, b: &Bridge) -> Result<String, String> {
         .flatten()
         .filter_map(Value::as_table_mut)
     {
-        scale_points(a, &beam, b.span_m / length);
+        scale_points(a, &beam, b.spans_m[0] / length);
         if let Some(zeta) = b.zeta {
             set_damping(a, zeta, b.frequencies_hz())?;
         }
@@ -294,7 +328,17 @@ fn set_beam(t: &mut toml::Table, b: &Bridge) -> Result<(String, f64, String), St
     let text = |key: &str| beam.get(key).and_then(Value::as_str).map(String::from);
     let name = text("name").unwrap_or_default();
     let section = text("section").ok_or("the template's first beam names no section")?;
-    beam.insert("length".into(), Value::Float(b.span_m));
+    match b.spans_m.as_slice() {
+        [one] => {
+            beam.insert("length".into(), Value::Float(*one));
+        }
+        several => {
+            beam.remove("length");
+            let spans = several.iter().map(|l| Value::Float(*l)).collect();
+            beam.insert("spans".into(), Value::Array(spans));
+            beam.insert("supports".into(), Value::String("simply_supported".into()));
+        }
+    }
     for end in ["start", "end"] {
         beam.insert(end.into(), Value::String(b.support.deck_name().into()));
     }
@@ -341,8 +385,8 @@ fn set_damping(a: &mut toml::Table, zeta: f64, (f1, f3): (f64, f64)) -> Result<(
     Ok(())
 }
 
-/// The output points of analysis `a` on the beam `beam` moved with its span: x times
-/// `ratio` (a point at the template's midspan stays at midspan).
+/// The output points of analysis `a` on the beam `beam` moved with its (first) span: x
+/// times `ratio` (a point at the template's midspan stays at the first span's middle).
 fn scale_points(a: &mut toml::Table, beam: &str, ratio: f64) {
     let points = a.get_mut("points").and_then(toml::Value::as_array_mut);
     for p in points

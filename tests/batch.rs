@@ -175,6 +175,7 @@ fn a_bad_bridge_table_is_refused_with_its_line_and_column() {
     for (table, expected) in [
         ("name,span_m,mass_kg_m\nB1,20,18000\n", "expected exactly one of the columns \"EI_Nm2\" and \"f1_hz\""),
         ("name,span_m,f1_hz\nB1,20,7.5\n", "bridges.csv:1: the column \"mass_kg_m\" is missing"),
+        ("name,mass_kg_m,f1_hz\nB1,18000,7.5\n", "bridges.csv:1: expected exactly one of the columns \"span_m\" and \"spans_m\""),
         ("name,span_m,mass_kg_m,f1_hz,colour\nB1,20,18000,7.5,red\n", "bridges.csv:1: unknown column \"colour\""),
         ("name,span_m,mass_kg_m,f1_hz\nB1,20,18000,7.5\nB2,-3,18000,7.5\n", "bridges.csv:3: column \"span_m\": expected a positive number, found \"-3\""),
         ("name,span_m,mass_kg_m,f1_hz\nB1,20,18000,7.5\nB1,25,18000,7.5\n", "bridges.csv:3: bridge \"B1\" is listed twice"),
@@ -202,6 +203,40 @@ fn a_bad_bridge_table_is_refused_with_its_line_and_column() {
     assert!(
         err.contains("bridge \"B1\"")
             && err.contains("take `en_damping`, and the row gives `zeta`"),
+        "{err}"
+    );
+}
+
+#[test]
+fn a_continuous_bridge_of_two_equal_spans_has_the_single_span_frequency() {
+    // two equal spans continuous over a simply supported pier: the lowest mode is each
+    // span's simply supported one, antisymmetric about the pier (Blevins 1979, Table
+    // 8-1 and §8.3): f1 = π/(2L²) √(EI/m), L = 25 m, EI = 2e11 N·m², m = 20 t/m
+    let (t, b) = inputs(
+        "batch_spans",
+        "name,spans_m,mass_kg_m,EI_Nm2\nC2,25;25,20000,2e11\n",
+    );
+    let out = t.parent().unwrap().join("out");
+    let (code, _, err) = batch(&t, &b, &out, &[]);
+    assert_eq!(code, 0, "{err}");
+    let table = history_text(&out.join("batch.csv"));
+    let exact = std::f64::consts::PI / (2.0 * 25.0f64.powi(2)) * (2e11f64 / 20000.0).sqrt();
+    for r in &table {
+        let fe: f64 = r["f1_hz"].parse().unwrap();
+        assert!((fe - exact).abs() < 1e-6 * exact, "{fe} vs {exact}");
+        // the template's midspan point is now the first span's middle
+        let uz: f64 = r["uz_abs_max_m"].parse().unwrap();
+        assert!(uz > 0.0, "{r:?}");
+    }
+    // f1_hz or zeta with several spans is refused by the row
+    let (t, b) = inputs(
+        "batch_spans_bad",
+        "name,spans_m,mass_kg_m,f1_hz\nC2,25;25,20000,5\n",
+    );
+    let (code, _, err) = batch(&t, &b, &t.parent().unwrap().join("out"), &[]);
+    assert_ne!(code, 0);
+    assert!(
+        err.contains("bridges.csv:2: a continuous bridge (several spans) needs `EI_Nm2`"),
         "{err}"
     );
 }
