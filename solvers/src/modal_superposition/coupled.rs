@@ -110,7 +110,12 @@ struct ModalRun<'a> {
     coupled: usize,
     /// max_t ‖q‖ and ‖q̈‖ of the coupled and of the estimating modes: [q_U, q_E, q̈_U, q̈_E].
     largest: [f64; 4],
-    /// The contacts: rows R (contacts × modes), w₀, S, P.
+    /// The contacts' rows, w₀, S and P.
+    contacts: ModalContacts,
+}
+
+/// The contacts of a modal run: the rows R (contacts × modes), w₀, S and P.
+struct ModalContacts {
     rows: Mat<f64>,
     w0: Vec<f64>,
     s: Mat<f64>,
@@ -179,44 +184,13 @@ impl<'a> ModalRun<'a> {
             a: zeros(n),
             coupled: st.coupled,
             largest: [0.0; 4],
-            rows: Mat::zeros(nc, nm),
-            w0: zeros(nc),
-            s: Mat::zeros(nc, nc),
-            forces: zeros(nc),
+            contacts: ModalContacts {
+                rows: Mat::zeros(nc, nm),
+                w0: zeros(nc),
+                s: Mat::zeros(nc, nc),
+                forces: zeros(nc),
+            },
         })
-    }
-
-    /// The contacts' rows r_c = N_c Φ at time t.
-    fn rows_at(&mut self, cp: &dyn PointCoupling, t: f64) {
-        for c in 0..self.rows.nrows() {
-            let site: Site = cp.site(c, t);
-            for j in 0..self.rows.ncols() {
-                self.rows[(c, j)] = site.entries().map(|(e, w)| w * self.phi[(e, j)]).sum();
-            }
-        }
-    }
-
-    /// w₀_c = r_c x and S_cd = Σ_j r_cj r_dj g_j (symmetric) over the coupled modes.
-    fn flexibility(&mut self, x: &[f64], g: &[f64]) {
-        let (nc, nm) = (self.rows.nrows(), self.coupled);
-        let rows = &self.rows;
-        for c in 0..nc {
-            self.w0[c] = (0..nm).map(|j| rows[(c, j)] * x[j]).sum();
-            for d in c..nc {
-                let v = (0..nm).map(|j| rows[(c, j)] * rows[(d, j)] * g[j]).sum();
-                self.s[(c, d)] = v;
-                self.s[(d, c)] = v;
-            }
-        }
-    }
-
-    /// `out_j −= Σ_c r_cj P_c`: the contact loads in modal space.
-    fn subtract_contacts(rows: &Mat<f64>, forces: &[f64], out: &mut [f64]) {
-        for (c, pc) in forces.iter().enumerate() {
-            for (j, o) in out.iter_mut().enumerate() {
-                *o -= rows[(c, j)] * pc;
-            }
-        }
     }
 
     /// The static equilibrium at t = 0 of the retained modes with the subsystem under
@@ -229,7 +203,7 @@ impl<'a> ModalRun<'a> {
     ) -> Result<(), TransientError> {
         loads.load_into(0.0, &mut self.f);
         project(self.phi, &self.f, &mut self.load_old);
-        self.rows_at(cp, 0.0);
+        self.contacts.rows_at(cp, self.phi, 0.0);
         let compliance: Vec<f64> = self.k.iter().map(|k| 1.0 / k).collect();
         let q: Vec<f64> = self
             .load_old
@@ -237,11 +211,12 @@ impl<'a> ModalRun<'a> {
             .zip(&compliance)
             .map(|(l, g)| l * g)
             .collect();
-        self.flexibility(&q, &compliance);
-        cp.equilibrate(&self.w0, self.s.as_ref(), &mut self.forces)
+        let k = &mut self.contacts;
+        k.flexibility(self.coupled, &q, &compliance);
+        cp.equilibrate(&k.w0, k.s.as_ref(), &mut k.forces)
             .map_err(SolveError::BadRequest)?;
         let mut net = self.load_old.clone();
-        Self::subtract_contacts(&self.rows, &self.forces, &mut net);
+        self.contacts.subtract_from(&mut net);
         for j in 0..self.q.len() {
             self.q[j] = net[j] * compliance[j];
             self.qdd[j] = net[j] - self.k[j] * self.q[j];
@@ -271,22 +246,21 @@ impl<'a> ModalRun<'a> {
             self.rhs[j] =
                 load - p.alpha_m * self.qdd[j] - self.c[j] * self.qd_f[j] - self.k[j] * self.q_f[j];
         }
-        self.rows_at(cp, t_f);
+        self.contacts.rows_at(cp, self.phi, t_f);
         // the free state at the balance point, q̃_f + κ h⁻¹ rhs, into q_f
         for j in 0..self.q.len() {
             self.q_f[j] += self.g[j] * self.rhs[j];
         }
-        let (free, g) = (std::mem::take(&mut self.q_f), std::mem::take(&mut self.g));
-        self.flexibility(&free, &g);
-        (self.q_f, self.g) = (free, g);
+        let k = &mut self.contacts;
+        k.flexibility(self.coupled, &self.q_f, &self.g);
         let coupling = |m: String| TransientError::Coupling {
             step,
             time: t,
             message: m,
         };
-        cp.try_step(step, t_f, &self.w0, self.s.as_ref(), &mut self.forces)
+        cp.try_step(step, t_f, &k.w0, k.s.as_ref(), &mut k.forces)
             .map_err(coupling)?;
-        Self::subtract_contacts(&self.rows, &self.forces, &mut self.rhs);
+        k.subtract_from(&mut self.rhs);
         for j in 0..self.q.len() {
             let a1 = self.rhs[j] / self.h[j];
             let (du, dv) = p.increments(dt, (self.qd[j], self.qdd[j], a1));
@@ -349,6 +323,43 @@ impl<'a> ModalRun<'a> {
                 time: t,
                 message,
             })
+    }
+}
+
+impl ModalContacts {
+    /// The rows r_c = N_c Φ at time t.
+    fn rows_at(&mut self, cp: &dyn PointCoupling, phi: MatRef<'_, f64>, t: f64) {
+        for c in 0..self.rows.nrows() {
+            let site: Site = cp.site(c, t);
+            for j in 0..self.rows.ncols() {
+                self.rows[(c, j)] = site.entries().map(|(e, w)| w * phi[(e, j)]).sum();
+            }
+        }
+    }
+
+    /// w₀_c = r_c x and S_cd = Σ_j r_cj r_dj g_j (symmetric) over the first `coupled`
+    /// modes.
+    fn flexibility(&mut self, coupled: usize, x: &[f64], g: &[f64]) {
+        let rows = &self.rows;
+        for c in 0..rows.nrows() {
+            self.w0[c] = (0..coupled).map(|j| rows[(c, j)] * x[j]).sum();
+            for d in c..rows.nrows() {
+                let v = (0..coupled)
+                    .map(|j| rows[(c, j)] * rows[(d, j)] * g[j])
+                    .sum();
+                self.s[(c, d)] = v;
+                self.s[(d, c)] = v;
+            }
+        }
+    }
+
+    /// `out_j −= Σ_c r_cj P_c`: the contact loads in modal space.
+    fn subtract_from(&self, out: &mut [f64]) {
+        for (c, pc) in self.forces.iter().enumerate() {
+            for (j, o) in out.iter_mut().enumerate() {
+                *o -= self.rows[(c, j)] * pc;
+            }
+        }
     }
 }
 
