@@ -102,9 +102,7 @@ impl DeckLoads {
             .map(|(loads, g)| {
                 let mut f = vec![0.0; n];
                 for l in loads {
-                    if let Some(e) = dofs.eq(l.dof) {
-                        f[e] += l.value;
-                    }
+                    dofs.add_force(&mut f, l.dof, l.value);
                 }
                 (f, g.clone())
             })

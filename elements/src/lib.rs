@@ -4,6 +4,8 @@
 //!   (interdependent interpolation, [`Bending`]), consistent or lumped (HRZ) mass.
 //! * [`Beam3d`]: 2-node spatial beam (axial, torsion, bending in both planes) along x,
 //!   each bending plane Euler–Bernoulli or Timoshenko.
+//! * [`Frame3d`]: the spatial beam in any direction (local axes from an orientation
+//!   vector, [`Axes`]), with end releases ([`Releases`]) and a plane (x–z) form.
 //! * [`LineShape`] and [`LineElement`]: how a beam element answers for its
 //!   interpolation, consistent loads and section forces (loads, probes, wheels, layers
 //!   and output ask it rather than calling shape functions themselves).
@@ -21,6 +23,7 @@
 pub mod beam2d;
 pub mod beam3d;
 pub mod bending;
+pub mod frame;
 pub mod hermite;
 pub mod layer;
 pub mod line;
@@ -31,6 +34,7 @@ pub mod spring_damper;
 pub use beam2d::{Beam2d, MassKind};
 pub use beam3d::{Beam3d, Section3d};
 pub use bending::{Bending, Shear};
+pub use frame::{Axes, AxesError, Frame3d, Releases};
 pub use layer::{ElasticLayer, LayerAction, LayerHandle, LayerOverlap};
 pub use line::{LineElement, LineShape, Plane};
 pub use point_mass::PointMass;

@@ -1,9 +1,11 @@
-//! A concentrated mass at a node: M = diag(m, J) on [Uz, Ry] (kg, kg·m²).
+//! A concentrated mass at a node: M = diag(m, J) on [Uz, Ry] (kg, kg·m²), or in space
+//! diag(m, m, m, J_x, J_y, J_z) on [Ux, Uy, Uz, Rx, Ry, Rz] (rotations with a zero
+//! inertia left out).
 
 use faer::MatMut;
 use fe_core::{Dof, Element, NodeDof, NodeId};
 
-/// A point mass with optional rotary inertia about y.
+/// A point mass with optional rotary inertia.
 #[derive(Clone, Debug)]
 pub struct PointMass {
     dofs: Vec<NodeDof>,
@@ -11,19 +13,42 @@ pub struct PointMass {
     pub mass: f64,
     /// Rotary inertia about y (kg·m²); 0 means the element does not touch `Ry`.
     pub inertia: f64,
+    /// The diagonal of M in the order of the DOFs (kg, kg·m²).
+    diagonal: Vec<f64>,
 }
 
 impl PointMass {
     /// A mass `mass` (kg) with rotary inertia `inertia` (kg·m²) at `node`.
     pub fn new(node: NodeId, mass: f64, inertia: f64) -> Self {
         let mut dofs = vec![NodeDof::new(node, Dof::Uz)];
+        let mut diagonal = vec![mass];
         if inertia > 0.0 {
             dofs.push(NodeDof::new(node, Dof::Ry));
+            diagonal.push(inertia);
         }
         Self {
             dofs,
             mass,
             inertia,
+            diagonal,
+        }
+    }
+
+    /// A mass in space: `mass` (kg) on the three translations and the rotary inertias
+    /// `[J_x, J_y, J_z]` (kg·m²) on the rotations that have one.
+    pub fn spatial(node: NodeId, mass: f64, inertia: [f64; 3]) -> Self {
+        let mut terms: Vec<(Dof, f64)> = [Dof::Ux, Dof::Uy, Dof::Uz].map(|d| (d, mass)).to_vec();
+        terms.extend(
+            [Dof::Rx, Dof::Ry, Dof::Rz]
+                .into_iter()
+                .zip(inertia)
+                .filter(|(_, j)| *j > 0.0),
+        );
+        Self {
+            dofs: terms.iter().map(|(d, _)| NodeDof::new(node, *d)).collect(),
+            mass,
+            inertia: inertia[1],
+            diagonal: terms.iter().map(|(_, v)| *v).collect(),
         }
     }
 }
@@ -40,9 +65,8 @@ impl Element for PointMass {
     fn stiffness(&self, _out: MatMut<'_, f64>) {}
 
     fn mass(&self, mut out: MatMut<'_, f64>) {
-        out[(0, 0)] = self.mass;
-        if self.dofs.len() == 2 {
-            out[(1, 1)] = self.inertia;
+        for (i, v) in self.diagonal.iter().enumerate() {
+            out[(i, i)] = *v;
         }
     }
 }

@@ -356,16 +356,15 @@ impl Assembler {
     }
 
     /// The global load vector of the model's nodal loads (loads on fixed DOFs are reactions
-    /// and dropped; loads on DOFs that no element uses are an error).
+    /// and dropped; a load on a slave goes to its masters; loads on DOFs that no element
+    /// uses are an error).
     pub fn load_vector(&self, model: &Model, dofs: &DofMap) -> Result<Vec<f64>, FeError> {
         let mut f = vec![0.0; self.n_eq()];
         for l in &model.loads {
             if !dofs.is_used(l.dof) {
                 return Err(FeError::UnusedDof(l.dof));
             }
-            if let Some(e) = dofs.eq(l.dof) {
-                f[e] += l.value;
-            }
+            dofs.add_force(&mut f, l.dof, l.value);
         }
         Ok(f)
     }

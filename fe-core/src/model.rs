@@ -33,6 +33,9 @@ pub struct Model {
     pub fixed: Vec<NodeDof>,
     /// Nodal loads (distributed loads arrive here as consistent nodal loads).
     pub loads: Vec<NodalLoad>,
+    /// Linear constraints u_s = Σ c u_m, eliminated exactly ([`crate::constraint`]);
+    /// after [`crate::constraint::apply`], each slave over retained DOFs only.
+    pub constraints: Vec<crate::constraint::Constraint>,
 }
 
 impl Model {
