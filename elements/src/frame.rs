@@ -167,16 +167,24 @@ impl Frame3d {
     }
 
     /// The plane member (x–z plane, DOFs [u_x, u_z, r_y] per node); `None` when the
-    /// member's local y is not ±global y.
+    /// member's local y is not ±global y (within 10⁻⁹). The axes are made exactly
+    /// in-plane: e₂ = ±y, e₁ without its y part, e₃ = e₁ × e₂.
     pub fn plane(
         ends: [NodeId; 2],
         axes: Axes,
         section: Section3d,
         mass: MassKind,
     ) -> Option<Self> {
-        if axes.e[1][1].abs() != 1.0 {
+        let y = axes.e[1][1];
+        if (y.abs() - 1.0).abs() > 1e-9 {
             return None;
         }
+        let (e1, _) = unit([axes.e[0][0], 0.0, axes.e[0][2]]);
+        let e2 = [0.0, y.signum(), 0.0];
+        let axes = Axes {
+            e: [e1, e2, cross(e1, e2)],
+            length: axes.length,
+        };
         let mut f = Self::new(ends, axes, section, mass);
         f.dofs = (0..12)
             .filter(|i| PLANE.contains(&(i % 6)))

@@ -37,17 +37,26 @@ impl PointMass {
     /// A mass in space: `mass` (kg) on the three translations and the rotary inertias
     /// `[J_x, J_y, J_z]` (kg·m²) on the rotations that have one.
     pub fn spatial(node: NodeId, mass: f64, inertia: [f64; 3]) -> Self {
-        let mut terms: Vec<(Dof, f64)> = [Dof::Ux, Dof::Uy, Dof::Uz].map(|d| (d, mass)).to_vec();
-        terms.extend(
-            [Dof::Rx, Dof::Ry, Dof::Rz]
-                .into_iter()
-                .zip(inertia)
-                .filter(|(_, j)| *j > 0.0),
-        );
+        let translations = [Dof::Ux, Dof::Uy, Dof::Uz].map(|d| (d, mass));
+        let rotations = [Dof::Rx, Dof::Ry, Dof::Rz].into_iter().zip(inertia);
+        Self::on(node, mass, translations.into_iter().chain(rotations))
+    }
+
+    /// A mass of a plane frame: `mass` (kg) on u_x and u_z, the inertia J_y (kg·m²) on
+    /// r_y when it has one.
+    pub fn plane_frame(node: NodeId, mass: f64, inertia: f64) -> Self {
+        let terms = [(Dof::Ux, mass), (Dof::Uz, mass), (Dof::Ry, inertia)];
+        Self::on(node, mass, terms.into_iter())
+    }
+
+    /// The diagonal mass of the given (DOF, value) terms, those with a value > 0.
+    fn on(node: NodeId, mass: f64, terms: impl Iterator<Item = (Dof, f64)>) -> Self {
+        let terms: Vec<(Dof, f64)> = terms.filter(|(_, v)| *v > 0.0).collect();
+        let inertia = terms.iter().find(|t| t.0 == Dof::Ry).map_or(0.0, |t| t.1);
         Self {
             dofs: terms.iter().map(|(d, _)| NodeDof::new(node, *d)).collect(),
             mass,
-            inertia: inertia[1],
+            inertia,
             diagonal: terms.iter().map(|(_, v)| *v).collect(),
         }
     }

@@ -188,26 +188,9 @@ impl From<ConstraintError> for FeError {
 /// that touch a slave (module docs). `model.constraints` then holds the resolved ones,
 /// which [`crate::DofMap::build`] reads. Idempotent: a model applied twice is unchanged.
 pub fn apply(model: &mut Model) -> Result<(), ConstraintError> {
-    let mut by_slave: HashMap<NodeDof, usize> = HashMap::new();
-    for (i, c) in model.constraints.iter().enumerate() {
-        if let Some(&j) = by_slave.get(&c.slave) {
-            let o = &model.constraints;
-            return Err(ConstraintError::SlaveTwice(c.slave, o[j].origin, c.origin));
-        }
-        by_slave.insert(c.slave, i);
-    }
     let fixed: std::collections::HashSet<NodeDof> = model.fixed.iter().copied().collect();
-    if let Some(c) = model.constraints.iter().find(|c| fixed.contains(&c.slave)) {
-        return Err(ConstraintError::SlaveHeld(c.slave, c.origin));
-    }
-    // a slave that no element uses constrains nothing (a rigid link's out-of-plane rows
-    // in a plane model)
-    let used: std::collections::HashSet<NodeDof> = model
-        .elements
-        .iter()
-        .flat_map(|e| e.dofs().iter().copied())
-        .collect();
-    model.constraints.retain(|c| used.contains(&c.slave));
+    check(&model.constraints, &fixed)?;
+    let by_slave = slaves_of(&model.constraints)?;
     let mut resolved: Vec<Option<Vec<(NodeDof, f64)>>> = vec![None; model.constraints.len()];
     for i in 0..model.constraints.len() {
         resolve(
@@ -221,6 +204,14 @@ pub fn apply(model: &mut Model) -> Result<(), ConstraintError> {
     for (c, r) in model.constraints.iter_mut().zip(resolved) {
         c.masters = r.expect("every constraint resolved");
     }
+    // a slave that no element uses constrains nothing (a rigid link's out-of-plane rows
+    // in a plane model)
+    let used: std::collections::HashSet<NodeDof> = model
+        .elements
+        .iter()
+        .flat_map(|e| e.dofs().iter().copied())
+        .collect();
+    model.constraints.retain(|c| used.contains(&c.slave));
     let slaves: HashMap<NodeDof, &[(NodeDof, f64)]> = model
         .constraints
         .iter()
@@ -239,6 +230,36 @@ pub fn apply(model: &mut Model) -> Result<(), ConstraintError> {
         }
     }
     Ok(())
+}
+
+/// Checks a set of constraints against each other and the `fixed` DOFs: no DOF the slave
+/// of two, no slave held, no cycle.
+pub fn check(
+    constraints: &[Constraint],
+    fixed: &std::collections::HashSet<NodeDof>,
+) -> Result<(), ConstraintError> {
+    let by_slave = slaves_of(constraints)?;
+    if let Some(c) = constraints.iter().find(|c| fixed.contains(&c.slave)) {
+        return Err(ConstraintError::SlaveHeld(c.slave, c.origin));
+    }
+    let mut resolved = vec![None; constraints.len()];
+    for i in 0..constraints.len() {
+        resolve(constraints, &by_slave, i, &mut resolved, &mut Vec::new())?;
+    }
+    Ok(())
+}
+
+/// The constraint of each slave; a DOF that is the slave of two is an error.
+fn slaves_of(constraints: &[Constraint]) -> Result<HashMap<NodeDof, usize>, ConstraintError> {
+    let mut by_slave: HashMap<NodeDof, usize> = HashMap::new();
+    for (i, c) in constraints.iter().enumerate() {
+        if let Some(&j) = by_slave.get(&c.slave) {
+            let o = &constraints[j];
+            return Err(ConstraintError::SlaveTwice(c.slave, o.origin, c.origin));
+        }
+        by_slave.insert(c.slave, i);
+    }
+    Ok(by_slave)
 }
 
 /// The masters of constraint `i` over retained DOFs, substituting masters that are

@@ -11,6 +11,12 @@ use fe_core::{Dof, Model, NodalLoad, NodeDof, NodeId};
 use meshes::{LayeredMesh, LineMesh};
 use std::collections::BTreeMap;
 
+mod frames;
+pub use frames::FrameInfo;
+pub(in crate::deck) use frames::{
+    constraints as deck_constraints, explain as explain_constraint, held,
+};
+
 /// Where a deck beam lives in the model.
 #[derive(Clone, Debug)]
 pub struct BeamInfo {
@@ -77,6 +83,29 @@ pub fn section_3d(sec: &Section, [vertical, lateral]: [Bending; 2], mpl: f64) ->
     }
 }
 
+/// A member's bending planes, mass per length (kg/m) and spatial constants from its
+/// validated section: EI = `EI` or E·I, m = `m` or ρA ([`bending_planes`],
+/// [`section_3d`]).
+fn member_section(sec: &Section, theory: Theory) -> ([Bending; 2], f64, Section3d) {
+    let ei = sec
+        .ei
+        .unwrap_or_else(|| sec.e.unwrap_or(0.0) * sec.i.unwrap_or(0.0));
+    let mpl = sec
+        .m
+        .unwrap_or_else(|| sec.rho.unwrap_or(0.0) * sec.a.unwrap_or(0.0));
+    let planes = bending_planes(sec, theory, ei);
+    (planes, mpl, section_3d(sec, planes, mpl))
+}
+
+/// The element mass formulation of a deck's `mass` key.
+fn mass_kind(m: MassSpec) -> MassKind {
+    match m {
+        MassSpec::Consistent => MassKind::Consistent,
+        MassSpec::Lumped => MassKind::Lumped,
+        MassSpec::Translational => MassKind::Translational,
+    }
+}
+
 /// A model built from a deck.
 #[derive(Debug)]
 pub struct Built {
@@ -85,6 +114,10 @@ pub struct Built {
     pub model: Model,
     /// The deck's beams, in deck order.
     pub beams: Vec<BeamInfo>,
+    /// The deck's frame lines, in deck order.
+    pub frames: Vec<FrameInfo>,
+    /// The model node of each deck `[[node]]`, in deck order.
+    pub named: Vec<NodeId>,
     /// The same loads grouped by deck load with their time functions (transients).
     pub load_groups: Vec<(Vec<NodalLoad>, TimeFunction)>,
     /// Each layer's nominal (k, c) after the analysis' overrides (N/m², N·s/m²).
@@ -171,6 +204,7 @@ pub fn build(d: &Deck, overrides: &BTreeMap<String, LayerOverride>) -> Built {
     let (layer_cells, layer_values) = add_layers(d, &mut model, &beams, &layers);
     let spring_cells = add_springs(d, &mut model, &beams);
     add_masses(d, &mut model, &beams);
+    let (named, frame_lines) = add_space(d, &mut model);
     let load_groups: Vec<(Vec<NodalLoad>, TimeFunction)> = d
         .load
         .iter()
@@ -183,12 +217,29 @@ pub fn build(d: &Deck, overrides: &BTreeMap<String, LayerOverride>) -> Built {
     Built {
         model,
         beams,
+        frames: frame_lines,
+        named,
         load_groups,
         layers,
         layer_values,
         layer_cells,
         spring_cells,
     }
+}
+
+/// The structure in space: named nodes, frame lines, supports, bearings and the
+/// constraints, applied by elimination (checked by validation: they cannot fail here).
+fn add_space(d: &Deck, model: &mut Model) -> (Vec<NodeId>, Vec<FrameInfo>) {
+    let named = frames::add_nodes(d, model);
+    let lines = frames::add_frames(d, model, &named);
+    frames::add_masses(d, model, &named);
+    model.fixed.extend(frames::held(d, &named));
+    frames::add_springs(d, model, &named);
+    let fixed = model.fixed.iter().copied().collect();
+    let (constraints, _) = frames::constraints(d, &named, &fixed).expect("validated constraints");
+    model.constraints = constraints;
+    fe_core::constraint::apply(model).expect("validated constraints");
+    (named, lines)
 }
 
 /// The node of beam b nearest to x (m): a node, by validation.
@@ -218,24 +269,12 @@ fn mesh_beams(d: &Deck, model: &mut Model, layers: &BTreeMap<String, (f64, f64)>
         }
         for (level, &bi) in members.iter().enumerate() {
             let b = &d.beam[bi];
-            let sec = &d.section[b.section_id];
-            let ei = sec
-                .ei
-                .unwrap_or_else(|| sec.e.unwrap_or(0.0) * sec.i.unwrap_or(0.0));
-            let mpl = sec
-                .m
-                .unwrap_or_else(|| sec.rho.unwrap_or(0.0) * sec.a.unwrap_or(0.0));
-            let kind = match b.mass {
-                MassSpec::Consistent => MassKind::Consistent,
-                MassSpec::Lumped => MassKind::Lumped,
-                MassSpec::Translational => MassKind::Translational,
-            };
+            let (planes, mpl, sec3) = member_section(&d.section[b.section_id], b.theory);
+            let kind = mass_kind(b.mass);
             let nodes: Vec<NodeId> = (0..lm.line.x.len())
                 .map(|s| NodeId(first + lm.node(level, s)))
                 .collect();
             let spatial = d.space == Space::Spatial;
-            let planes = bending_planes(sec, b.theory, ei);
-            let sec3 = section_3d(sec, planes, mpl);
             let (mut elements, mut vertical, mut lateral) = (vec![], vec![], vec![]);
             let mut twist = vec![];
             for e in 0..lm.line.n_elements() {

@@ -70,6 +70,13 @@ pub fn parse(text: &str, file: &str) -> Result<Deck, DeckError> {
             file: file.to_string(),
             issues: vec![loc.issue(key, e, None)],
         })?;
+        let issues = validate::resolved(&deck, &loc);
+        if !issues.is_empty() {
+            return Err(DeckError {
+                file: file.to_string(),
+                issues,
+            });
+        }
         Ok(deck)
     } else {
         Err(DeckError {

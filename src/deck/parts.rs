@@ -74,6 +74,41 @@ fn id(
     })
 }
 
+/// The node names of frames, supports, bearings and constraints and the frames'
+/// sections resolved into their indices.
+fn resolve_frames(d: &mut Deck, sections: &HashMap<String, usize>) -> Result<(), Unresolved> {
+    let root = KeyPath::default();
+    let nodes = indices(d.node.iter().map(|n| n.name.as_str()));
+    let node = |name: &str, key: KeyPath| id(&nodes, name, "[[node]]", key);
+    for (i, f) in d.frame.iter_mut().enumerate() {
+        let k = root.key("frame").index(i);
+        f.section_id = id(sections, &f.section, "section", k.key("section"))?;
+        f.node_ids = (f.nodes.iter().enumerate())
+            .map(|(j, n)| node(n, k.key("nodes").index(j)))
+            .collect::<Result<_, _>>()?;
+    }
+    for (i, s) in d.support.iter_mut().enumerate() {
+        s.node_id = node(&s.node, root.key("support").index(i).key("node"))?;
+    }
+    for (i, b) in d.bearing.iter_mut().enumerate() {
+        let k = root.key("bearing").index(i);
+        b.node_ids = (
+            node(&b.below, k.key("below"))?,
+            node(&b.above, k.key("above"))?,
+        );
+    }
+    for (i, c) in d.constraint.iter_mut().enumerate() {
+        let k = root.key("constraint").index(i);
+        let (master, slaves) = c.nodes();
+        let m = node(master, k.key("master"))?;
+        let s = (slaves.iter().enumerate())
+            .map(|(j, n)| node(n, k.key("slaves").index(j)))
+            .collect::<Result<_, _>>()?;
+        *c.node_ids_mut() = (m, s);
+    }
+    Ok(())
+}
+
 /// Every reference of a validated deck by name resolved into the index it names: the
 /// `*_id` fields of beams, layers, springs, masses, loads, output points, the track and
 /// the controllers, and the controllers' modes.
@@ -87,6 +122,7 @@ fn resolve_ids(d: &mut Deck) -> Result<(), Unresolved> {
         let k = root.key("beam").index(i).key("section");
         b.section_id = id(&sections, &b.section, "section", k)?;
     }
+    resolve_frames(d, &sections)?;
     for (i, l) in d.layer.iter_mut().enumerate() {
         let k = root.key("layer").index(i);
         let lower = (l.lower != GROUND)

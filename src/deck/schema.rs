@@ -8,6 +8,9 @@ use serde::de::{self, MapAccess, Visitor};
 use serde::{Deserialize, Deserializer};
 use std::collections::BTreeMap;
 
+mod frames;
+pub use frames::*;
+
 /// A whole deck.
 #[derive(Debug, Deserialize, JsonSchema)]
 #[serde(deny_unknown_fields)]
@@ -26,6 +29,21 @@ pub struct Deck {
     /// Beams (Euler–Bernoulli), each on its own line of nodes.
     #[serde(default)]
     pub beam: Vec<Beam>,
+    /// Named nodes anywhere in space (m), for frames, supports, bearings, constraints.
+    #[serde(default)]
+    pub node: Vec<NodeSpec>,
+    /// Lines of frame members in any direction through named nodes.
+    #[serde(default)]
+    pub frame: Vec<Frame>,
+    /// Supports at named nodes (held DOFs, springs to the ground, skewed axes).
+    #[serde(default)]
+    pub support: Vec<Support>,
+    /// Bearings between two named nodes.
+    #[serde(default)]
+    pub bearing: Vec<Bearing>,
+    /// Rigid links and equal-DOF constraints between named nodes (exact elimination).
+    #[serde(default)]
+    pub constraint: Vec<ConstraintSpec>,
     /// Distributed layers joining two beams.
     #[serde(default)]
     pub layer: Vec<Layer>,

@@ -8,6 +8,7 @@ use std::collections::{BTreeMap, HashSet};
 mod analyses;
 mod beams;
 mod controllers;
+mod frames;
 mod loads;
 mod parts;
 mod raw;
@@ -207,7 +208,10 @@ impl Checker<'_> {
                     + 1.0
             })
             .sum();
-        let dofs = nodes * per_node;
+        let frame_nodes = self.frame_nodes(d);
+        let nodes = nodes + frame_nodes;
+        let frame_per_node = if d.space == Space::Spatial { 0.0 } else { 1.0 };
+        let dofs = nodes * per_node + frame_nodes * frame_per_node;
         let bytes = dofs * BYTES_PER_DOF;
         let memory = machine_memory();
         let too_big = if dofs > MAX_DOFS {
@@ -224,6 +228,37 @@ impl Checker<'_> {
             );
         }
         too_big.is_none().then_some(dofs)
+    }
+}
+
+impl Checker<'_> {
+    /// The nodes of the frame lines (an upper bound: named nodes shared by lines count
+    /// once per line end; 0 for a segment whose geometry is invalid).
+    fn frame_nodes(&self, d: &Deck) -> f64 {
+        let at = |n: &String| {
+            d.node
+                .iter()
+                .find(|x| &x.name == n)
+                .map(|p| [p.x, p.y, p.z])
+        };
+        d.frame
+            .iter()
+            .map(|f| {
+                let segments = f.nodes.windows(2).map(|w| match (at(&w[0]), at(&w[1])) {
+                    (Some(a), Some(b)) => {
+                        let l = (0..3).map(|k| (b[k] - a[k]).powi(2)).sum::<f64>().sqrt();
+                        let n = f.element_count(l);
+                        if n.is_finite() {
+                            n.clamp(0.0, MAX_ELEMENTS as f64)
+                        } else {
+                            0.0
+                        }
+                    }
+                    _ => 0.0,
+                });
+                segments.sum::<f64>() + 1.0
+            })
+            .sum()
     }
 }
 
@@ -352,6 +387,17 @@ fn crossing_distance(d: &Deck, meshes: &BTreeMap<&str, LineMesh>) -> f64 {
 /// Largest number of elements per span accepted.
 const MAX_ELEMENTS: i64 = 10_000_000;
 
+/// The problems only a resolved deck shows (its names made indices): the constraints
+/// against each other and the supports.
+pub(super) fn resolved(d: &Deck, loc: &Locator) -> Vec<Issue> {
+    let mut c = Checker {
+        loc,
+        issues: Vec::new(),
+    };
+    frames::consistent(&mut c, d);
+    c.issues
+}
+
 /// All problems of the deck (empty when valid).
 pub(super) fn validate(d: &Deck, loc: &Locator) -> Vec<Issue> {
     let mut c = Checker {
@@ -376,6 +422,7 @@ pub(super) fn validate(d: &Deck, loc: &Locator) -> Vec<Issue> {
     let max_dofs = max_dofs.unwrap_or(f64::INFINITY);
     let beams = beams::check(&mut c, d, &layers, sized);
     parts::check(&mut c, d, &beams);
+    frames::check(&mut c, d);
     loads::check(&mut c, d, &beams);
     vehicles::check(&mut c, d, &beams.meshes);
     controllers::check(&mut c, d);

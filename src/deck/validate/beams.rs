@@ -131,7 +131,10 @@ pub(super) fn required(c: &mut Checker, d: &Deck) {
                 Analysis::WheelsetOscillation { .. } | Analysis::Hunting { .. }
             )
         });
-    if d.beam.is_empty() && !wheelset_only {
-        c.fail(root.key("beam"), "expected at least one [[beam]]".into());
+    if d.beam.is_empty() && d.frame.is_empty() && !wheelset_only {
+        c.fail(
+            root.key("beam"),
+            "expected at least one [[beam]] or [[frame]]".into(),
+        );
     }
 }

@@ -44,7 +44,8 @@ fn space(c: &mut Checker, d: &Deck, root: &KeyPath) {
         let shear = d
             .beam
             .iter()
-            .any(|b| b.section == s.name && b.theory == Theory::Timoshenko);
+            .any(|b| b.section == s.name && b.theory == Theory::Timoshenko)
+            || (d.frame.iter()).any(|f| f.section == s.name && f.theory == Theory::Timoshenko);
         let keys = [
             ("Iz", s.iz, "m^4"),
             ("EIz", s.eiz, "N·m^2"),
@@ -55,12 +56,20 @@ fn space(c: &mut Checker, d: &Deck, root: &KeyPath) {
             ("Ip", s.ip, "m^4"),
             ("mr", s.mr, "kg·m"),
         ];
+        // plane frames carry axial force: EA is theirs in any deck
+        let framed = d.frame.iter().any(|f| f.section == s.name);
         for (key, v, unit) in keys {
-            match (spatial, v) {
+            match (spatial || (framed && key == "EA"), v) {
                 (false, Some(_)) => c.fail(k.key(key), format!("`{key}` ({unit}) {need}")),
                 (true, Some(v)) => c.positive(k.key(key), v, unit),
                 _ => {}
             }
+        }
+        if framed && !spatial && !(s.ea.is_some() || (s.e.is_some() && s.a.is_some())) {
+            c.fail(
+                k.clone(),
+                "a section of a frame needs its axial rigidity: EA (N), or E and A (m^2)".into(),
+            );
         }
         if spatial {
             let has = |a: Option<f64>, b: Option<f64>| a.is_some() && b.is_some();

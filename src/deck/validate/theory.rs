@@ -21,14 +21,16 @@ pub(super) fn check(c: &mut Checker, d: &Deck) {
         }
     }
     let spatial = d.space == Space::Spatial;
-    for (i, b) in d.beam.iter().enumerate() {
-        let Some(s) = d.section.iter().find(|s| s.name == b.section) else {
+    let beams = (d.beam.iter().enumerate()).map(|(i, b)| ("beam", i, &b.section, b.theory));
+    let frames = (d.frame.iter().enumerate()).map(|(i, f)| ("frame", i, &f.section, f.theory));
+    for (what, i, section, theory) in beams.chain(frames) {
+        let Some(s) = d.section.iter().find(|s| &s.name == section) else {
             continue;
         };
-        if b.theory != Theory::Timoshenko {
+        if theory != Theory::Timoshenko {
             continue;
         }
-        let k = root.key("beam").index(i).key("theory");
+        let k = root.key(what).index(i).key("theory");
         let shear = s.gas.is_some() || (s.g.is_some() && s.kappa.is_some() && s.a.is_some());
         if !shear {
             c.fail(k.clone(), format!("a Timoshenko beam needs the shear rigidity of its section \"{}\": GAs (N), or G (Pa), kappa and A (m^2)", s.name));
