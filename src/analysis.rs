@@ -323,6 +323,10 @@ fn sampling_warnings(d: &Deck, dt: f64, loads: &crate::transient::DeckLoads) -> 
             | deck::Load::Distributed {
                 time: deck::TimeFunction::Harmonic { omega, .. },
                 ..
+            }
+            | deck::Load::Nodal {
+                time: deck::TimeFunction::Harmonic { omega, .. },
+                ..
             } => Some(*omega),
             deck::Load::Moving { omega, .. } => *omega,
             _ => None,

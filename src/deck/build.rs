@@ -204,11 +204,11 @@ pub fn build(d: &Deck, overrides: &BTreeMap<String, LayerOverride>) -> Built {
     let (layer_cells, layer_values) = add_layers(d, &mut model, &beams, &layers);
     let spring_cells = add_springs(d, &mut model, &beams);
     add_masses(d, &mut model, &beams);
-    let (named, frame_lines) = add_space(d, &mut model);
+    let (named, frame_lines) = add_space(d, &mut model, &beams);
     let load_groups: Vec<(Vec<NodalLoad>, TimeFunction)> = d
         .load
         .iter()
-        .filter_map(|l| nodal_loads(l, &beams))
+        .filter_map(|l| nodal_loads(l, &beams, &named))
         .collect();
     model.loads = load_groups
         .iter()
@@ -229,8 +229,8 @@ pub fn build(d: &Deck, overrides: &BTreeMap<String, LayerOverride>) -> Built {
 
 /// The structure in space: named nodes, frame lines, supports, bearings and the
 /// constraints, applied by elimination (checked by validation: they cannot fail here).
-fn add_space(d: &Deck, model: &mut Model) -> (Vec<NodeId>, Vec<FrameInfo>) {
-    let named = frames::add_nodes(d, model);
+fn add_space(d: &Deck, model: &mut Model, beams: &[BeamInfo]) -> (Vec<NodeId>, Vec<FrameInfo>) {
+    let named = frames::add_nodes(d, model, beams);
     let lines = frames::add_frames(d, model, &named);
     frames::add_masses(d, model, &named);
     model.fixed.extend(frames::held(d, &named));
@@ -512,7 +512,11 @@ fn support(
 
 /// Consistent nodal loads of a point or distributed deck load (asked of the loaded
 /// elements, [`LineShape`]) with its time function; `None` for moving loads.
-fn nodal_loads(l: &Load, beams: &[BeamInfo]) -> Option<(Vec<NodalLoad>, TimeFunction)> {
+fn nodal_loads(
+    l: &Load,
+    beams: &[BeamInfo],
+    named: &[NodeId],
+) -> Option<(Vec<NodalLoad>, TimeFunction)> {
     let mut out = Vec::new();
     let mut push = |d: [NodeDof; 4], f: [f64; 4]| {
         out.extend(
@@ -548,6 +552,29 @@ fn nodal_loads(l: &Load, beams: &[BeamInfo]) -> Option<(Vec<NodalLoad>, TimeFunc
                         .map(|(dof, value)| NodalLoad { dof, value }),
                 );
             }
+            time
+        }
+        Load::Nodal {
+            node_id,
+            fx,
+            fy,
+            fz,
+            mx,
+            my,
+            mz,
+            time,
+            ..
+        } => {
+            let n = named[*node_id];
+            let values = [*fx, *fy, *fz, *mx, *my, *mz];
+            out.extend(
+                (fe_core::ALL_DOFS.into_iter().zip(values))
+                    .filter(|(_, v)| *v != 0.0)
+                    .map(|(d, value)| NodalLoad {
+                        dof: NodeDof::new(n, d),
+                        value,
+                    }),
+            );
             time
         }
         Load::Distributed {

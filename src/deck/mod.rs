@@ -64,6 +64,13 @@ pub fn parse(text: &str, file: &str) -> Result<Deck, DeckError> {
         .parent()
         .map(Path::to_path_buf)
         .unwrap_or_default();
+    let placed = validate::place_beams(&mut deck, &loc);
+    if !placed.is_empty() {
+        return Err(DeckError {
+            file: file.to_string(),
+            issues: placed,
+        });
+    }
     let issues = validate::validate(&deck, &loc);
     if issues.is_empty() {
         deck.parts = parts::resolve(&mut deck).map_err(|(key, e)| DeckError {

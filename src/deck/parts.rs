@@ -90,6 +90,14 @@ fn resolve_frames(d: &mut Deck, sections: &HashMap<String, usize>) -> Result<(),
     for (i, s) in d.support.iter_mut().enumerate() {
         s.node_id = node(&s.node, root.key("support").index(i).key("node"))?;
     }
+    for (i, l) in d.load.iter_mut().enumerate() {
+        if let Load::Nodal {
+            node: n, node_id, ..
+        } = l
+        {
+            *node_id = node(n, root.key("load").index(i).key("node"))?;
+        }
+    }
     for (i, b) in d.bearing.iter_mut().enumerate() {
         let k = root.key("bearing").index(i);
         b.node_ids = (
@@ -157,6 +165,10 @@ fn resolve_ids(d: &mut Deck) -> Result<(), Unresolved> {
         | Load::Distributed {
             time: TimeFunction::Csv(m),
             ..
+        }
+        | Load::Nodal {
+            time: TimeFunction::Csv(m),
+            ..
         } = l
         {
             m.table = m.read(&d.dir).map_err(|e| (k.key("time").key("file"), e))?;
@@ -169,7 +181,10 @@ fn resolve_ids(d: &mut Deck) -> Result<(), Unresolved> {
         }
         | Load::Moving {
             beam: b, beam_id, ..
-        }) = l;
+        }) = l
+        else {
+            continue;
+        };
         *beam_id = beam(b, k.key("beam"))?;
     }
     let bogies = indices(d.bogie.iter().map(|b| b.name.as_str()));

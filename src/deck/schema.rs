@@ -206,6 +206,11 @@ pub struct Beam {
     /// The section's index in the deck, resolved when the deck is valid (deck::parts).
     #[serde(skip)]
     pub section_id: usize,
+    /// The named nodes the beam runs through, in increasing x along a line parallel to
+    /// x (their y and z equal): the start, the supports between spans and the end, in
+    /// place of `x0`, `y`, `z`, `length` or `spans` (the same model). Frames, supports,
+    /// bearings and constraints then reach the beam at these nodes.
+    pub nodes: Option<Vec<String>>,
     /// Length of a single-span beam (m); use `spans` for several spans.
     pub length: Option<f64>,
     /// Span lengths (m), for a continuous beam over intermediate supports.
@@ -568,6 +573,37 @@ pub enum Load {
         from: Option<f64>,
         /// End (m), default the beam end.
         to: Option<f64>,
+        /// Time variation (transient analyses), default constant.
+        #[serde(default)]
+        time: TimeFunction,
+    },
+    /// Forces and moments at a named node, along the global axes: fx, fy, fz (N), and
+    /// mx, my, mz (N·m) conjugate to the rotations rx, ry, rz (my turns +x towards +z,
+    /// as r_y = ∂w/∂x does; [`fe_core::Dof`]).
+    Nodal {
+        /// Node name.
+        node: String,
+        /// The node's index in the deck, resolved when the deck is valid (deck::parts).
+        #[serde(skip)]
+        node_id: usize,
+        /// Force along x (N).
+        #[serde(default)]
+        fx: f64,
+        /// Force along y (N), spatial decks.
+        #[serde(default)]
+        fy: f64,
+        /// Force along z (N), positive up.
+        #[serde(default)]
+        fz: f64,
+        /// Moment on rx (N·m), spatial decks.
+        #[serde(default)]
+        mx: f64,
+        /// Moment on ry (N·m).
+        #[serde(default)]
+        my: f64,
+        /// Moment on rz (N·m), spatial decks.
+        #[serde(default)]
+        mz: f64,
         /// Time variation (transient analyses), default constant.
         #[serde(default)]
         time: TimeFunction,

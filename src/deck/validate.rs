@@ -387,6 +387,17 @@ fn crossing_distance(d: &Deck, meshes: &BTreeMap<&str, LineMesh>) -> f64 {
 /// Largest number of elements per span accepted.
 const MAX_ELEMENTS: i64 = 10_000_000;
 
+/// Beams given by `nodes` placed from their named nodes: x0, y, z and the spans
+/// ([`frames::place_beams`]); the problems of such beams.
+pub(super) fn place_beams(d: &mut Deck, loc: &Locator) -> Vec<Issue> {
+    let mut c = Checker {
+        loc,
+        issues: Vec::new(),
+    };
+    frames::place_beams(&mut c, d);
+    c.issues
+}
+
 /// The problems only a resolved deck shows (its names made indices): the constraints
 /// against each other and the supports.
 pub(super) fn resolved(d: &Deck, loc: &Locator) -> Vec<Issue> {

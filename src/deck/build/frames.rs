@@ -4,11 +4,11 @@
 
 use super::super::error::KeyPath;
 use super::super::schema::*;
-use super::{mass_kind, member_section};
+use super::{mass_kind, member_section, BeamInfo};
 use elements::{Axes, Frame3d, PointMass, Releases, SpringDamper};
 use fe_core::constraint::{self, from_relations, Constraint, ConstraintError};
 use fe_core::{Model, NodeDof, NodeId};
-use std::collections::HashSet;
+use std::collections::{HashMap, HashSet};
 
 /// A deck frame line in the model.
 #[derive(Clone, Debug)]
@@ -21,21 +21,40 @@ pub struct FrameInfo {
     pub elements: Vec<usize>,
 }
 
-/// The model nodes of the deck's `[[node]]`s, in deck order.
-pub(super) fn add_nodes(d: &Deck, model: &mut Model) -> Vec<NodeId> {
+/// The model nodes of the deck's `[[node]]`s, in deck order: a beam's node at its span
+/// bound where the beam is given by `nodes`, else a new node.
+pub(super) fn add_nodes(d: &Deck, model: &mut Model, beams: &[BeamInfo]) -> Vec<NodeId> {
+    let mut on_beams: HashMap<&str, NodeId> = HashMap::new();
+    for (b, info) in d.beam.iter().zip(beams) {
+        for (name, &station) in b.nodes.iter().flatten().zip(&info.mesh.span_bounds) {
+            on_beams.insert(name, info.nodes[station]);
+        }
+    }
     d.node
         .iter()
-        .map(|n| model.add_node_at(n.x, n.y, n.z))
+        .map(|n| match on_beams.get(n.name.as_str()) {
+            Some(&id) => id,
+            None => model.add_node_at(n.x, n.y, n.z),
+        })
         .collect()
 }
 
-/// The masses lumped at named nodes.
+/// The masses lumped at named nodes (in a plane deck on u_x only where a frame gives
+/// the node an axial DOF: a plane beam has none).
 pub(super) fn add_masses(d: &Deck, model: &mut Model, named: &[NodeId]) {
-    for (n, &id) in d.node.iter().zip(named) {
+    let framed: HashSet<usize> = d
+        .frame
+        .iter()
+        .flat_map(|f| f.node_ids.iter().copied())
+        .collect();
+    for (i, (n, &id)) in d.node.iter().zip(named).enumerate() {
         if n.mass > 0.0 || n.inertia.iter().any(|j| *j > 0.0) {
             let m = match d.space {
                 Space::Spatial => PointMass::spatial(id, n.mass, n.inertia),
-                Space::Plane => PointMass::plane_frame(id, n.mass, n.inertia[1]),
+                Space::Plane if framed.contains(&i) => {
+                    PointMass::plane_frame(id, n.mass, n.inertia[1])
+                }
+                Space::Plane => PointMass::new(id, n.mass, n.inertia[1]),
             };
             model.add_element(Box::new(m));
         }

@@ -48,13 +48,18 @@ pub(super) fn check(c: &mut Checker, d: &Deck) {
     let massed = (d.node.iter())
         .filter(|n| n.mass > 0.0 || n.inertia.iter().any(|j| *j > 0.0))
         .map(|n| n.name.as_str());
+    let on_beams = d
+        .beam
+        .iter()
+        .flat_map(|b| b.nodes.iter().flatten().map(String::as_str));
     let on_frames: std::collections::HashSet<&str> = (d.frame.iter())
         .flat_map(|f| f.nodes.iter().map(String::as_str))
         .chain(massed)
+        .chain(on_beams)
         .collect();
     let on_frame = |c: &mut Checker, key: KeyPath, n: &str| {
         if at.contains_key(n) && !on_frames.contains(n) {
-            c.fail(key, format!("node \"{n}\" is on no [[frame]] and carries no mass: it has no DOFs to hold or join"));
+            c.fail(key, format!("node \"{n}\" is on no [[frame]] or [[beam]] and carries no mass: it has no DOFs to hold or join"));
         }
     };
     for (i, s) in d.support.iter().enumerate() {
@@ -79,6 +84,7 @@ pub(super) fn check(c: &mut Checker, d: &Deck) {
         values(c, &k, [&b.k, &b.c], &fixed, spatial);
         angle(c, &k, b.angle_deg, spatial);
     }
+    plane_beam_nodes(c, d);
     for (i, s) in d.constraint.iter().enumerate() {
         let k = root.key("constraint").index(i);
         let (master, slaves) = s.nodes();
@@ -279,5 +285,114 @@ fn angle(c: &mut Checker, k: &KeyPath, a: f64, spatial: bool) {
             k.key("angle_deg"),
             "a skewed support or bearing needs `space = \"spatial\"`".into(),
         );
+    }
+}
+
+/// Each beam given by `nodes`: its named nodes on a line parallel to x with increasing x
+/// give x0 (the first), y, z and the spans (one span: `length`), each the difference of
+/// two nodes' x to the nearest nanometre; no other placement key beside them, and no
+/// node on two beams.
+pub(super) fn place_beams(c: &mut Checker, d: &mut Deck) {
+    let at: HashMap<String, [f64; 3]> = d
+        .node
+        .iter()
+        .map(|n| (n.name.clone(), [n.x, n.y, n.z]))
+        .collect();
+    let mut owner: HashMap<String, usize> = HashMap::new();
+    for (i, b) in d.beam.iter_mut().enumerate() {
+        let Some(names) = b.nodes.clone() else {
+            continue;
+        };
+        let k = KeyPath::default().key("beam").index(i);
+        if b.length.is_some() || b.spans.is_some() || b.x0 != 0.0 || b.y != 0.0 || b.z != 0.0 {
+            c.fail(k.key("nodes"), "expected `nodes` alone, without `x0`, `y`, `z`, `length` or `spans`: the nodes place the beam".into());
+            continue;
+        }
+        let mut points = Vec::new();
+        for (j, n) in names.iter().enumerate() {
+            match at.get(n) {
+                Some(p) => points.push(*p),
+                None => c.fail(
+                    k.key("nodes").index(j),
+                    format!("expected the name of a [[node]], found \"{n}\""),
+                ),
+            }
+            if let Some(other) = owner.insert(n.clone(), i) {
+                c.fail(k.key("nodes").index(j), format!("node \"{n}\" is already on beam[{other}]: each beam has its own nodes (tie two with a [[constraint]])"));
+            }
+        }
+        if points.len() != names.len() {
+            continue;
+        }
+        if points.len() < 2 {
+            c.fail(k.key("nodes"), "expected at least two node names".into());
+            continue;
+        }
+        let [x0, y, z] = points[0];
+        for (j, p) in points.iter().enumerate().skip(1) {
+            if p[1] != y || p[2] != z || !(p[0] > points[j - 1][0]) {
+                c.fail(k.key("nodes").index(j), format!("a beam runs along +x: node \"{}\" must have the first node's y = {y}, z = {z} and a larger x than the node before", names[j]));
+            }
+        }
+        // the decimal span the deck means: the difference of two decimal coordinates,
+        // to the nearest nanometre (−40.96 to 72.96 is 113.92, not 113.91999999999999)
+        let spans: Vec<f64> = (points.windows(2))
+            .map(|w| ((w[1][0] - w[0][0]) * 1e9).round() / 1e9)
+            .collect();
+        (b.x0, b.y, b.z) = (x0, y, z);
+        if spans.len() == 1 {
+            b.length = Some(spans[0]);
+        } else {
+            b.spans = Some(spans);
+        }
+    }
+}
+
+/// A plane deck's beams have no axial DOF (u_z, r_y only): a bearing may not fix or
+/// spring u_x at a node only a beam passes through, and no rigid link may reach one
+/// (its u_x would follow r_y).
+fn plane_beam_nodes(c: &mut Checker, d: &Deck) {
+    if d.space == Space::Spatial {
+        return;
+    }
+    let framed: std::collections::HashSet<&str> = d
+        .frame
+        .iter()
+        .flat_map(|f| f.nodes.iter().map(String::as_str))
+        .collect();
+    let beam_only = |n: &str| {
+        !framed.contains(n)
+            && d.beam
+                .iter()
+                .any(|b| b.nodes.iter().flatten().any(|x| x == n))
+    };
+    let why = "a plane deck's beams have no axial DOF (uz and ry only)";
+    for (i, b) in d.bearing.iter().enumerate() {
+        let ux = b
+            .kind
+            .fixed()
+            .iter()
+            .chain(&b.fixed)
+            .any(|x| *x == DofSpec::Ux)
+            || b.k.ux != 0.0
+            || b.c.ux != 0.0;
+        if let Some(n) = [&b.below, &b.above]
+            .into_iter()
+            .find(|n| beam_only(n))
+            .filter(|_| ux)
+        {
+            c.fail(KeyPath::default().key("bearing").index(i), format!("{why}: this bearing fixes or springs ux at \"{n}\"; use type = \"free\" or `space = \"spatial\"`"));
+        }
+    }
+    for (i, s) in d.constraint.iter().enumerate() {
+        let (master, slaves) = s.nodes();
+        let reaches = std::iter::once(master)
+            .chain(slaves.iter().map(String::as_str))
+            .find(|n| beam_only(n));
+        match (s, reaches) {
+            (ConstraintSpec::RigidLink { .. }, Some(n)) => c.fail(KeyPath::default().key("constraint").index(i), format!("{why}: a rigid link cannot reach \"{n}\"; tie uz and ry with `equal_dof`, or use `space = \"spatial\"`")),
+            (ConstraintSpec::EqualDof { dofs, .. }, Some(n)) if dofs.contains(&DofSpec::Ux) => c.fail(KeyPath::default().key("constraint").index(i).key("dofs"), format!("{why}: \"{n}\" has no ux to tie")),
+            _ => {}
+        }
     }
 }
