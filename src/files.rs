@@ -177,6 +177,18 @@ impl FolderLock {
     }
 }
 
+/// The time now as `dir`'s file system stamps files (its coarse clock, which may lag
+/// `SystemTime::now()` by a few ms: a file written just after a precise start could look
+/// older than it): the modification time of a marker written and removed there.
+pub fn clock_of(dir: &Path) -> std::io::Result<std::time::SystemTime> {
+    let marker = dir.join(".vbi.clock");
+    refuse_link(&marker)?;
+    std::fs::write(&marker, b"")?;
+    let t = std::fs::metadata(&marker)?.modified();
+    let _ = std::fs::remove_file(&marker);
+    t
+}
+
 /// The files below `dir` (its subfolders included, links not followed, the folder lock
 /// left out) last modified before `since`: in an output folder that held an earlier
 /// run, what this run did not write, relative to `dir` and sorted.

@@ -376,6 +376,12 @@ fn static_entry(
         );
     }
     e.insert("beams".into(), Value::Object(beams));
+    if !r.built.frames.is_empty() {
+        let (csv, frames) = frame_forces(r, u);
+        let file = format!("{}_frames.csv", r.name);
+        write_atomic(&dir.join(&file), &csv)?;
+        e.insert("frames".into(), json!({"csv": file, "lines": frames}));
+    }
     e.insert("displacements_csv".into(), json!(file));
     // the section forces along the beams: an envelope of the one state (least = greatest)
     let mut forces = crate::envelope::BeamEnvelopes::new(&r.built, &r.dofs);
@@ -387,6 +393,70 @@ fn static_entry(
         envelopes_entry(&(forces.extremes(), csv)),
     );
     static_reactions(dir, r, u, e)
+}
+
+/// The frames of a static solution u: per member its section forces at both faces
+/// (`<name>_frames.csv`: frame, member, the end's s from the line's start (m) and x, y,
+/// z, then N, V_y, V_z, T, M_y, M_z in the member's axes, [`elements::Frame3d::section_forces`])
+/// and per line the largest |translation| and |section force| with where they are.
+fn frame_forces(r: &AnalysisResult, u: &[f64]) -> (String, Map<String, Value>) {
+    let mut csv = String::from("frame,member,end,s_m,x_m,y_m,z_m,N_N,Vy_N,Vz_N,T_Nm,My_Nm,Mz_Nm\n");
+    let mut lines = Map::new();
+    for f in &r.built.frames {
+        let (mut s, mut peak) = (0.0, [(0.0f64, 0.0f64); 6]);
+        for (i, m) in f.members.iter().enumerate() {
+            let ue: Vec<f64> = fe_core::Element::dofs(m)
+                .iter()
+                .map(|d| r.dofs.value(u, *d))
+                .collect();
+            for (end, forces) in m.section_forces(&ue).into_iter().enumerate() {
+                let at = s + end as f64 * m.axes.length;
+                let p = r.built.model.nodes[f.nodes[i + end].0];
+                let values: Vec<String> = forces.iter().map(|v| format!("{v:e}")).collect();
+                csv.push_str(&format!(
+                    "{},{i},{},{at},{},{},{},{}\n",
+                    f.name,
+                    ["a", "b"][end],
+                    p.x,
+                    p.y,
+                    p.z,
+                    values.join(",")
+                ));
+                for (k, v) in forces.iter().enumerate() {
+                    if v.abs() > peak[k].0.abs() {
+                        peak[k] = (*v, at);
+                    }
+                }
+            }
+            s += m.axes.length;
+        }
+        let (umax, p) = largest_translation(r, f, u);
+        let names = ["N_N", "Vy_N", "Vz_N", "T_Nm", "My_Nm", "Mz_Nm"];
+        let mut entry = Map::new();
+        entry.insert("u_max_m".into(), json!(num(umax)));
+        entry.insert("at_m".into(), json!([p.x, p.y, p.z]));
+        for (name, (v, at)) in names.iter().zip(peak) {
+            entry.insert(format!("{name}_peak"), json!({"value": num(v), "s_m": at}));
+        }
+        lines.insert(f.name.clone(), Value::Object(entry));
+    }
+    (csv, lines)
+}
+
+/// The largest |translation| (m) of a frame line's nodes in u, and that node.
+fn largest_translation(
+    r: &AnalysisResult,
+    f: &crate::deck::FrameInfo,
+    u: &[f64],
+) -> (f64, fe_core::Node) {
+    use fe_core::{Dof, NodeDof};
+    let moved = |n: &fe_core::NodeId| {
+        let t = [Dof::Ux, Dof::Uy, Dof::Uz].map(|d| r.dofs.value(u, NodeDof::new(*n, d)));
+        (t.iter().map(|x| x * x).sum::<f64>().sqrt(), *n)
+    };
+    let first = (0.0, f.nodes[0]);
+    let (m, n) = (f.nodes.iter().map(moved)).fold(first, |a, b| if b.0 > a.0 { b } else { a });
+    (m, r.built.model.nodes[n.0])
 }
 
 /// The support reactions of a static solution u: `<name>_reactions.csv` (beam, x, DOF,
@@ -537,6 +607,14 @@ pub fn table(r: &AnalysisResult) -> String {
         }
         Outcome::Static(u) => {
             let _ = writeln!(s, "analysis \"{}\": static ({} DOFs)", r.name, r.size.dofs);
+            for f in &r.built.frames {
+                let (m, p) = largest_translation(r, f, u);
+                let _ = writeln!(
+                    s,
+                    "  frame {:<11} max |u| = {m:.6e} m at ({}, {}, {}) m",
+                    f.name, p.x, p.y, p.z
+                );
+            }
             for b in &r.built.beams {
                 let w: Vec<f64> = b
                     .nodes

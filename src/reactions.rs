@@ -21,7 +21,7 @@ use std::rc::Rc;
 /// A reaction's place: its beam, its x (m) and the DOF held.
 #[derive(Clone, Debug, PartialEq)]
 pub struct Place {
-    /// The beam's name.
+    /// The beam's name, or `support I` for the deck's `[[support]]` I at a named node.
     pub beam: String,
     /// The support's x (m).
     pub x: f64,
@@ -90,6 +90,12 @@ pub struct SupportReactions {
     range: Vec<((f64, f64), (f64, f64))>,
 }
 
+/// The `[[support]]`s at named nodes with what holds them, each named `support I` (the
+/// place's `beam`; I its index in the deck).
+fn node_supports(built: &Built) -> impl Iterator<Item = (String, &Vec<Holding>)> {
+    (built.node_supports.iter().enumerate()).map(|(i, h)| (format!("support {i}"), h))
+}
+
 /// A DOF's name in output.
 fn dof_name(d: NodeDof) -> &'static str {
     use fe_core::Dof::*;
@@ -121,6 +127,16 @@ impl SupportReactions {
                     });
                     holdings.push(h.clone());
                 }
+            }
+        }
+        for (s, held) in node_supports(built) {
+            for h in held {
+                places.push(Place {
+                    beam: s.clone(),
+                    x: built.model.nodes[h.dof().node.0].x,
+                    dof: dof_name(h.dof()),
+                });
+                holdings.push(h.clone());
             }
         }
         let rows = ReactionRows::new(&built.model, dofs, &holdings).map_err(|e| e.to_string())?;

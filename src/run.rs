@@ -147,7 +147,7 @@ pub fn run_deck(r: &DeckRun, listen: &mut dyn Listener) -> Outcome {
     }
     // an earlier run's summary: the files this run does not rewrite are named after it
     // (not on a restart, which continues the earlier run and keeps its VTK frames)
-    let started = std::time::SystemTime::now();
+    let started = crate::files::clock_of(r.out).unwrap_or_else(|_| std::time::SystemTime::now());
     let earlier = !opts.restart && r.out.join("summary.json").is_file();
     let Analysed {
         analyses,

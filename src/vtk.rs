@@ -20,6 +20,8 @@ pub mod code {
     pub const SPRING: i32 = 3;
     /// Point mass.
     pub const MASS: i32 = 4;
+    /// Frame member (any direction).
+    pub const FRAME: i32 = 5;
 }
 
 /// Ground points of springs to ground sit this far below their node (m).
@@ -27,22 +29,25 @@ const GROUND_OFFSET: f64 = 0.25;
 
 enum Cell {
     Beam {
-        eqs: [Option<usize>; 4],
+        dofs: [NodeDof; 4],
         moment: [f64; 4],
     },
     Layer {
-        up: Option<usize>,
-        lo: Option<usize>,
+        up: NodeDof,
+        lo: NodeDof,
         values: LayerHandle,
     },
+    Frame(Box<elements::Frame3d>),
     Other(i32),
 }
 
 /// The model's geometry and what each cell reports.
 pub struct Geometry {
     points: Vec<f64>,
-    /// Equations of (Ux, Uz, Ry, Uy, Rx, Rz) at each point (none for ground points).
-    eqs: Vec<[Option<usize>; 6]>,
+    /// The model node of each point (none for ground points).
+    nodes: Vec<Option<fe_core::NodeId>>,
+    /// The numbering the values are read through (slaves by their masters).
+    dofs: DofMap,
     conn: Vec<u64>,
     offsets: Vec<u64>,
     types: Vec<CellType>,
@@ -55,7 +60,8 @@ impl Geometry {
         let model = &built.model;
         let mut g = Self {
             points: Vec::new(),
-            eqs: Vec::new(),
+            nodes: Vec::new(),
+            dofs: dofs.clone(),
             conn: Vec::new(),
             offsets: Vec::new(),
             types: Vec::new(),
@@ -63,10 +69,7 @@ impl Geometry {
         };
         for (i, n) in model.nodes.iter().enumerate() {
             g.points.extend_from_slice(&[n.x, n.y, n.z]);
-            let id = fe_core::NodeId(i);
-            let dof = |d| dofs.eq(NodeDof::new(id, d));
-            g.eqs
-                .push([Dof::Ux, Dof::Uz, Dof::Ry, Dof::Uy, Dof::Rx, Dof::Rz].map(dof));
+            g.nodes.push(Some(fe_core::NodeId(i)));
         }
         let push = |g: &mut Self, verts: &[u64], t: CellType, cell: Cell| {
             g.conn.extend_from_slice(verts);
@@ -77,18 +80,29 @@ impl Geometry {
         for b in &built.beams {
             for (e, (beam_dofs, shape)) in b.vertical.iter().enumerate() {
                 let cell = Cell::Beam {
-                    eqs: beam_dofs.map(|d| dofs.eq(d)),
+                    dofs: *beam_dofs,
                     moment: shape.moment(0.5),
                 };
                 let verts = [b.nodes[e].0 as u64, b.nodes[e + 1].0 as u64];
                 push(&mut g, &verts, CellType::Line, cell);
             }
         }
+        for f in &built.frames {
+            for (e, m) in f.members.iter().enumerate() {
+                let verts = [f.nodes[e].0 as u64, f.nodes[e + 1].0 as u64];
+                push(
+                    &mut g,
+                    &verts,
+                    CellType::Line,
+                    Cell::Frame(Box::new(m.clone())),
+                );
+            }
+        }
         for l in &built.layer_cells {
-            let eq = |n| dofs.eq(NodeDof::new(n, Dof::Uz));
+            let uz = |n| NodeDof::new(n, Dof::Uz);
             let cell = Cell::Layer {
-                up: eq(l.upper),
-                lo: eq(l.lower),
+                up: uz(l.upper),
+                lo: uz(l.lower),
                 values: l.values.clone(),
             };
             push(
@@ -107,8 +121,8 @@ impl Geometry {
                         // to ground: a ground point below the node
                         let n = &model.nodes[nodes[0]];
                         g.points.extend_from_slice(&[n.x, n.y, n.z - GROUND_OFFSET]);
-                        g.eqs.push([None; 6]);
-                        nodes.push(g.eqs.len() - 1);
+                        g.nodes.push(None);
+                        nodes.push(g.nodes.len() - 1);
                     }
                     let v = [nodes[0] as u64, nodes[1] as u64];
                     push(&mut g, &v, CellType::Line, Cell::Other(code::SPRING));
@@ -127,7 +141,25 @@ impl Geometry {
 
     /// Number of points.
     pub fn n_points(&self) -> usize {
-        self.eqs.len()
+        self.nodes.len()
+    }
+
+    /// The value of DOF `d` of point `p` in the vector over equations `x` (0 at a ground
+    /// point).
+    fn at(&self, x: &[f64], p: usize, d: Dof) -> f64 {
+        self.nodes[p].map_or(0.0, |n| self.dofs.value(x, NodeDof::new(n, d)))
+    }
+
+    /// Cell data of a frame member in state u: its section forces [N, V_y, V_z, T, M_y,
+    /// M_z] at its middle (the mean of its two faces: exact for members without loads
+    /// along them) and its local axes e₁, e₂, e₃.
+    fn frame_data(&self, m: &elements::Frame3d, u: &[f64]) -> ([f64; 6], [[f64; 3]; 3]) {
+        let ue: Vec<f64> = fe_core::Element::dofs(m)
+            .iter()
+            .map(|d| self.dofs.value(u, *d))
+            .collect();
+        let [a, b] = m.section_forces(&ue);
+        (std::array::from_fn(|i| 0.5 * (a[i] + b[i])), m.axes.e)
     }
 
     /// Number of cells.
@@ -143,18 +175,13 @@ impl Geometry {
     /// k Δw + c Δẇ at the connector's station, upper minus lower) and `bending_moment`
     /// (N·m, the element's M at its middle).
     pub fn dataset(&self, u: &[f64], va: Option<(&[f64], &[f64])>) -> Vtk {
-        let at = |x: &[f64], e: Option<usize>| e.map_or(0.0, |e| x[e]);
-        let vec3 = |x: &[f64]| -> Vec<f64> {
-            self.eqs
-                .iter()
-                .flat_map(|e| [at(x, e[0]), at(x, e[3]), at(x, e[1])])
+        let vec3 = |x: &[f64], d: [Dof; 3]| -> Vec<f64> {
+            (0..self.n_points())
+                .flat_map(|p| d.map(|d| self.at(x, p, d)))
                 .collect()
         };
-        let rotation: Vec<f64> = self
-            .eqs
-            .iter()
-            .flat_map(|e| [at(u, e[4]), at(u, e[2]), at(u, e[5])])
-            .collect();
+        let translation = [Dof::Ux, Dof::Uy, Dof::Uz];
+        let rotation = vec3(u, [Dof::Rx, Dof::Ry, Dof::Rz]);
         // a mode shape has no velocity: the layer forces of its displacement alone
         let zeros;
         let v = match va {
@@ -164,19 +191,28 @@ impl Geometry {
                 &zeros
             }
         };
+        let value = |x: &[f64], d: NodeDof| self.dofs.value(x, d);
         let mut kind = Vec::with_capacity(self.cells.len());
         let (mut lk, mut lc, mut lq, mut mom) = (vec![], vec![], vec![], vec![]);
+        let mut forces: [Vec<f64>; 6] = Default::default();
+        let mut axes: [Vec<f64>; 3] = Default::default();
         for c in &self.cells {
+            let (mut f, mut e) = ([0.0; 6], [[0.0; 3]; 3]);
             let (t, k, cc, q, m) = match c {
-                Cell::Beam { eqs, moment } => {
-                    let m: f64 = eqs.iter().zip(moment).map(|(e, b)| b * at(u, *e)).sum();
+                Cell::Beam { dofs, moment } => {
+                    let m: f64 = dofs.iter().zip(moment).map(|(d, b)| b * value(u, *d)).sum();
                     (code::BEAM, 0.0, 0.0, 0.0, m)
                 }
                 Cell::Layer { up, lo, values } => {
                     // the values in force at this step (a controller may change them)
                     let (k, c) = values.get();
-                    let q = values.force(at(u, *up) - at(u, *lo), at(v, *up) - at(v, *lo));
+                    let dw = value(u, *up) - value(u, *lo);
+                    let q = values.force(dw, value(v, *up) - value(v, *lo));
                     (code::LAYER, k, c, q, 0.0)
+                }
+                Cell::Frame(member) => {
+                    (f, e) = self.frame_data(member, u);
+                    (code::FRAME, 0.0, 0.0, 0.0, f[4])
                 }
                 Cell::Other(t) => (*t, 0.0, 0.0, 0.0, 0.0),
             };
@@ -185,7 +221,15 @@ impl Geometry {
             lc.push(cc);
             lq.push(q);
             mom.push(m);
+            for (list, v) in forces.iter_mut().zip(f) {
+                list.push(v);
+            }
+            for (list, axis) in axes.iter_mut().zip(e) {
+                list.extend(axis);
+            }
         }
+        let [n, vy, vz, tq, my, mz] = forces;
+        let [ax, ay, az] = axes;
         let scalar = |name: &str, data: Vec<f64>| Attribute::scalars(name, 1).with_data(data);
         let cells = Cells {
             cell_verts: VertexNumbers::XML {
@@ -195,9 +239,12 @@ impl Geometry {
             types: self.types.clone(),
         };
         let attributes = Attributes {
-            point: std::iter::once(vector("displacement", vec3(u)))
+            point: std::iter::once(vector("displacement", vec3(u, translation)))
                 .chain(va.into_iter().flat_map(|(v, a)| {
-                    [vector("velocity", vec3(v)), vector("acceleration", vec3(a))]
+                    [
+                        vector("velocity", vec3(v, translation)),
+                        vector("acceleration", vec3(a, translation)),
+                    ]
                 }))
                 .chain([vector("rotation", rotation)])
                 .collect(),
@@ -207,6 +254,15 @@ impl Geometry {
                 scalar("layer_c", lc),
                 scalar("layer_q", lq),
                 scalar("bending_moment", mom),
+                scalar("axial_force", n),
+                scalar("shear_y", vy),
+                scalar("shear_z", vz),
+                scalar("torque", tq),
+                scalar("moment_y", my),
+                scalar("moment_z", mz),
+                vector("axis_x", ax),
+                vector("axis_y", ay),
+                vector("axis_z", az),
             ],
         };
         grid(self.points.clone(), cells, attributes)

@@ -360,3 +360,36 @@ fn contradictory_constraints_and_plane_misuse_are_deck_errors_with_their_keys() 
         "{e}"
     );
 }
+
+#[test]
+fn the_reactions_of_a_loaded_portal_balance_its_loads_and_its_frames_report_section_forces() {
+    // the portal along x with a horizontal and a vertical force at a column top: the
+    // supports' reactions (`support I` places) sum to minus the loads (1e-9), and the
+    // frames' CSV gives the columns' axial forces, which carry the vertical load
+    let text = portal_along_x().replace("type = \"modal\"\nmodes = 10", "type = \"static\"")
+        + "\n[[load]]\ntype = \"nodal\"\nnode = \"A_top\"\nfx = 1.0e5\nfz = -2.0e5\n";
+    let (summary, out) = common::run("frames_portal_statics", &text);
+    let a = &summary["analyses"]["modes"];
+    let reactions = a["reactions"]["supports"].as_array().expect("reactions");
+    let sum = |dof: &str| -> f64 {
+        (reactions.iter())
+            .filter(|r| r["dof"] == dof && r["beam"].as_str().unwrap().starts_with("support "))
+            .map(|r| r["reaction"].as_f64().unwrap())
+            .sum()
+    };
+    assert!((sum("ux") + 1.0e5).abs() < 1e-9 * 1.0e5, "{}", sum("ux"));
+    assert!((sum("uz") - 2.0e5).abs() < 1e-9 * 2.0e5, "{}", sum("uz"));
+    assert!(sum("uy").abs() < 1e-9 * 1.0e5);
+    let csv = std::fs::read_to_string(out.join("modes_frames.csv")).unwrap();
+    assert!(csv.starts_with("frame,member,end,s_m,x_m,y_m,z_m,N_N,Vy_N,Vz_N,T_Nm,My_Nm,Mz_Nm"));
+    // the column bases' axial forces carry the vertical load: N_A + N_B = −2e5 N
+    let base = |name: &str| -> f64 {
+        let row = csv
+            .lines()
+            .find(|l| l.starts_with(&format!("{name},0,a,")))
+            .unwrap();
+        row.split(',').nth(7).unwrap().parse().unwrap()
+    };
+    let n = base("column_A") + base("column_B");
+    assert!((n + 2.0e5).abs() < 1e-9 * 2.0e5, "{n}");
+}

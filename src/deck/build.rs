@@ -118,6 +118,9 @@ pub struct Built {
     pub frames: Vec<FrameInfo>,
     /// The model node of each deck `[[node]]`, in deck order.
     pub named: Vec<NodeId>,
+    /// What holds the node of each deck `[[support]]` along the global axes (its
+    /// reactions' places), in deck order.
+    pub node_supports: Vec<Vec<Holding>>,
     /// The same loads grouped by deck load with their time functions (transients).
     pub load_groups: Vec<(Vec<NodalLoad>, TimeFunction)>,
     /// Each layer's nominal (k, c) after the analysis' overrides (N/m², N·s/m²).
@@ -204,7 +207,7 @@ pub fn build(d: &Deck, overrides: &BTreeMap<String, LayerOverride>) -> Built {
     let (layer_cells, layer_values) = add_layers(d, &mut model, &beams, &layers);
     let spring_cells = add_springs(d, &mut model, &beams);
     add_masses(d, &mut model, &beams);
-    let (named, frame_lines) = add_space(d, &mut model, &beams);
+    let (named, frame_lines, node_supports) = add_space(d, &mut model, &beams);
     let load_groups: Vec<(Vec<NodalLoad>, TimeFunction)> = d
         .load
         .iter()
@@ -219,6 +222,7 @@ pub fn build(d: &Deck, overrides: &BTreeMap<String, LayerOverride>) -> Built {
         beams,
         frames: frame_lines,
         named,
+        node_supports,
         load_groups,
         layers,
         layer_values,
@@ -229,17 +233,21 @@ pub fn build(d: &Deck, overrides: &BTreeMap<String, LayerOverride>) -> Built {
 
 /// The structure in space: named nodes, frame lines, supports, bearings and the
 /// constraints, applied by elimination (checked by validation: they cannot fail here).
-fn add_space(d: &Deck, model: &mut Model, beams: &[BeamInfo]) -> (Vec<NodeId>, Vec<FrameInfo>) {
+fn add_space(
+    d: &Deck,
+    model: &mut Model,
+    beams: &[BeamInfo],
+) -> (Vec<NodeId>, Vec<FrameInfo>, Vec<Vec<Holding>>) {
     let named = frames::add_nodes(d, model, beams);
     let lines = frames::add_frames(d, model, &named);
     frames::add_masses(d, model, &named);
     model.fixed.extend(frames::held(d, &named));
-    frames::add_springs(d, model, &named);
+    let holdings = frames::add_springs(d, model, &named);
     let fixed = model.fixed.iter().copied().collect();
     let (constraints, _) = frames::constraints(d, &named, &fixed).expect("validated constraints");
     model.constraints = constraints;
     fe_core::constraint::apply(model).expect("validated constraints");
-    (named, lines)
+    (named, lines, holdings)
 }
 
 /// The node of beam b nearest to x (m): a node, by validation.

@@ -8,7 +8,7 @@ pub(crate) mod parts;
 mod schema;
 mod validate;
 
-pub use build::{build, BeamInfo, Built, LayerCell, ModelView, SpringCell};
+pub use build::{build, BeamInfo, Built, FrameInfo, LayerCell, ModelView, SpringCell};
 pub use error::{compact_numbers, DeckError, Issue, KeyPath, Locator, Seg};
 pub use parts::{planar_vehicle, Parts, WheelRail};
 pub use schema::*;

@@ -7,6 +7,7 @@ use super::super::schema::*;
 use super::{mass_kind, member_section, BeamInfo};
 use elements::{Axes, Frame3d, PointMass, Releases, SpringDamper};
 use fe_core::constraint::{self, from_relations, Constraint, ConstraintError};
+use fe_core::reactions::Holding;
 use fe_core::{Model, NodeDof, NodeId};
 use std::collections::{HashMap, HashSet};
 
@@ -19,6 +20,9 @@ pub struct FrameInfo {
     pub nodes: Vec<NodeId>,
     /// Model element index of each member.
     pub elements: Vec<usize>,
+    /// Each member as built (its axes and section forces; the model's element may be
+    /// seen through constraints).
+    pub members: Vec<Frame3d>,
 }
 
 /// The model nodes of the deck's `[[node]]`s, in deck order: a beam's node at its span
@@ -92,7 +96,7 @@ pub(super) fn add_frames(d: &Deck, model: &mut Model, named: &[NodeId]) -> Vec<F
             })
             .collect();
         let last = nodes.len() - 2;
-        let mut elements = Vec::new();
+        let (mut elements, mut members) = (Vec::new(), Vec::new());
         for (e, w) in nodes.windows(2).enumerate() {
             let axes = Axes::of_member(coords[e], coords[e + 1], f.orientation)
                 .expect("validated frame geometry");
@@ -106,12 +110,15 @@ pub(super) fn add_frames(d: &Deck, model: &mut Model, named: &[NodeId]) -> Vec<F
             } else {
                 Frame3d::plane(ends, axes, sec, kind).expect("validated plane frame")
             };
-            elements.push(model.add_element(Box::new(member.with_releases(releases))));
+            let member = member.with_releases(releases);
+            members.push(member.clone());
+            elements.push(model.add_element(Box::new(member)));
         }
         out.push(FrameInfo {
             name: f.name.clone(),
             nodes,
             elements,
+            members,
         });
     }
     out
@@ -164,9 +171,11 @@ pub(in crate::deck) fn held(d: &Deck, named: &[NodeId]) -> Vec<NodeDof> {
 }
 
 /// The springs and dashpots of the supports (to the ground) and bearings (between their
-/// nodes), along their axes.
-pub(super) fn add_springs(d: &Deck, model: &mut Model, named: &[NodeId]) {
-    let pairs = d
+/// nodes), along their axes; what holds each support's node along the global axes (its
+/// fixed DOFs and its springs to ground: the reactions' rows; a skewed support's
+/// directions are left out).
+pub(super) fn add_springs(d: &Deck, model: &mut Model, named: &[NodeId]) -> Vec<Vec<Holding>> {
+    let supports = d
         .support
         .iter()
         .map(|s| (&s.k, &s.c, s.angle_deg, named[s.node_id], None));
@@ -174,7 +183,20 @@ pub(super) fn add_springs(d: &Deck, model: &mut Model, named: &[NodeId]) {
         let (below, above) = (named[b.node_ids.0], named[b.node_ids.1]);
         (&b.k, &b.c, b.angle_deg, above, Some(below))
     });
-    for (k, c, angle, node, other) in pairs.chain(bearings) {
+    let mut holdings: Vec<Vec<Holding>> = (d.support.iter())
+        .map(|s| {
+            let fixed = s
+                .fixed
+                .iter()
+                .map(|&dof| along(named[s.node_id], dof, s.angle_deg));
+            fixed
+                .filter_map(|t| {
+                    matches!(t[..], [(_, w)] if w == 1.0).then(|| Holding::Fixed(t[0].0))
+                })
+                .collect()
+        })
+        .collect();
+    for (i, (k, c, angle, node, other)) in supports.chain(bearings).enumerate() {
         for ((dof, kv), (_, cv)) in k.values().into_iter().zip(c.values()) {
             if kv == 0.0 && cv == 0.0 {
                 continue;
@@ -183,16 +205,21 @@ pub(super) fn add_springs(d: &Deck, model: &mut Model, named: &[NodeId]) {
             if let Some(o) = other {
                 terms.extend(along(o, dof, angle).into_iter().map(|(nd, w)| (nd, -w)));
             }
-            model.add_element(Box::new(SpringDamper::combination(terms, kv, cv)));
+            let single = matches!(terms[..], [(_, w)] if w == 1.0).then(|| terms[0].0);
+            let e = model.add_element(Box::new(SpringDamper::combination(terms, kv, cv)));
+            if let (Some(nd), Some(h)) = (single.filter(|_| other.is_none()), holdings.get_mut(i)) {
+                h.push(Holding::Grounded(nd, vec![e]));
+            }
         }
     }
+    holdings
 }
 
 /// The deck's constraints with the key each comes from (`origin` indexes the keys):
 /// the `[[constraint]]`s first (their slaves as given), then the skewed supports' held
 /// directions, then the bearings' fixed DOFs (the lower node the slave where it is
-/// free to be, else the upper). `None` with the key of a relation that has no DOF left
-/// to eliminate (its DOFs all held, or slaves already).
+/// free to be, else the upper; never a beam's node). `None` with the key of a relation
+/// that has no DOF left to eliminate (its DOFs all held, on beams, or slaves already).
 pub(in crate::deck) fn constraints(
     d: &Deck,
     named: &[NodeId],
@@ -222,12 +249,21 @@ pub(in crate::deck) fn constraints(
             keys.push(root.key("constraint").index(i));
         }
     }
+    // a beam's nodes stay retained: its loads, probes, wheels and layers read them by
+    // equation
+    let on_beams: HashSet<NodeId> = (d.beam.iter())
+        .flat_map(|b| b.nodes.iter().flatten())
+        .filter_map(|n| d.node.iter().position(|x| &x.name == n))
+        .map(|i| named[i])
+        .collect();
     let mut slaves: HashSet<NodeDof> = out.iter().map(|c| c.slave).collect();
     let mut relate = |rows: Vec<Vec<(NodeDof, f64)>>, prefer: Option<NodeId>, key: KeyPath| {
         if rows.is_empty() {
             return Ok(());
         }
-        let free = |n: NodeDof, s: &HashSet<NodeDof>| !fixed.contains(&n) && !s.contains(&n);
+        let free = |n: NodeDof, s: &HashSet<NodeDof>| {
+            !fixed.contains(&n) && !s.contains(&n) && !on_beams.contains(&n.node)
+        };
         let o = keys.len();
         let first =
             prefer.and_then(|p| from_relations(&rows, |n| n.node == p && free(n, &slaves), o));

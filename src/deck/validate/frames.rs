@@ -91,6 +91,13 @@ pub(super) fn check(c: &mut Checker, d: &Deck) {
         on_frame(c, k.key("master"), master);
         for (j, n) in slaves.iter().enumerate() {
             on_frame(c, k.key("slaves").index(j), n);
+            if let Some(b) = d
+                .beam
+                .iter()
+                .find(|b| b.nodes.iter().flatten().any(|x| x == n))
+            {
+                c.fail(k.key("slaves").index(j), format!("node \"{n}\" is on beam \"{}\", whose nodes stay retained (its loads, points and wheels read them): make it the master", b.name));
+            }
             if n == master {
                 c.fail(
                     k.key("slaves").index(j),
@@ -117,7 +124,7 @@ pub(super) fn consistent(c: &mut Checker, d: &Deck) {
     let named: Vec<fe_core::NodeId> = (0..d.node.len()).map(fe_core::NodeId).collect();
     let fixed = super::super::build::held(d, &named).into_iter().collect();
     match super::super::build::deck_constraints(d, &named, &fixed) {
-        Err(key) => c.fail(key, "these fixed directions leave no DOF to eliminate: every DOF they name is held by a support or already follows a constraint".into()),
+        Err(key) => c.fail(key, "these fixed directions leave no DOF to eliminate: every DOF they name is held by a support, on a beam or already follows a constraint".into()),
         Ok((cs, keys)) => {
             if let Err(e) = fe_core::constraint::check(&cs, &fixed) {
                 let name = |n: fe_core::NodeId| format!("\"{}\"", d.node[n.0].name);
@@ -192,7 +199,7 @@ fn frame(c: &mut Checker, f: &Frame, k: &KeyPath, at: &HashMap<&str, [f64; 3]>, 
                 let n = f.element_count(
                     ((b[0] - a[0]).powi(2) + (b[1] - a[1]).powi(2) + (b[2] - a[2]).powi(2)).sqrt(),
                 );
-                if !(n <= 1e7) {
+                if n.is_nan() || n > 1e7 {
                     c.fail(
                         key,
                         format!("the segment would have {n:.3e} elements: at most 10⁷"),
@@ -330,7 +337,10 @@ pub(super) fn place_beams(c: &mut Checker, d: &mut Deck) {
         }
         let [x0, y, z] = points[0];
         for (j, p) in points.iter().enumerate().skip(1) {
-            if p[1] != y || p[2] != z || !(p[0] > points[j - 1][0]) {
+            if p[1] != y
+                || p[2] != z
+                || p[0].partial_cmp(&points[j - 1][0]) != Some(std::cmp::Ordering::Greater)
+            {
                 c.fail(k.key("nodes").index(j), format!("a beam runs along +x: node \"{}\" must have the first node's y = {y}, z = {z} and a larger x than the node before", names[j]));
             }
         }
