@@ -393,3 +393,79 @@ fn the_reactions_of_a_loaded_portal_balance_its_loads_and_its_frames_report_sect
     let n = base("column_A") + base("column_B");
     assert!((n + 2.0e5).abs() < 1e-9 * 2.0e5, "{n}");
 }
+
+/// The isolated pier of the viaduct example on its foundation springs: the same frame
+/// and support, nothing on its top.
+fn lone_pier() -> String {
+    "[[section]]\nname = \"pier\"\nE = 3.25e10\nI = 5.2083\nrho = 2500.0\nA = 10.0\n\
+     [[node]]\nname = \"top\"\nx = 32.0\nz = -1.5\n[[node]]\nname = \"base\"\nx = 32.0\nz = -11.5\n\
+     [[frame]]\nname = \"pier\"\nsection = \"pier\"\nnodes = [\"base\", \"top\"]\nelements = 10\n\
+     [[support]]\nnode = \"base\"\nk = { ux = 2e9, uz = 8e9, ry = 1.5e11 }\n\
+     [[analysis]]\nname = \"m\"\ntype = \"modal\"\nmodes = 1\n"
+        .to_string()
+}
+
+#[test]
+fn the_viaduct_on_piers_runs_with_trains_and_its_modes_hold_the_piers_sway() {
+    // the example: its modal analysis holds, twice (two equal piers), the sway mode of
+    // the lone pier on its foundation (the sliding bearings tie u_z only: the sway is the
+    // pier's own, to 1e-8); a short run of the three trains ends with every output, and
+    // its VTK frames carry the frame members' section forces and axes
+    let text = common::example("viaduct_on_piers.toml");
+    let sway = freqs(&lone_pier())[0];
+    let modes = freqs(
+        &(common::model_part(&text) + "[[analysis]]\nname = \"m\"\ntype = \"modal\"\nmodes = 12\n"),
+    );
+    let near = modes
+        .iter()
+        .filter(|f| (*f / sway - 1.0).abs() < 1e-8)
+        .count();
+    assert_eq!(near, 2, "pier sway {sway} Hz among {modes:?}");
+    let short = text
+        .replace("duration = 1.4 ", "duration = 0.06 ")
+        .replace("vtk_every = 200", "vtk_every = 300");
+    assert_ne!(short, text);
+    let (summary, out) = common::run("viaduct_on_piers", &short);
+    assert!(
+        !summary["analyses"]["passive"]["points"].is_null(),
+        "{summary}"
+    );
+    let frame = std::fs::read_dir(out.join("passive_vtk"))
+        .unwrap()
+        .map(|e| e.unwrap().path())
+        .filter(|p| p.to_string_lossy().contains("passive_0"))
+        .max()
+        .expect("a VTK frame of the structure");
+    let vtu = std::fs::read_to_string(&frame).unwrap();
+    for array in ["axial_force", "moment_y", "axis_x"] {
+        assert!(
+            vtu.contains(&format!("Name=\"{array}\"")),
+            "{array} in {}",
+            frame.display()
+        );
+    }
+}
+
+#[test]
+fn a_structure_left_free_to_move_is_a_mechanism_named_by_its_dof() {
+    // the double cross with its arm ends held vertically only slides along x: the modal
+    // analysis warns of the mechanism (a mode of 10⁻⁶ Hz) naming ux; a static one fails
+    // naming the node and DOF
+    let free = common::example("nafems_fv2_cross.toml")
+        .replace("fixed = [\"ux\", \"uz\"]", "fixed = [\"uz\"]");
+    let (code, err, summary) = common::run_text("frames_mechanism", &free);
+    assert_eq!(code, 0, "{err}");
+    let w = summary.unwrap()["analyses"]["modes"]["warnings"][0]
+        .as_str()
+        .unwrap()
+        .to_string();
+    assert!(
+        w.contains("mode 1") && w.contains("is a mechanism") && w.contains("most in ux"),
+        "{w}"
+    );
+    let statics = free.replace("type = \"modal\"\nmodes = 16", "type = \"static\"")
+        + "\n[[load]]\ntype = \"nodal\"\nnode = \"joint\"\nfz = -1e3\n";
+    let (code, err, _) = common::run_text("frames_mechanism_static", &statics);
+    assert_ne!(code, 0);
+    assert!(err.contains("mechanism") && err.contains("DOF ux"), "{err}");
+}

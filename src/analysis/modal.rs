@@ -92,7 +92,7 @@ pub(super) fn undamped(run: &Run, warnings: &mut Vec<String>) -> Result<Outcome,
             "no natural frequency lies in the requested band".into(),
         ));
     }
-    warnings.extend(mechanisms(&modes, k, &m, built, dofs));
+    warnings.extend(mechanisms(&modes, built, dofs));
     if modes.condition_estimate > eigen::ILL_CONDITIONED {
         warnings.push(format!(
                 "ill-conditioned model: ω²_max/ω²_min ≈ {:.2e}; the lowest frequencies carry a relative round-off error of about {:.0e}. {}",
@@ -124,37 +124,25 @@ pub(super) fn undamped(run: &Run, warnings: &mut Vec<String>) -> Result<Outcome,
     Ok(Outcome::Modal(modes))
 }
 
-/// ω² below this fraction of the largest K_ii/M_ii is a free motion, not a vibration:
-/// the round-off of a rigid-body mode is ε κ of it (about 10⁻¹⁶ to 10⁻¹⁴), the lowest
-/// vibration of a real structure at realistic element sizes above 10⁻¹⁰ of it.
-const MECHANISM: f64 = 1e-12;
+/// A natural frequency below this (Hz) is a free motion, not a vibration: no structure
+/// vbi models has a period of a thousand seconds, while the computed ω of a rigid-body
+/// mode is its round-off (10⁻⁶ Hz for the NAFEMS cross left free to slide). A bound on
+/// the frequency, not on ω² against K_ii/M_ii: an over-refined or very stiff model puts
+/// a true lowest mode below ε max K_ii/M_ii, where the ratio cannot tell the two apart.
+const MECHANISM_HZ: f64 = 1e-3;
 
-/// A warning for each mode that is a mechanism (ω² ≤ [`MECHANISM`] max K_ii/M_ii): the
-/// structure moves freely; named by the DOF and node its shape moves most.
+/// A warning for each mode that is a mechanism (f below [`MECHANISM_HZ`]): the structure
+/// moves freely; named by the DOF and node its shape moves most.
 fn mechanisms(
     modes: &eigen::Modes,
-    k: &fe_core::SpMat,
-    m: &fe_core::SpMat,
     built: &crate::deck::Built,
     dofs: &fe_core::DofMap,
 ) -> Vec<String> {
-    let diagonal = |a: &fe_core::SpMat, i: usize| {
-        let col = a.col_ptr()[i]..a.col_ptr()[i + 1];
-        let rows = &a.row_idx()[col.clone()];
-        rows.iter()
-            .position(|&r| r == i)
-            .map_or(0.0, |p| a.val()[col.start + p])
-    };
     let n = dofs.n_eq();
-    let scale = (0..n)
-        .filter_map(|i| {
-            let mi = diagonal(m, i);
-            (mi > 0.0).then(|| diagonal(k, i) / mi)
-        })
-        .fold(0.0, f64::max);
     let mut out = Vec::new();
     for (j, w2) in modes.omega2.iter().enumerate() {
-        if *w2 > MECHANISM * scale {
+        let f = w2.max(0.0).sqrt() / std::f64::consts::TAU;
+        if f >= MECHANISM_HZ {
             continue;
         }
         let shape = modes.shapes.col(j);
@@ -163,9 +151,8 @@ fn mechanisms(
         let nd = dofs.dofs()[top];
         let p = built.model.nodes[nd.node.0];
         out.push(format!(
-            "mode {} (ω² = {w2:.3e} rad²/s², {:.1e} of the largest K_ii/M_ii = {scale:.3e}) is a mechanism: the structure moves freely, most in {} of the node at ({}, {}, {}) m; hold it with a support, a bearing or a constraint",
+            "mode {} ({f:.3e} Hz, ω² = {w2:.3e} rad²/s²) is a mechanism: the structure moves freely, most in {} of the node at ({}, {}, {}) m; hold it with a support, a bearing or a constraint",
             j + 1,
-            w2 / scale,
             nd.dof.name(),
             p.x,
             p.y,
