@@ -469,3 +469,53 @@ fn a_structure_left_free_to_move_is_a_mechanism_named_by_its_dof() {
     assert_ne!(code, 0);
     assert!(err.contains("mechanism") && err.contains("DOF ux"), "{err}");
 }
+
+#[test]
+fn the_portal_from_a_gmsh_mesh_is_the_deck_defined_portal() {
+    // meshes/gmsh/skewed_portal.msh (ASCII) and skewed_portal_bin.msh (binary), written
+    // by Gmsh 4.15 from the .geo beside them, mapped by group names: the same model as
+    // skewed_portal.toml — 260 DOFs, the same frequencies to 1e-9 (Gmsh places its
+    // transfinite nodes within 4e-12 m of the deck's equal divisions)
+    let deck = freqs(&common::example("skewed_portal.toml"));
+    let ascii = common::example("skewed_portal_gmsh.toml");
+    let binary = ascii.replace("skewed_portal.msh", "skewed_portal_bin.msh");
+    assert_ne!(ascii, binary);
+    for text in [ascii, binary] {
+        let dir = format!("{}/examples/decks", env!("CARGO_MANIFEST_DIR"));
+        let d = vbi::deck::parse(&text, &format!("{dir}/skewed_portal_gmsh.toml"))
+            .unwrap_or_else(|e| panic!("{e}"));
+        assert_eq!(d.frame.len(), 24 + 20, "one frame per mesh line element");
+        let r = vbi::analysis::run_one(&d, &d.analysis[0], None).unwrap();
+        let vbi::analysis::Outcome::Modal(m) = r.outcome else {
+            panic!("modal")
+        };
+        assert_eq!(r.size.dofs, 260);
+        for (w, f) in m.omega().iter().zip(&deck) {
+            let g = w / (2.0 * PI);
+            assert!((g / f - 1.0).abs() < 1e-9, "{g} against {f}");
+        }
+    }
+}
+
+#[test]
+fn a_mesh_group_the_deck_names_wrongly_is_an_error_with_its_key() {
+    let dir = format!("{}/examples/decks", env!("CARGO_MANIFEST_DIR"));
+    let text = common::example("skewed_portal_gmsh.toml")
+        .replace("group = \"beam\"", "group = \"girder\"");
+    let e = vbi::deck::parse(&text, &format!("{dir}/x.toml"))
+        .unwrap_err()
+        .to_string();
+    assert!(
+        e.contains("frame[1].group") && e.contains("line group of the mesh"),
+        "{e}"
+    );
+    let missing =
+        common::example("skewed_portal_gmsh.toml").replace("skewed_portal.msh", "nowhere.msh");
+    let e = vbi::deck::parse(&missing, &format!("{dir}/x.toml"))
+        .unwrap_err()
+        .to_string();
+    assert!(
+        e.contains("mesh.file") && e.contains("cannot read the mesh"),
+        "{e}"
+    );
+}

@@ -4,7 +4,10 @@
 //! systems (rail, slab, girder ... stacked at different elevations) that share the same
 //! stations, so that a layer element joins matching nodes. Nodes are numbered station by
 //! station (all levels of station 0, then station 1, ...), which keeps the assembled
-//! matrices banded along the track.
+//! matrices banded along the track. Gmsh meshes (MSH 4.1) are read by [`read_gmsh`].
+
+mod gmsh;
+pub use gmsh::{read_gmsh, GmshMesh, PhysicalGroup};
 
 /// Stations along x of a multi-span line, every span divided into equal elements.
 #[derive(Clone, Debug, PartialEq)]

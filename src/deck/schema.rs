@@ -32,6 +32,8 @@ pub struct Deck {
     /// Named nodes anywhere in space (m), for frames, supports, bearings, constraints.
     #[serde(default)]
     pub node: Vec<NodeSpec>,
+    /// A Gmsh mesh whose groups become named nodes and frame members.
+    pub mesh: Option<MeshSpec>,
     /// Lines of frame members in any direction through named nodes.
     #[serde(default)]
     pub frame: Vec<Frame>,

@@ -10,6 +10,7 @@ mod beams;
 mod controllers;
 mod frames;
 mod loads;
+mod mesh;
 mod parts;
 mod raw;
 mod sections;
@@ -387,13 +388,15 @@ fn crossing_distance(d: &Deck, meshes: &BTreeMap<&str, LineMesh>) -> f64 {
 /// Largest number of elements per span accepted.
 const MAX_ELEMENTS: i64 = 10_000_000;
 
-/// Beams given by `nodes` placed from their named nodes: x0, y, z and the spans
-/// ([`frames::place_beams`]); the problems of such beams.
+/// The deck's `[mesh]` read into named nodes and frames ([`mesh::expand`]), and beams
+/// given by `nodes` placed from their named nodes: x0, y, z and the spans
+/// ([`frames::place_beams`]); the problems of either.
 pub(super) fn place_beams(d: &mut Deck, loc: &Locator) -> Vec<Issue> {
     let mut c = Checker {
         loc,
         issues: Vec::new(),
     };
+    mesh::expand(&mut c, d);
     frames::place_beams(&mut c, d);
     c.issues
 }

@@ -70,7 +70,11 @@ pub struct Frame {
     #[serde(skip)]
     pub section_id: usize,
     /// The names of the nodes the line passes through, at least two.
+    #[serde(default)]
     pub nodes: Vec<String>,
+    /// Instead of `nodes`: a line group of the deck's `[mesh]`, each of its elements a
+    /// member (divided into `elements`, default 1).
+    pub group: Option<String>,
     /// The nodes' indices in the deck, resolved when the deck is valid (deck::parts).
     #[serde(skip)]
     pub node_ids: Vec<usize>,
@@ -287,4 +291,14 @@ impl ConstraintSpec {
             | ConstraintSpec::EqualDof { node_ids, .. } => node_ids,
         }
     }
+}
+
+/// A Gmsh mesh (MSH 4.1, ASCII or binary) whose physical groups the deck maps by name:
+/// a point group holding one node names that node (a `[[node]]`), a line group gives a
+/// `[[frame]]`'s members (`group`).
+#[derive(Debug, Deserialize, JsonSchema)]
+#[serde(deny_unknown_fields)]
+pub struct MeshSpec {
+    /// The .msh file, relative to the deck's folder.
+    pub file: String,
 }

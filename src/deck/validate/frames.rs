@@ -138,7 +138,12 @@ pub(super) fn consistent(c: &mut Checker, d: &Deck) {
 /// A frame line: two nodes or more, distinct consecutive positions, a valid division,
 /// an orientation off every segment, and what a plane deck admits.
 fn frame(c: &mut Checker, f: &Frame, k: &KeyPath, at: &HashMap<&str, [f64; 3]>, spatial: bool) {
-    if f.nodes.len() < 2 {
+    if f.group.is_some() {
+        c.fail(
+            k.key("group"),
+            "a frame by `group` needs the deck's `[mesh]`".into(),
+        );
+    } else if f.nodes.len() < 2 {
         c.fail(
             k.key("nodes"),
             format!("expected at least two node names, found {}", f.nodes.len()),
