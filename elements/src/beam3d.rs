@@ -152,20 +152,7 @@ mod tests {
     use crate::test_util::{asymmetry, matrices};
     use faer::Mat;
 
-    const SEC: Section3d = Section3d {
-        ea: 1.6e9,
-        vertical: Bending {
-            ei: 6.4e6,
-            shear: None,
-        },
-        lateral: Bending {
-            ei: 1.0e6,
-            shear: None,
-        },
-        gj: 2.0e5,
-        mass_per_length: 60.0,
-        polar_inertia: 0.05,
-    };
+    const SEC: Section3d = crate::test_util::SECTION_3D;
 
     fn beam(kind: MassKind) -> Beam3d {
         Beam3d::new(NodeId(0), NodeId(1), 0.6, SEC, kind)

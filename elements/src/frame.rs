@@ -384,12 +384,8 @@ mod tests {
     use crate::{Bending, Shear};
     use faer::Mat;
 
+    /// The beam tests' section with a Timoshenko lateral plane.
     const SEC: Section3d = Section3d {
-        ea: 1.6e9,
-        vertical: Bending {
-            ei: 6.4e6,
-            shear: None,
-        },
         lateral: Bending {
             ei: 1.0e6,
             shear: Some(Shear {
@@ -397,9 +393,7 @@ mod tests {
                 rotary_inertia: 0.4,
             }),
         },
-        gj: 2.0e5,
-        mass_per_length: 60.0,
-        polar_inertia: 0.05,
+        ..crate::test_util::SECTION_3D
     };
     const ENDS: [NodeId; 2] = [NodeId(0), NodeId(1)];
 

@@ -46,6 +46,23 @@ pub(crate) mod test_util {
     use faer::Mat;
     use fe_core::Element;
 
+    /// The spatial section of the beam and frame tests: EA, EI of each plane, GJ, ρA,
+    /// ρI_p (Euler–Bernoulli planes).
+    pub const SECTION_3D: crate::Section3d = crate::Section3d {
+        ea: 1.6e9,
+        vertical: crate::Bending {
+            ei: 6.4e6,
+            shear: None,
+        },
+        lateral: crate::Bending {
+            ei: 1.0e6,
+            shear: None,
+        },
+        gj: 2.0e5,
+        mass_per_length: 60.0,
+        polar_inertia: 0.05,
+    };
+
     /// Dense copies of an element's K, M, C.
     pub fn matrices(e: &dyn Element) -> (Mat<f64>, Mat<f64>, Mat<f64>) {
         let n = e.dofs().len();

@@ -562,19 +562,9 @@ fn nodal_loads(
             }
             time
         }
-        Load::Nodal {
-            node_id,
-            fx,
-            fy,
-            fz,
-            mx,
-            my,
-            mz,
-            time,
-            ..
-        } => {
-            let n = named[*node_id];
-            let values = [*fx, *fy, *fz, *mx, *my, *mz];
+        Load::Nodal { .. } => {
+            let (node, values, time) = l.nodal().expect("a nodal load");
+            let n = named[node];
             out.extend(
                 (fe_core::ALL_DOFS.into_iter().zip(values))
                     .filter(|(_, v)| *v != 0.0)

@@ -683,6 +683,27 @@ fn single_axle() -> Vec<f64> {
     vec![0.0]
 }
 
+impl Load {
+    /// A nodal load's node (deck index), its six values [fx, fy, fz, mx, my, mz] (N, N·m)
+    /// and its time function; `None` for the other loads.
+    pub fn nodal(&self) -> Option<(usize, [f64; 6], &TimeFunction)> {
+        match self {
+            Load::Nodal {
+                node_id,
+                fx,
+                fy,
+                fz,
+                mx,
+                my,
+                mz,
+                time,
+                ..
+            } => Some((*node_id, [*fx, *fy, *fz, *mx, *my, *mz], time)),
+            _ => None,
+        }
+    }
+}
+
 /// Time variation g(t) of a load: F(t) = F·g(t).
 #[derive(Clone, Debug, Default, Deserialize, JsonSchema, PartialEq)]
 #[serde(deny_unknown_fields, tag = "type", rename_all = "snake_case")]

@@ -64,28 +64,21 @@ pub(super) fn check(c: &mut Checker, d: &Deck, beams: &Beams) {
                 }
             }
             Load::Moving { .. } => {}
-            Load::Nodal {
-                fx,
-                fy,
-                fz,
-                mx,
-                my,
-                mz,
-                time,
-                ..
-            } => {
+            Load::Nodal { .. } => {
+                let (_, values, time) = l.nodal().expect("a nodal load");
                 c.time_function(k.key("time"), time, &d.dir);
                 let spatial = d.space == Space::Spatial;
-                for (key, v, unit, plane) in [
-                    ("fx", fx, "N", true),
-                    ("fy", fy, "N", false),
-                    ("fz", fz, "N", true),
-                    ("mx", mx, "N·m", false),
-                    ("my", my, "N·m", true),
-                    ("mz", mz, "N·m", false),
-                ] {
-                    c.finite(k.key(key), *v, unit);
-                    if *v != 0.0 && !spatial && !plane {
+                let keys = [
+                    ("fx", "N", true),
+                    ("fy", "N", false),
+                    ("fz", "N", true),
+                    ("mx", "N·m", false),
+                    ("my", "N·m", true),
+                    ("mz", "N·m", false),
+                ];
+                for ((key, unit, plane), v) in keys.into_iter().zip(values) {
+                    c.finite(k.key(key), v, unit);
+                    if v != 0.0 && !spatial && !plane {
                         c.fail(k.key(key), format!("`{key}` acts on a DOF of spatial decks only: set `space = \"spatial\"` or remove it"));
                     }
                 }
