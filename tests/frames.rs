@@ -343,7 +343,7 @@ fn contradictory_constraints_and_plane_misuse_are_deck_errors_with_their_keys() 
     );
     let e = parse(&held).expect("an error");
     assert!(
-        e.contains("constraint[0]") && e.contains("held by a [[support]]"),
+        e.contains("constraint[0]") && e.contains("held by support[0]"),
         "{e}"
     );
     // a plane deck's frame out of its plane, and a lateral DOF
@@ -518,4 +518,34 @@ fn a_mesh_group_the_deck_names_wrongly_is_an_error_with_its_key() {
         e.contains("mesh.file") && e.contains("cannot read the mesh"),
         "{e}"
     );
+}
+
+#[test]
+fn the_skewed_portal_converges_at_the_orders_of_its_elements() {
+    // no closed form for the portal: the observed orders of its first six frequencies as
+    // every line's members are halved (4, 8, 16 per line), printed and checked: fourth
+    // order for the modes its members bend in (Hermite, consistent mass), second for
+    // mode 1, the sway across the portal's plane, which twists the beam (Saint-Venant
+    // torsion of linear interpolation, (kh)²/24); frequencies from above
+    let text = common::example("skewed_portal.toml");
+    let runs: Vec<Vec<f64>> = [4, 8, 16, 32]
+        .iter()
+        .map(|&n| freqs(&common::with_elements(&text, n)))
+        .collect();
+    for mode in 0..6 {
+        let d: Vec<f64> = runs.windows(2).map(|w| w[0][mode] - w[1][mode]).collect();
+        assert!(
+            d.iter().all(|x| *x > 0.0),
+            "mode {}: from above {d:?}",
+            mode + 1
+        );
+        let order = (d[1] / d[2]).log2();
+        eprintln!("skewed portal mode {}: observed order {order:.2}", mode + 1);
+        let expected = if mode == 0 { 1.8..2.4 } else { 3.5..4.3 };
+        assert!(
+            expected.contains(&order),
+            "mode {}: order {order}",
+            mode + 1
+        );
+    }
 }

@@ -128,7 +128,16 @@ pub(super) fn consistent(c: &mut Checker, d: &Deck) {
         Ok((cs, keys)) => {
             if let Err(e) = fe_core::constraint::check(&cs, &fixed) {
                 let name = |n: fe_core::NodeId| format!("\"{}\"", d.node[n.0].name);
-                let (key, msg) = super::super::build::explain_constraint(&e, &keys, name);
+                let (key, mut msg) = super::super::build::explain_constraint(&e, &keys, name);
+                // name the support too
+                if let fe_core::constraint::ConstraintError::SlaveHeld(nd, _) = e {
+                    let by = (d.support.iter()).position(|s| {
+                        s.node_id == nd.node.0 && s.fixed.iter().any(|f| f.dof() == nd.dof)
+                    });
+                    if let Some(j) = by {
+                        msg = msg.replace("a [[support]]", &format!("support[{j}]"));
+                    }
+                }
                 c.fail(key, msg);
             }
         }
