@@ -9,8 +9,6 @@
 //! 22, 222 and 2222 spans (≈ 450 DOFs per span). Run with `cargo bench --bench frames`;
 //! sizes (nodes, DOFs, non-zeros) are printed before the timings.
 
-use fe_core::{Assembler, Coeffs, DofMap};
-use solvers::eigen::{self, EigenMethod, EigenOptions, ModeRequest};
 use std::fmt::Write as _;
 use vbi::deck;
 
@@ -71,31 +69,12 @@ fn build_model(bencher: divan::Bencher, spans: usize) {
 #[divan::bench(args = SPANS, sample_count = 3, sample_size = 1)]
 fn assemble_pattern_and_values(bencher: divan::Bencher, spans: usize) {
     let built = deck::build(&viaduct(spans), &Default::default());
-    bencher.bench_local(|| {
-        let dofs = DofMap::build(&built.model).unwrap();
-        let asm = Assembler::new(&built.model, &dofs).unwrap();
-        (
-            asm.assemble(&built.model, Coeffs::STIFFNESS),
-            asm.assemble(&built.model, Coeffs::MASS),
-        )
-    });
+    bencher.bench_local(|| common::assemble_pattern_and_values(&built));
 }
 
 /// Assembly plus the first 50 modes (block shift-invert Lanczos, Sturm-checked).
 #[divan::bench(args = SPANS, sample_count = 2, sample_size = 1)]
 fn assemble_and_first_50_modes(bencher: divan::Bencher, spans: usize) {
     let built = deck::build(&viaduct(spans), &Default::default());
-    let opts = EigenOptions {
-        method: EigenMethod::Lanczos,
-        ..Default::default()
-    };
-    bencher.bench_local(|| {
-        let dofs = DofMap::build(&built.model).unwrap();
-        let asm = Assembler::new(&built.model, &dofs).unwrap();
-        let k = asm.assemble(&built.model, Coeffs::STIFFNESS);
-        let m = asm.assemble(&built.model, Coeffs::MASS);
-        let modes = eigen::solve(&k, &m, ModeRequest::Lowest(50), &opts).unwrap();
-        assert_eq!(modes.sturm.map(|s| s.count == s.found), Some(true));
-        modes
-    });
+    bencher.bench_local(|| common::assemble_and_modes(&built, 50));
 }

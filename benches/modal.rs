@@ -7,7 +7,6 @@
 //! modal`; sizes (nodes, DOFs, non-zeros) are printed before the timings.
 
 use fe_core::{Assembler, Coeffs, DofMap};
-use solvers::eigen::{self, EigenMethod, EigenOptions, ModeRequest};
 use vbi::deck;
 
 mod common;
@@ -29,14 +28,7 @@ fn main() {
 #[divan::bench(args = SPANS, sample_count = 3, sample_size = 1)]
 fn assemble_pattern_and_values(bencher: divan::Bencher, spans: usize) {
     let built = deck::build(&viaduct(spans), &Default::default());
-    bencher.bench_local(|| {
-        let dofs = DofMap::build(&built.model).unwrap();
-        let asm = Assembler::new(&built.model, &dofs).unwrap();
-        (
-            asm.assemble(&built.model, Coeffs::STIFFNESS),
-            asm.assemble(&built.model, Coeffs::MASS),
-        )
-    });
+    bencher.bench_local(|| common::assemble_pattern_and_values(&built));
 }
 
 /// Re-assembly of K on the existing pattern (values only).
@@ -52,19 +44,7 @@ fn reassemble_values(bencher: divan::Bencher, spans: usize) {
 /// Assembly plus the first `count` modes (block shift-invert Lanczos, Sturm-checked).
 fn assemble_and_modes(bencher: divan::Bencher, spans: usize, count: usize) {
     let built = deck::build(&viaduct(spans), &Default::default());
-    let opts = EigenOptions {
-        method: EigenMethod::Lanczos,
-        ..Default::default()
-    };
-    bencher.bench_local(|| {
-        let dofs = DofMap::build(&built.model).unwrap();
-        let asm = Assembler::new(&built.model, &dofs).unwrap();
-        let k = asm.assemble(&built.model, Coeffs::STIFFNESS);
-        let m = asm.assemble(&built.model, Coeffs::MASS);
-        let modes = eigen::solve(&k, &m, ModeRequest::Lowest(count), &opts).unwrap();
-        assert_eq!(modes.sturm.map(|s| s.count == s.found), Some(true));
-        modes
-    });
+    bencher.bench_local(|| common::assemble_and_modes(&built, count));
 }
 
 #[divan::bench(args = SPANS, sample_count = 2, sample_size = 1)]

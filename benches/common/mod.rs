@@ -9,6 +9,31 @@
 #[allow(unused_imports)]
 pub use vbi::bench::viaduct_text;
 
+/// Pattern build (DOF map, symbolic pattern, scatter slots) plus K and M values of a
+/// built model, as the modal benches time it.
+pub fn assemble_pattern_and_values(built: &vbi::deck::Built) -> (fe_core::SpMat, fe_core::SpMat) {
+    let dofs = fe_core::DofMap::build(&built.model).unwrap();
+    let asm = fe_core::Assembler::new(&built.model, &dofs).unwrap();
+    (
+        asm.assemble(&built.model, fe_core::Coeffs::STIFFNESS),
+        asm.assemble(&built.model, fe_core::Coeffs::MASS),
+    )
+}
+
+/// Assembly plus the first `count` modes (block shift-invert Lanczos), the Sturm check
+/// asserted.
+pub fn assemble_and_modes(built: &vbi::deck::Built, count: usize) -> solvers::eigen::Modes {
+    use solvers::eigen::{self, EigenMethod, EigenOptions, ModeRequest};
+    let opts = EigenOptions {
+        method: EigenMethod::Lanczos,
+        ..Default::default()
+    };
+    let (k, m) = assemble_pattern_and_values(built);
+    let modes = eigen::solve(&k, &m, ModeRequest::Lowest(count), &opts).unwrap();
+    assert_eq!(modes.sturm.map(|s| s.count == s.found), Some(true));
+    modes
+}
+
 /// Prints nodes, DOFs and non-zeros of K of each benchmark model.
 pub fn print_sizes(models: impl Iterator<Item = (usize, vbi::deck::Deck)>) {
     for (spans, d) in models {

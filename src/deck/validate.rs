@@ -236,12 +236,10 @@ impl Checker<'_> {
     /// The nodes of the frame lines (an upper bound: named nodes shared by lines count
     /// once per line end; 0 for a segment whose geometry is invalid).
     fn frame_nodes(&self, d: &Deck) -> f64 {
-        let at = |n: &String| {
-            d.node
-                .iter()
-                .find(|x| &x.name == n)
-                .map(|p| [p.x, p.y, p.z])
-        };
+        let points: std::collections::HashMap<&str, [f64; 3]> = (d.node.iter())
+            .map(|p| (p.name.as_str(), [p.x, p.y, p.z]))
+            .collect();
+        let at = |n: &String| points.get(n.as_str()).copied();
         d.frame
             .iter()
             .map(|f| {
